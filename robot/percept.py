@@ -14,8 +14,9 @@ Conventions (Girard et al. 2008, §5.1 and Appendix B; survival-task.md, Robot):
 - ``n_e`` / ``n_ep`` count the separate blobs of each colour in this image: the
   adaptive motivation counts resource *appearances* from them.
 - ``ranges`` holds the 16 ray readings in metres (``max_range`` when nothing is hit),
-  ray k pointing at angle ``2*pi*k/16`` from straight ahead, counter-clockwise.
-  ``sfl`` / ``sfr`` are the front-left and front-right readings used by the saliences.
+  ray k pointing at angle ``2*pi*(k + 0.5)/16`` from straight ahead, counter-clockwise.
+  ``sfl`` / ``sfr`` are the front-left and front-right readings used by the saliences
+  (the nearest of the two rays within 45 degrees on each side of the heading).
 """
 
 from __future__ import annotations

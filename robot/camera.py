@@ -1,0 +1,75 @@
+"""The forward camera: an off-screen TinyRenderer image from the robot's camera mount.
+
+60 degrees of horizontal field of view (Girard et al. 2008). The 2008 robot used a
+200 x 40 image; ours defaults to 80 x 16 (the same 5:1 shape, 0.75 degree per column),
+which resolves a 50 cm resource out to the far corner of a 15 m arena (about 1.9
+columns at 21 m) for a tenth of a millisecond (see benchmarks/bench_world.py).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from .bullet import pb
+
+
+@dataclass(frozen=True)
+class CameraParams:
+    width: int = 80
+    height: int = 16
+    hfov_deg: float = 60.0
+    near: float = 0.05
+    far: float = 30.0
+
+    def __post_init__(self) -> None:
+        if self.width < 8 or self.height < 2:
+            raise ValueError(f"camera: image must be at least 8 x 2 px (got {self.width} x {self.height})")
+        if not 1.0 <= self.hfov_deg <= 170.0:
+            raise ValueError(f"camera.hfov_deg must lie in [1, 170] (got {self.hfov_deg})")
+
+    @property
+    def vfov_deg(self) -> float:
+        """PyBullet's FOV argument is vertical; derive it from the horizontal one."""
+        half_h = math.tan(math.radians(self.hfov_deg) / 2.0)
+        return math.degrees(2.0 * math.atan(half_h * self.height / self.width))
+
+    @property
+    def focal_px(self) -> float:
+        """Focal length in pixels of the pinhole model (columns per unit tangent)."""
+        return (self.width / 2.0) / math.tan(math.radians(self.hfov_deg) / 2.0)
+
+
+class Camera:
+    """Renders RGB images (H x W x 3, uint8) for a given camera pose."""
+
+    def __init__(self, client: int, params: CameraParams | None = None):
+        self.client = client
+        self.params = p = params or CameraParams()
+        self._projection = pb.computeProjectionMatrixFOV(p.vfov_deg, p.width / p.height, p.near, p.far,
+                                                         physicsClientId=client)
+
+    def render(self, position, orientation, width: int | None = None, height: int | None = None) -> np.ndarray:
+        """Image seen from ``position`` looking along the +x axis of ``orientation``.
+
+        ``width``/``height`` override the sensor size (e.g. a large still for a figure);
+        the horizontal field of view stays the same.
+        """
+        p = self.params
+        w, h = width or p.width, height or p.height
+        rot = pb.getMatrixFromQuaternion(orientation, physicsClientId=self.client)
+        forward = (rot[0], rot[3], rot[6])
+        up = (rot[2], rot[5], rot[8])
+        target = (position[0] + forward[0], position[1] + forward[1], position[2] + forward[2])
+        view = pb.computeViewMatrix(position, target, up, physicsClientId=self.client)
+        projection = self._projection
+        if (w, h) != (p.width, p.height):
+            shape = CameraParams(w, h, p.hfov_deg, p.near, p.far)
+            projection = pb.computeProjectionMatrixFOV(shape.vfov_deg, w / h, p.near, p.far,
+                                                       physicsClientId=self.client)
+        _, _, rgba, _, _ = pb.getCameraImage(w, h, view, projection, shadow=0,
+                                             renderer=pb.ER_TINY_RENDERER,
+                                             flags=pb.ER_NO_SEGMENTATION_MASK,
+                                             physicsClientId=self.client)
+        return np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3]

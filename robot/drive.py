@@ -1,0 +1,82 @@
+"""The differential-drive robot: loads the URDF and turns (v, omega) into wheel speeds.
+
+Kinematics of a differential drive with wheel radius r and track b:
+``v_left = v - omega * b / 2``, ``v_right = v + omega * b / 2`` (m/s at the tyre),
+each wheel joint driven by Bullet's velocity motor at ``v_wheel / r`` rad/s with a
+bounded torque. The Pioneer 2-DX's wheel and track are in ``urdf/pioneer.urdf``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .bullet import pb
+
+from urdf import PIONEER_URDF
+
+LEFT_WHEEL, RIGHT_WHEEL, CASTOR, CAMERA_LINK = 0, 1, 2, 3
+
+
+@dataclass(frozen=True)
+class DriveParams:
+    wheel_radius: float = 0.0975  # m, Pioneer 2-DX
+    track: float = 0.33  # m, wheel separation
+    max_wheel_torque: float = 20.0  # N m per wheel motor
+    max_speed: float = 1.0  # m/s at the tyre, Pioneer 2-DX top speed is about 1.2 m/s
+    tyre_friction: float = 1.0
+    castor_friction: float = 0.0  # a swivel castor resists nothing sideways
+
+
+class DifferentialDrive:
+    """The robot body in one PyBullet client (never the implicit default client)."""
+
+    def __init__(self, client: int, position: tuple[float, float], yaw: float,
+                 params: DriveParams | None = None):
+        self.client = client
+        self.params = p = params or DriveParams()
+        orn = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
+        self.body = pb.loadURDF(str(PIONEER_URDF), (position[0], position[1], p.wheel_radius), orn,
+                                flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client)
+        for wheel in (LEFT_WHEEL, RIGHT_WHEEL):
+            pb.changeDynamics(self.body, wheel, lateralFriction=p.tyre_friction, physicsClientId=client)
+        pb.changeDynamics(self.body, CASTOR, lateralFriction=p.castor_friction, rollingFriction=0.0,
+                          spinningFriction=0.0, physicsClientId=client)
+        # PyBullet reports the base's centre of mass; keep the offset to recover the link frame.
+        self._com_offset = pb.getDynamicsInfo(self.body, -1, physicsClientId=client)[3]
+        self.command = (0.0, 0.0)
+        self.set_velocity(0.0, 0.0)
+
+    def set_velocity(self, v: float, omega: float) -> None:
+        """Command a forward speed ``v`` (m/s) and a turn rate ``omega`` (rad/s, left positive)."""
+        p = self.params
+        half = omega * p.track / 2.0
+        left, right = v - half, v + half
+        peak = max(abs(left), abs(right))
+        if peak > p.max_speed:  # scale both wheels, keeping the curvature
+            left, right = left * p.max_speed / peak, right * p.max_speed / peak
+        self.command = (v, omega)
+        pb.setJointMotorControlArray(self.body, (LEFT_WHEEL, RIGHT_WHEEL), pb.VELOCITY_CONTROL,
+                                     targetVelocities=(left / p.wheel_radius, right / p.wheel_radius),
+                                     forces=(p.max_wheel_torque, p.max_wheel_torque),
+                                     physicsClientId=self.client)
+
+    def pose(self) -> tuple[float, float, float]:
+        """(x, y, yaw) of the axle midpoint, in the world frame."""
+        pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
+        yaw = pb.getEulerFromQuaternion(orn)[2]
+        ox, oy = self._com_offset[0], self._com_offset[1]
+        c, s = math.cos(yaw), math.sin(yaw)
+        return pos[0] - (c * ox - s * oy), pos[1] - (s * ox + c * oy), yaw
+
+    def velocity(self) -> tuple[float, float]:
+        """(forward speed m/s, turn rate rad/s) of the body."""
+        lin, ang = pb.getBaseVelocity(self.body, physicsClientId=self.client)
+        yaw = self.pose()[2]
+        return lin[0] * math.cos(yaw) + lin[1] * math.sin(yaw), ang[2]
+
+    def camera_pose(self) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+        """World position and orientation of the camera mount (optical axis along its +x)."""
+        state = pb.getLinkState(self.body, CAMERA_LINK, computeForwardKinematics=True,
+                                physicsClientId=self.client)
+        return state[4], state[5]

@@ -1,0 +1,62 @@
+"""The ring of range sensors: 16 horizontal rays of 5 m in one batched ray test.
+
+Girard et al. 2008 used a ring of 16 sonars with a 5 m range. Ray k points at
+``2*pi*(k + 0.5)/16`` from straight ahead, counter-clockwise: rays 0 and 15 straddle the
+heading at +/-11.25 degrees. Readings are distances from the robot's centre (rays start
+inside the robot's own body, which Bullet's ray test does not report), ``max_range``
+when nothing is hit. Resources have no collision shape, so rays pass through them.
+
+``SFL`` / ``SFR`` (2008, front-left / front-right) are the nearest readings of the two
+rays on each side of the heading (+11.25 and +33.75 degrees; -11.25 and -33.75 degrees),
+which together cover the robot's width ahead of it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from .bullet import pb
+
+
+@dataclass(frozen=True)
+class RangeParams:
+    n_rays: int = 16
+    max_range: float = 5.0  # m [2008]
+    height: float = 0.24  # m above the floor: above the wheels, inside the body box
+
+    def __post_init__(self) -> None:
+        if self.n_rays < 4 or self.n_rays % 4:
+            raise ValueError(f"rangefinder.n_rays must be a multiple of 4, >= 4 (got {self.n_rays})")
+        if self.max_range <= 0:
+            raise ValueError(f"rangefinder.max_range must be > 0 (got {self.max_range})")
+
+    @property
+    def angles(self) -> np.ndarray:
+        return 2.0 * math.pi * (np.arange(self.n_rays) + 0.5) / self.n_rays
+
+
+class RangeRing:
+    def __init__(self, client: int, params: RangeParams | None = None):
+        self.client = client
+        self.params = p = params or RangeParams()
+        self._angles = p.angles
+        quarter = p.n_rays // 8  # rays per side within 45 degrees of the heading
+        self.left_front = tuple(range(quarter))
+        self.right_front = tuple(range(p.n_rays - quarter, p.n_rays))
+
+    def read(self, x: float, y: float, yaw: float) -> np.ndarray:
+        """Distances (m) of the ``n_rays`` rays from (x, y) with heading ``yaw``."""
+        p = self.params
+        a = yaw + self._angles
+        z = p.height
+        starts = [(x, y, z)] * p.n_rays
+        ends = np.column_stack((x + p.max_range * np.cos(a), y + p.max_range * np.sin(a),
+                                np.full(p.n_rays, z))).tolist()
+        hits = pb.rayTestBatch(starts, ends, physicsClientId=self.client)
+        return np.array([p.max_range if h[0] < 0 else h[2] * p.max_range for h in hits])
+
+    def front(self, ranges: np.ndarray) -> tuple[float, float]:
+        """(SFL, SFR) from a reading of the ring."""
+        return float(min(ranges[i] for i in self.left_front)), float(min(ranges[i] for i in self.right_front))

@@ -1,0 +1,350 @@
+"""Scenario files: the YAML description of one world, loaded safely and validated.
+
+A scenario describes an arena (a walled square centred on the origin), optional static
+box obstacles, the resources (placed at given positions, or a count of each type placed
+at random from a seed), the robot's start pose and inner state, and the trial duration.
+Keys not listed here are errors; so are wrong types, positions outside the arena or
+overlapping, unknown resource types and impossible values. Every error is a
+:class:`~robot.errors.ScenarioError` naming the file, the dotted key and what is allowed.
+
+The file is read with ``yaml.safe_load``: a scenario can never construct objects or run
+code. Example (see ``scenarios/layouts/`` for the shipped ones)::
+
+    name: 4E1Ep
+    arena: {size: 15.0}
+    resources:
+      random: {E: 4, Ep: 1}
+    robot: {position: random, yaw_deg: random, E: 1.0, Ep: 0.0}
+    duration_s: 1800
+
+A random layout is resolved by :meth:`Scenario.layout` from a ``numpy.random.Generator``
+(placement by rejection sampling: centres at least ``wall_clearance`` from the walls
+[Girard et al. 2008] and ``min_separation`` apart [ours]).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+import yaml
+
+from .errors import ScenarioError
+from .metabolism import MetabolismParams
+
+RESOURCE_TYPES = ("E", "Ep")
+RESOURCE_COLOURS = {"E": (1.0, 0.0, 0.0, 1.0), "Ep": (0.0, 0.0, 1.0, 1.0)}  # 2008: E red, Ep blue
+ROBOT_RADIUS = 0.3  # m, a circle around the Pioneer-like body, for start-pose checks
+MAX_PLACEMENT_TRIES = 10_000
+
+
+@dataclass(frozen=True)
+class Arena:
+    size: float = 15.0  # side of the square, m [seed]
+    wall_height: float = 0.5
+    wall_thickness: float = 0.1
+
+    @property
+    def half(self) -> float:
+        return self.size / 2.0
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    position: tuple[float, float]
+    size: tuple[float, float]
+    height: float = 0.5
+    yaw_deg: float = 0.0
+
+
+@dataclass(frozen=True)
+class Resource:
+    type: str
+    position: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class ResourceSpec:
+    placed: tuple[Resource, ...] = ()
+    random_counts: Mapping[str, int] = field(default_factory=dict)
+    wall_clearance: float = 1.0  # m [2008]
+    min_separation: float = 1.0  # m, centre to centre [ours]
+    size: float = 0.5  # m, side of the square resource [2008]
+    height: float = 0.5  # m, visual height
+
+
+@dataclass(frozen=True)
+class RobotStart:
+    position: tuple[float, float] | None = None  # None: random
+    yaw_deg: float | None = None  # None: random
+    E: float = 1.0
+    Ep: float = 0.0
+    clearance: float = 1.0  # m from walls and resources when placed at random
+
+
+@dataclass(frozen=True)
+class Layout:
+    """A fully resolved world: every position concrete."""
+
+    resources: tuple[Resource, ...]
+    robot_position: tuple[float, float]
+    robot_yaw: float  # rad
+
+    def count(self, rtype: str) -> int:
+        return sum(r.type == rtype for r in self.resources)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    arena: Arena = Arena()
+    obstacles: tuple[Obstacle, ...] = ()
+    resources: ResourceSpec = ResourceSpec()
+    robot: RobotStart = RobotStart()
+    duration_s: float = 1800.0
+    metabolism: MetabolismParams = MetabolismParams()
+    selection: Mapping[str, Any] = field(default_factory=dict)  # overrides, checked by selection
+    source: str = "<scenario>"
+
+    # -- resolution -------------------------------------------------------------------------
+    def layout(self, rng: np.random.Generator) -> Layout:
+        """Resolve random placements with ``rng``; the same generator state gives the same layout."""
+        res = self.resources
+        placed = list(res.placed)
+        lo, hi = -self.arena.half + res.wall_clearance, self.arena.half - res.wall_clearance
+        for rtype in RESOURCE_TYPES:
+            for _ in range(res.random_counts.get(rtype, 0)):
+                for _try in range(MAX_PLACEMENT_TRIES):
+                    xy = (float(rng.uniform(lo, hi)), float(rng.uniform(lo, hi)))
+                    if self._free_for_resource(xy, placed):
+                        placed.append(Resource(rtype, xy))
+                        break
+                else:
+                    raise ScenarioError(self.source, "resources.random",
+                                        "cannot place that many resources without overlap; "
+                                        "lower the counts or min_separation")
+        start = self.robot
+        if start.position is None:
+            lo_r = -self.arena.half + start.clearance
+            for _try in range(MAX_PLACEMENT_TRIES):
+                xy = (float(rng.uniform(lo_r, -lo_r)), float(rng.uniform(lo_r, -lo_r)))
+                if (all(math.dist(xy, r.position) >= start.clearance for r in placed)
+                        and not self._hits_obstacle(xy, ROBOT_RADIUS)):
+                    break
+            else:
+                raise ScenarioError(self.source, "robot.position", "no free start position found")
+        else:
+            xy = start.position
+        yaw = float(rng.uniform(-math.pi, math.pi)) if start.yaw_deg is None else math.radians(start.yaw_deg)
+        return Layout(tuple(placed), xy, yaw)
+
+    def _free_for_resource(self, xy, placed) -> bool:
+        res = self.resources
+        return (all(math.dist(xy, r.position) >= max(res.min_separation, res.size) for r in placed)
+                and not self._hits_obstacle(xy, res.size / 2.0))
+
+    def _hits_obstacle(self, xy, radius: float) -> bool:
+        return any(_box_circle_overlap(o, xy, radius) for o in self.obstacles)
+
+
+def _box_circle_overlap(o: Obstacle, xy, radius: float) -> bool:
+    """Does a circle of ``radius`` at ``xy`` touch the (rotated) obstacle box?"""
+    c, s = math.cos(math.radians(o.yaw_deg)), math.sin(math.radians(o.yaw_deg))
+    dx, dy = xy[0] - o.position[0], xy[1] - o.position[1]
+    lx, ly = c * dx + s * dy, -s * dx + c * dy
+    qx = max(abs(lx) - o.size[0] / 2.0, 0.0)
+    qy = max(abs(ly) - o.size[1] / 2.0, 0.0)
+    return math.hypot(qx, qy) < radius
+
+
+# ---------------------------------------------------------------------------------------------
+# Loading and validation
+# ---------------------------------------------------------------------------------------------
+
+class _Reader:
+    """Typed access to one mapping of a scenario, with errors naming file and key."""
+
+    def __init__(self, source: str, data: Any, prefix: str, allowed: tuple[str, ...]):
+        self.source, self.prefix = source, prefix
+        if data is None:
+            data = {}
+        if not isinstance(data, dict):
+            raise ScenarioError(source, prefix or "(top level)",
+                                f"must be a mapping with keys {', '.join(allowed)} (got {_kind(data)})")
+        unknown = [k for k in data if k not in allowed]
+        if unknown:
+            raise ScenarioError(source, self.key(str(unknown[0])),
+                                f"unknown key; allowed keys are {', '.join(allowed)}")
+        self.data = data
+
+    def key(self, name: str) -> str:
+        return f"{self.prefix}.{name}" if self.prefix else name
+
+    def fail(self, name: str, message: str) -> ScenarioError:
+        return ScenarioError(self.source, self.key(name), message)
+
+    def number(self, name: str, default: float, lo: float | None = None, hi: float | None = None,
+               lo_open: bool = False) -> float:
+        value = self.data.get(name, default)
+        allowed = _range_text(lo, hi, lo_open)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise self.fail(name, f"must be a number {allowed} (got {value!r})")
+        if (lo is not None and (value < lo or (lo_open and value == lo))) or (hi is not None and value > hi):
+            raise self.fail(name, f"must be a number {allowed} (got {value!r})")
+        return float(value)
+
+    def integer(self, name: str, default: int, lo: int = 0) -> int:
+        value = self.data.get(name, default)
+        if isinstance(value, bool) or not isinstance(value, int) or value < lo:
+            raise self.fail(name, f"must be an integer >= {lo} (got {value!r})")
+        return value
+
+    def text(self, name: str, default: str) -> str:
+        value = self.data.get(name, default)
+        if not isinstance(value, str) or not value:
+            raise self.fail(name, f"must be a non-empty string (got {value!r})")
+        return value
+
+    def pair(self, name: str, key: str | None = None) -> tuple[float, float]:
+        value = self.data.get(name)
+        if (not isinstance(value, (list, tuple)) or len(value) != 2
+                or any(isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
+                       for v in value)):
+            raise ScenarioError(self.source, key or self.key(name),
+                                f"must be a list of two numbers [x, y] in metres (got {value!r})")
+        return float(value[0]), float(value[1])
+
+    def mapping(self, name: str) -> Any:
+        return self.data.get(name)
+
+
+def _kind(value: Any) -> str:
+    return {dict: "a mapping", list: "a list", str: "a string", type(None): "nothing"}.get(
+        type(value), type(value).__name__)
+
+
+def _range_text(lo, hi, lo_open) -> str:
+    if lo is not None and hi is not None:
+        return f"in {'(' if lo_open else '['}{lo:g}, {hi:g}]"
+    if lo is not None:
+        return f"{'>' if lo_open else '>='} {lo:g}"
+    return ""
+
+
+TOP_KEYS = ("name", "arena", "obstacles", "resources", "robot", "duration_s", "metabolism", "selection")
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file; raise :class:`ScenarioError` on any problem."""
+    path = Path(path)
+    source = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ScenarioError(source, "", "no such file") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise ScenarioError(source, "", f"cannot be read ({err.__class__.__name__}: {err})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(err, "problem", None) or err.__class__.__name__
+        raise ScenarioError(source, "", f"is not valid YAML{where}: {problem}") from None
+    return scenario_from_dict(data, source=source, default_name=path.stem)
+
+
+def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str = "scenario") -> Scenario:
+    """Validate a plain mapping (as ``yaml.safe_load`` gives) into a :class:`Scenario`."""
+    top = _Reader(source, data, "", TOP_KEYS)
+    name = top.text("name", default_name)
+
+    a = _Reader(source, top.mapping("arena"), "arena", ("size", "wall_height", "wall_thickness"))
+    arena = Arena(size=a.number("size", 15.0, lo=2.0, hi=100.0),
+                  wall_height=a.number("wall_height", 0.5, lo=0.0, lo_open=True),
+                  wall_thickness=a.number("wall_thickness", 0.1, lo=0.0, lo_open=True))
+    half = arena.half
+
+    obstacles = []
+    raw_obstacles = top.mapping("obstacles") or []
+    if not isinstance(raw_obstacles, list):
+        raise top.fail("obstacles", f"must be a list of obstacles (got {_kind(raw_obstacles)})")
+    for i, raw in enumerate(raw_obstacles):
+        o = _Reader(source, raw, f"obstacles[{i}]", ("position", "size", "height", "yaw_deg"))
+        pos = o.pair("position")
+        size = o.pair("size")
+        if min(size) <= 0:
+            raise o.fail("size", f"both sides must be > 0 m (got {list(size)})")
+        _inside(source, o.key("position"), pos, half, 0.0)
+        obstacles.append(Obstacle(pos, size, o.number("height", 0.5, lo=0.0, lo_open=True),
+                                  o.number("yaw_deg", 0.0)))
+
+    r = _Reader(source, top.mapping("resources"), "resources",
+                ("placed", "random", "wall_clearance", "min_separation", "size", "height"))
+    size = r.number("size", 0.5, lo=0.05, hi=5.0)
+    clearance = r.number("wall_clearance", 1.0, lo=size / 2.0)
+    separation = r.number("min_separation", 1.0, lo=0.0)
+    placed = []
+    raw_placed = r.mapping("placed") or []
+    if not isinstance(raw_placed, list):
+        raise r.fail("placed", f"must be a list of {{type, position}} (got {_kind(raw_placed)})")
+    for i, raw in enumerate(raw_placed):
+        p = _Reader(source, raw, f"resources.placed[{i}]", ("type", "position"))
+        rtype = p.data.get("type")
+        if rtype not in RESOURCE_TYPES:
+            raise p.fail("type", f"unknown resource type {rtype!r}; allowed types are {', '.join(RESOURCE_TYPES)}")
+        pos = p.pair("position")
+        _inside(source, p.key("position"), pos, half, size / 2.0)
+        for j, other in enumerate(placed):
+            if math.dist(pos, other.position) < size:
+                raise p.fail("position", f"overlaps resources.placed[{j}] at {list(other.position)} "
+                                         f"(centres must be at least the resource size {size:g} m apart)")
+        for k, obstacle in enumerate(obstacles):
+            if _box_circle_overlap(obstacle, pos, size / 2.0):
+                raise p.fail("position", f"overlaps obstacles[{k}]; a resource must be reachable")
+        placed.append(Resource(rtype, pos))
+    rnd = _Reader(source, r.mapping("random"), "resources.random", RESOURCE_TYPES)
+    counts = {t: rnd.integer(t, 0) for t in RESOURCE_TYPES}
+    if not placed and not any(counts.values()):
+        raise r.fail("placed", "the scenario has no resources; give resources.placed or resources.random")
+    if any(counts.values()) and 2 * clearance >= arena.size:
+        raise r.fail("wall_clearance", f"must be < {arena.size / 2:g} m so random resources fit in the arena")
+    resources = ResourceSpec(tuple(placed), counts, clearance, separation, size,
+                             r.number("height", 0.5, lo=0.0, lo_open=True))
+
+    b = _Reader(source, top.mapping("robot"), "robot", ("position", "yaw_deg", "E", "Ep", "clearance"))
+    position = None
+    if b.data.get("position", "random") != "random":
+        position = b.pair("position")
+        _inside(source, b.key("position"), position, half, ROBOT_RADIUS)
+        for k, obstacle in enumerate(obstacles):
+            if _box_circle_overlap(obstacle, position, ROBOT_RADIUS):
+                raise b.fail("position", f"the robot would start inside obstacles[{k}]")
+    yaw = None if b.data.get("yaw_deg", "random") == "random" else b.number("yaw_deg", 0.0)
+    start = RobotStart(position, yaw, b.number("E", 1.0, lo=0.0, hi=1.0), b.number("Ep", 0.0, lo=0.0, hi=1.0),
+                       b.number("clearance", 1.0, lo=ROBOT_RADIUS, hi=half - 0.1))
+
+    m = _Reader(source, top.mapping("metabolism"), "metabolism",
+                ("e_decay", "sleep_decay", "reload_e_rate", "reload_ep_rate"))
+    defaults = MetabolismParams()
+    metabolism = MetabolismParams(**{k: m.number(k, getattr(defaults, k), lo=0.0) for k in m.data})
+    if metabolism.e_decay == 0.0:
+        raise m.fail("e_decay", "must be > 0, or no trial could ever end before its duration")
+
+    selection = top.mapping("selection") or {}
+    if not isinstance(selection, dict):
+        raise top.fail("selection", f"must be a mapping of selection-parameter overrides (got {_kind(selection)})")
+
+    return Scenario(name=name, arena=arena, obstacles=tuple(obstacles), resources=resources, robot=start,
+                    duration_s=top.number("duration_s", 1800.0, lo=0.0, lo_open=True),
+                    metabolism=metabolism, selection=selection, source=source)
+
+
+def _inside(source: str, key: str, xy: tuple[float, float], half: float, margin: float) -> None:
+    limit = half - margin
+    if abs(xy[0]) > limit or abs(xy[1]) > limit:
+        raise ScenarioError(source, key, f"{list(xy)} is outside the arena: x and y must lie in "
+                                         f"[{-limit:g}, {limit:g}] m")

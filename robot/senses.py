@@ -1,0 +1,53 @@
+"""The senses: camera + blob vision + range ring + inner state, gathered into a Percept."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .camera import Camera, CameraParams
+from .metabolism import Metabolism
+from .percept import Percept
+from .rangefinder import RangeParams, RangeRing
+from .vision import BlobDetector, ColourView, VisionParams
+from .world import World
+
+
+@dataclass(frozen=True)
+class SensesParams:
+    camera: CameraParams = field(default_factory=CameraParams)
+    vision: VisionParams = field(default_factory=VisionParams)
+    rays: RangeParams = field(default_factory=RangeParams)
+
+
+class Senses:
+    def __init__(self, world: World, params: SensesParams | None = None):
+        self.world = world
+        self.params = p = params or SensesParams()
+        if p.vision.hfov_deg != p.camera.hfov_deg:
+            raise ValueError("senses: the vision's field of view must equal the camera's")
+        self.camera = Camera(world.client, p.camera)
+        self.detector = BlobDetector(p.camera.width, p.vision)
+        self.rays = RangeRing(world.client, p.rays)
+        self.last_image: np.ndarray | None = None
+        self.last_views: dict[str, ColourView] = {}
+
+    def perceive(self, metabolism: Metabolism) -> Percept:
+        robot = self.world.robot
+        self.last_image = image = self.camera.render(*robot.camera_pose())
+        self.last_views = views = self.detector.detect(image)
+        x, y, yaw = robot.pose()
+        ranges = self.rays.read(x, y, yaw)
+        sfl, sfr = self.rays.front(ranges)
+        e, ep = views["E"], views["Ep"]
+        we, wep = e.widest, ep.widest
+        return Percept(
+            E=metabolism.E, Ep=metabolism.Ep,
+            see_e=e.seen, see_ep=ep.seen, on_e=e.on, on_ep=ep.on,
+            bearing_e=we.bearing if we else 0.0, bearing_ep=wep.bearing if wep else 0.0,
+            width_e=we.width if we else 0.0, width_ep=wep.width if wep else 0.0,
+            n_e=len(e.blobs), n_ep=len(ep.blobs),
+            sfl=sfl, sfr=sfr, ranges=tuple(ranges.tolist()), max_range=self.rays.params.max_range,
+            time_s=self.world.time_s,
+        )

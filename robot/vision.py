@@ -1,0 +1,107 @@
+"""Colour-blob vision: OpenCV HSV thresholding of the camera image (no PyBullet here).
+
+Each resource colour is a hue band with a saturation floor and a value floor (about
+100: TinyRenderer draws pure red at about (185, 0, 0), grey walls and the white
+background have no saturation). The mask of each colour is split into connected
+components; each component is a blob with a bearing and an angular width computed with
+the pinhole model of the camera (columns to angles through ``atan``), positive bearings
+to the robot's left.
+
+- ``seen``: at least one blob of that colour;
+- ``on``: the widest blob spans at least ``on_width_deg`` (45 degrees, Girard et al. 2008):
+  the robot faces the resource from close by.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+
+@dataclass(frozen=True)
+class HueBand:
+    """OpenCV 8-bit HSV ranges: hue in [0, 180), saturation and value in [0, 255]."""
+
+    hue_ranges: tuple[tuple[int, int], ...]
+    min_saturation: int = 120
+    min_value: int = 100
+
+
+# E is red (hue wraps around 0), Ep is blue (hue 120) [Girard et al. 2008].
+DEFAULT_BANDS = {
+    "E": HueBand(((0, 10), (170, 179))),
+    "Ep": HueBand(((110, 130),)),
+}
+
+
+@dataclass(frozen=True)
+class VisionParams:
+    hfov_deg: float = 60.0
+    on_width_deg: float = 45.0  # [2008]
+    min_blob_px: int = 1  # a 50 cm resource at the far corner is about 2 columns wide
+
+
+@dataclass(frozen=True)
+class Blob:
+    bearing: float  # rad, + is left
+    width: float  # rad
+    pixels: int
+
+
+@dataclass(frozen=True)
+class ColourView:
+    blobs: tuple[Blob, ...]
+    on: bool
+
+    @property
+    def seen(self) -> bool:
+        return bool(self.blobs)
+
+    @property
+    def widest(self) -> Blob | None:
+        return max(self.blobs, key=lambda b: b.width) if self.blobs else None
+
+
+class BlobDetector:
+    """Turns an RGB image into one :class:`ColourView` per resource type."""
+
+    def __init__(self, width: int, params: VisionParams | None = None,
+                 bands: dict[str, HueBand] | None = None):
+        self.params = p = params or VisionParams()
+        self.bands = bands or DEFAULT_BANDS
+        focal = (width / 2.0) / math.tan(math.radians(p.hfov_deg) / 2.0)
+        # Angle of every column *edge* (width + 1 of them), left edge of column 0 first.
+        edges = np.arange(width + 1, dtype=float)
+        self._edge_angle = np.arctan((width / 2.0 - edges) / focal)
+        self._on_width = math.radians(p.on_width_deg)
+
+    def masks(self, rgb: np.ndarray) -> dict[str, np.ndarray]:
+        """Binary masks (uint8, 255 = colour present) per resource type."""
+        hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
+        out = {}
+        for name, band in self.bands.items():
+            mask = None
+            for lo, hi in band.hue_ranges:
+                part = cv2.inRange(hsv, (lo, band.min_saturation, band.min_value), (hi, 255, 255))
+                mask = part if mask is None else cv2.bitwise_or(mask, part)
+            out[name] = mask
+        return out
+
+    def detect(self, rgb: np.ndarray) -> dict[str, ColourView]:
+        views = {}
+        for name, mask in self.masks(rgb).items():
+            blobs = []
+            if mask.any():
+                n, _, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+                for i in range(1, n):
+                    x, _, w, _, area = stats[i]
+                    if area < self.params.min_blob_px:
+                        continue
+                    left, right = self._edge_angle[x], self._edge_angle[x + w]
+                    blobs.append(Blob(bearing=0.5 * (left + right), width=left - right, pixels=int(area)))
+            on = any(b.width >= self._on_width for b in blobs)
+            views[name] = ColourView(tuple(blobs), on)
+        return views

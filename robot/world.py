@@ -1,0 +1,95 @@
+"""The world: one PyBullet client holding the arena, the resources and the robot.
+
+Built from a :class:`~robot.scenario.Scenario` and a resolved
+:class:`~robot.scenario.Layout`. Every PyBullet call names this world's client id, so
+several worlds can live in one process (tests and sweeps rely on it). Headless
+(``DIRECT``) by default; ``gui=True`` opens Bullet's window for people at a screen
+(only one GUI client per process is possible; that is Bullet's limit).
+
+- Floor: an infinite collision plane whose only visual is a 2 cm box hidden under it.
+  A body without a visual shape is drawn from its collision shape, and an infinite
+  plane costs TinyRenderer about 0.12 ms per 80 x 16 frame (the textured
+  ``plane.urdf`` far more); hidden, the camera never rasterises the floor and the
+  colour thresholding sees a clean background.
+- Walls and obstacles: static grey boxes with collision shapes (the rays see them).
+- Resources: visual-only coloured boxes (no collision shape: rays and wheels pass
+  through them, "as if suspended" in Girard et al. 2008).
+"""
+
+from __future__ import annotations
+
+import math
+
+from .bullet import pb
+
+from .clocks import Clocks
+from .drive import DifferentialDrive, DriveParams
+from .scenario import RESOURCE_COLOURS, Layout, Scenario
+
+WALL_RGBA = (0.6, 0.6, 0.6, 1.0)
+OBSTACLE_RGBA = (0.45, 0.4, 0.35, 1.0)
+
+
+class World:
+    def __init__(self, scenario: Scenario, layout: Layout, clocks: Clocks | None = None,
+                 drive: DriveParams | None = None, gui: bool = False):
+        self.scenario, self.layout = scenario, layout
+        self.clocks = clocks or Clocks()
+        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        if self.client < 0:
+            raise RuntimeError("PyBullet could not open a client (a GUI needs a display)")
+        self.time_s = 0.0
+        c = self.client
+        pb.resetSimulation(physicsClientId=c)
+        pb.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
+        pb.setTimeStep(self.clocks.physics_dt, physicsClientId=c)
+        if gui:
+            pb.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0, physicsClientId=c)
+        hidden = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(0.01, 0.01, 0.01),
+                                      visualFramePosition=(0.0, 0.0, -1.0), physicsClientId=c)
+        self.floor = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c),
+                                        hidden, physicsClientId=c)
+        self.walls = self._build_walls()
+        self.obstacles = [self._box(o.position, (o.size[0] / 2, o.size[1] / 2, o.height / 2),
+                                    math.radians(o.yaw_deg), OBSTACLE_RGBA, collide=True)
+                          for o in scenario.obstacles]
+        spec = scenario.resources
+        self.resources = [self._box(r.position, (spec.size / 2, spec.size / 2, spec.height / 2), 0.0,
+                                    RESOURCE_COLOURS[r.type], collide=False)
+                          for r in layout.resources]
+        self.robot = DifferentialDrive(c, layout.robot_position, layout.robot_yaw, drive)
+
+    def _box(self, xy, half, yaw, rgba, collide: bool) -> int:
+        c = self.client
+        col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c) if collide else -1
+        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba, physicsClientId=c)
+        return pb.createMultiBody(0, col, vis, (xy[0], xy[1], half[2]),
+                                  pb.getQuaternionFromEuler((0.0, 0.0, yaw)), physicsClientId=c)
+
+    def _build_walls(self) -> list[int]:
+        a = self.scenario.arena
+        h, t = a.half, a.wall_thickness
+        long = h + t  # overlap the corners
+        specs = [((h + t / 2, 0.0), (t / 2, long, a.wall_height / 2)),
+                 ((-h - t / 2, 0.0), (t / 2, long, a.wall_height / 2)),
+                 ((0.0, h + t / 2), (long, t / 2, a.wall_height / 2)),
+                 ((0.0, -h - t / 2), (long, t / 2, a.wall_height / 2))]
+        return [self._box(xy, half, 0.0, WALL_RGBA, collide=True) for xy, half in specs]
+
+    def step(self, n: int | None = None) -> None:
+        """Advance the physics by ``n`` steps (default: one decision cycle)."""
+        n = self.clocks.physics_steps_per_decision if n is None else n
+        for _ in range(n):
+            pb.stepSimulation(physicsClientId=self.client)
+        self.time_s += n * self.clocks.physics_dt
+
+    def close(self) -> None:
+        if self.client >= 0:
+            pb.disconnect(physicsClientId=self.client)
+            self.client = -1
+
+    def __enter__(self) -> "World":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

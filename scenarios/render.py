@@ -1,0 +1,63 @@
+"""Off-screen frame dumps of a scenario at the robot's start pose.
+
+    python -m scenarios.render scenarios/layouts/4E1Ep.yaml --seed 3 --out frames/
+
+writes ``camera_00000.png`` (the sensor image, enlarged), ``camera_hires_00000.png`` (a
+larger render from the same pose, for figures) and ``overhead_00000.png`` (walls,
+resources, robot, heading and field of view). ``render_frames`` does the same from code.
+Trials write frame sequences with ``--frames`` (see ``scenarios.survival``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Sequence
+
+from robot.body import Body
+from robot.frames import FrameWriter
+from robot.scenario import Scenario, load_scenario
+
+from .cli import ArgumentParser, UsageError, run
+from .seeding import streams
+
+
+def render_frames(scenario: Scenario, seed: int, out_dir: str | Path, hires: tuple[int, int] = (640, 128)
+                  ) -> list[Path]:
+    """Build the world of ``scenario`` for ``seed`` and dump its frames into ``out_dir``."""
+    layout = scenario.layout(streams(seed).layout)
+    with Body(scenario, layout) as body:
+        writer = FrameWriter(out_dir, scenario, layout)
+        pose = body.robot.camera_pose()
+        sensor = body.senses.camera.render(*pose)
+        still = body.senses.camera.render(*pose, width=hires[0], height=hires[1])
+        return writer.write(sensor, body.robot.pose(), extra=[("camera_hires", still)])
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise UsageError(f"--hires: expected WIDTHxHEIGHT such as 640x128 (got {text!r})") from None
+    if not (8 <= w <= 4096 and 2 <= h <= 4096):
+        raise UsageError(f"--hires: width must lie in [8, 4096] and height in [2, 4096] (got {text!r})")
+    return w, h
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = ArgumentParser(prog="python -m scenarios.render", description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", help="scenario YAML file")
+    parser.add_argument("--seed", type=int, default=0, help="layout seed (default 0)")
+    parser.add_argument("--out", required=True, help="output folder (created)")
+    parser.add_argument("--hires", default="640x128", help="size of the figure render (default 640x128)")
+    args = parser.parse_args(argv)
+    if args.seed < 0:
+        raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
+    hires = parse_size(args.hires)
+    scenario = load_scenario(args.scenario)  # validated before anything is written
+    for path in render_frames(scenario, args.seed, args.out, hires):
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    run(main)
