@@ -1,0 +1,208 @@
+"""What the CBG and the GPR share: input checks, the rest level and the readout.
+
+A basal ganglia model here is a kernel (`selection.cbg_kernel` or `selection.gpr_kernel`)
+plus a parameter dataclass. This base class owns the state arrays, validates inputs,
+integrates ``n_steps`` Euler steps of ``dt`` in one kernel call, and reads the result out
+as in Girard et al. 2008, §4 and Eq. 17:
+
+- rest level: the GPi output after 1 s (1000 steps of 1 ms) with zero saliences, from the
+  zero state; computed once per (model, parameters, N) and cached;
+- channel i is active (selected) when GPi_i < rest level;
+- efficiency e_i = max(0, 1 − GPi_i / rest level).
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+from abc import ABC, abstractmethod
+from dataclasses import fields
+from functools import lru_cache
+from typing import Callable, ClassVar, Mapping, Optional
+
+import numpy as np
+
+from robot.percept import Percept
+
+from .decision import Decision, check_vector
+
+#: Duration of the rest-level run, in Euler steps (1 s at dt = 1 ms).
+REST_STEPS = 1000
+
+
+class KernelParams:
+    """Mixin of the frozen parameter dataclasses: checks values, packs the kernel's vector.
+
+    A subclass sets `layout` to its kernel's PARAMETERS tuple; its dataclass fields must be
+    exactly those names. Fields named ``dt`` or ``tau*`` must be > 0 and ``u*``/``y_max``
+    (upper bounds) > 0; every value must be a finite number.
+    """
+
+    layout: ClassVar[tuple[str, ...]]
+
+    def __post_init__(self) -> None:
+        names = tuple(f.name for f in fields(self))
+        if set(names) != set(self.layout):
+            raise TypeError(f"{type(self).__name__} fields {names} do not match the kernel layout {self.layout}")
+        for name in names:
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"{type(self).__name__}.{name} must be a finite number, got {value!r}")
+            positive = name == "dt" or name.startswith(("tau", "u_")) or name == "y_max"
+            if positive and value <= 0:
+                raise ValueError(f"{type(self).__name__}.{name} must be > 0, got {value!r}")
+
+    def vector(self) -> np.ndarray:
+        """The parameters as the float64 vector the kernel reads, in `layout` order."""
+        return np.array([float(getattr(self, name)) for name in self.layout], dtype=np.float64)
+
+
+@lru_cache(maxsize=None)
+def _rest_level(model: type, params, n_channels: int) -> float:
+    """GPi output after `REST_STEPS` steps of zero salience from the zero state (channel 0)."""
+    probe = model(n_channels, params=params)
+    zeros = np.zeros(n_channels)
+    probe._integrate(REST_STEPS, zeros, zeros, probe._p, *probe._state)
+    return float(probe._gpi()[0])
+
+
+class BasalGangliaModel(ABC):
+    """Base of `CBG` and `GPR`; a subclass supplies the kernel, the state and the readouts."""
+
+    #: Name of the selector in `selection.SELECTORS`.
+    name: ClassVar[str]
+    #: The compiled kernel: integrate(n_steps, s_bg, s_fc, p, *state).
+    kernel: ClassVar[Callable]
+    #: Named parameter sets; the first one is the default (``config=None``).
+    configurations: ClassVar[Mapping[str, object]]
+
+    def __init__(
+        self,
+        n_channels: int = 8,
+        config=None,
+        *,
+        params=None,
+        steps_per_decision: int = 100,
+        jit: Optional[bool] = None,
+    ) -> None:
+        """n_channels: N >= 1. config: a configuration name (None: the first of
+        `configurations`) or a parameter object.
+        params: a parameter object (alternative to config). steps_per_decision: Euler steps
+        run by `decide`. jit: False runs the uncompiled kernel (``kernel.py_func``); None or
+        True the compiled one (when numba is enabled, see `selection.jit`)."""
+        self.n_channels = operator.index(n_channels)
+        if self.n_channels < 1:
+            raise ValueError(f"n_channels must be >= 1, got {n_channels}")
+        self.params = self._resolve_params(config, params)
+        self.steps_per_decision = self._check_steps(steps_per_decision, "steps_per_decision")
+        self._p = self.params.vector()
+        self._integrate = self.kernel.py_func if jit is False else self.kernel
+        self._rest: Optional[float] = None
+        self.reset()
+
+    @classmethod
+    def _resolve_params(cls, config, params):
+        params_type = type(next(iter(cls.configurations.values())))
+        if params is not None:
+            if not isinstance(params, params_type):
+                raise ValueError(f"params must be a {params_type.__name__}, got {type(params).__name__}")
+            return params
+        if config is None:
+            return next(iter(cls.configurations.values()))
+        if isinstance(config, params_type):
+            return config
+        if isinstance(config, str) and config in cls.configurations:
+            return cls.configurations[config]
+        raise ValueError(
+            f"unknown {cls.__name__} configuration {config!r}; allowed: {sorted(cls.configurations)} "
+            f"or a {params_type.__name__}"
+        )
+
+    @staticmethod
+    def _check_steps(n_steps, name: str) -> int:
+        if isinstance(n_steps, bool):
+            raise ValueError(f"{name} must be a non-negative integer, got {n_steps!r}")
+        try:
+            steps = operator.index(n_steps)
+        except TypeError:
+            raise ValueError(f"{name} must be a non-negative integer, got {n_steps!r}") from None
+        if steps < 0:
+            raise ValueError(f"{name} must be a non-negative integer, got {n_steps}")
+        return steps
+
+    # -- subclass hooks ------------------------------------------------------------------
+    @abstractmethod
+    def _zero_state(self) -> tuple:
+        """Fresh all-zero state arrays, in the order the kernel takes them."""
+
+    @abstractmethod
+    def _gpi(self) -> np.ndarray:
+        """View of the GPi output in the state arrays."""
+
+    @abstractmethod
+    def _fc(self) -> np.ndarray:
+        """View of the FC value fed back to the saliences and recorded."""
+
+    # -- dynamics --------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to the all-zero state."""
+        self._state = self._zero_state()
+
+    def step(self, saliences, n_steps: int = 100, fc_input=None) -> np.ndarray:
+        """Integrate `n_steps` Euler steps of dt (1 ms) with the saliences held; return GPi.
+
+        saliences: the salience vector S seen by the basal ganglia. fc_input: the salience
+        input of the frontal cortex, by default the same vector (see
+        `selection.saliences` for when the two differ). The state carries over between calls.
+        """
+        steps = self._check_steps(n_steps, "n_steps")
+        s_bg = check_vector("saliences", saliences, self.n_channels)
+        s_fc = s_bg if fc_input is None else check_vector("fc_input", fc_input, self.n_channels)
+        self._integrate(steps, s_bg, s_fc, self._p, *self._state)
+        return self._gpi().copy()
+
+    # -- readout ---------------------------------------------------------------------------
+    @property
+    def gpi(self) -> np.ndarray:
+        """GPi/SNr output per channel (a copy)."""
+        return self._gpi().copy()
+
+    @property
+    def fc(self) -> np.ndarray:
+        """Frontal cortex value per channel (a copy)."""
+        return self._fc().copy()
+
+    @property
+    def rest_level(self) -> float:
+        """GPi after 1000 steps of zero salience from the zero state (cached per params and N)."""
+        if self._rest is None:
+            self._rest = _rest_level(type(self), self.params, self.n_channels)
+        return self._rest
+
+    def efficiencies(self) -> np.ndarray:
+        """e_i = max(0, 1 − GPi_i / rest level) (Girard et al. 2008, Eq. 17)."""
+        rest = self.rest_level
+        if rest <= 0.0:
+            raise ValueError(f"{type(self).__name__}: the rest level is {rest}; efficiencies are undefined")
+        return np.maximum(0.0, 1.0 - self._gpi() / rest)
+
+    def active(self) -> np.ndarray:
+        """Channels whose GPi output is below the rest level (disinhibited)."""
+        return self._gpi() < self.rest_level
+
+    # -- selector interface ------------------------------------------------------------------
+    def decide(self, saliences, percept: Optional[Percept] = None, fc_input=None) -> Decision:
+        """Run `steps_per_decision` steps on the saliences and read the result out.
+
+        The percept is not used: the basal ganglia see the world only through the saliences.
+        """
+        self.step(saliences, self.steps_per_decision, fc_input)
+        return Decision(gpi=self._gpi(), efficiencies=self.efficiencies(), active=self.active())
+
+    @property
+    def feedback(self) -> np.ndarray:
+        """FC per channel: the FC_i of the persistence term c_i·FC_i."""
+        return self.fc
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(n_channels={self.n_channels}, params={self.params!r})"

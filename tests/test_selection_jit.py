@@ -1,0 +1,59 @@
+"""The compiled kernels and the uncompiled ones (same source) give identical numbers."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from selection import CBG, GPR, cbg_kernel, gpr_kernel
+from selection.jit import JIT_ENABLED, is_compiled
+
+REPO = Path(__file__).resolve().parents[1]
+SCHEDULE_SEED = 11
+
+
+def _schedule(n_channels, rows=25):
+    return np.random.default_rng(SCHEDULE_SEED).uniform(0.0, 1.0, (rows, n_channels)).round(3)
+
+
+def _run(model, jit, n_channels=8):
+    bg = model(n_channels, jit=jit)
+    return np.array([np.concatenate([bg.step(s, 100), bg.fc]) for s in _schedule(n_channels)])
+
+
+@pytest.mark.skipif(not JIT_ENABLED, reason="SELECTION_NO_JIT is set: numba disabled in this process")
+def test_kernels_are_compiled_when_jit_is_enabled():
+    assert is_compiled(cbg_kernel.integrate) and is_compiled(gpr_kernel.integrate)
+    assert CBG(8).kernel is cbg_kernel.integrate
+    assert CBG(8, jit=False)._integrate is cbg_kernel.integrate.py_func
+
+
+@pytest.mark.parametrize("model", [CBG, GPR])
+def test_compiled_and_pure_python_paths_are_bitwise_identical(model):
+    np.testing.assert_array_equal(_run(model, jit=True), _run(model, jit=False))
+
+
+def test_selection_no_jit_environment_variable_forces_the_pure_path():
+    script = (
+        "import json, numpy as np\n"
+        "from selection import CBG, GPR, cbg_kernel, gpr_kernel\n"
+        "from selection.jit import JIT_ENABLED, is_compiled\n"
+        f"s = np.random.default_rng({SCHEDULE_SEED}).uniform(0.0, 1.0, (25, 8)).round(3)\n"
+        "out = {'jit': JIT_ENABLED, 'compiled': is_compiled(cbg_kernel.integrate) or is_compiled(gpr_kernel.integrate)}\n"
+        "for M in (CBG, GPR):\n"
+        "    bg = M(8)\n"
+        "    out[M.__name__] = [list(bg.step(row, 100)) + list(bg.fc) for row in s]\n"
+        "print(json.dumps(out))\n"
+    )
+    env = dict(os.environ, SELECTION_NO_JIT="1")
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH", "")]))
+    result = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    out = json.loads(result.stdout)
+    assert out["jit"] is False and out["compiled"] is False
+    for model in (CBG, GPR):
+        np.testing.assert_array_equal(np.array(out[model.__name__]), _run(model, jit=True))
