@@ -18,6 +18,8 @@ class BodyParams:
     clocks: Clocks = field(default_factory=Clocks)
     drive: DriveParams = field(default_factory=DriveParams)
     senses: SensesParams = field(default_factory=SensesParams)
+    solver_iterations: int = 15  # Bullet default 50; see the README, "Speed"
+    render_walls: bool = False  # see robot/world.py: a speed choice that hides nothing
 
 
 class Body:
@@ -27,7 +29,8 @@ class Body:
                  gui: bool = False, E: float | None = None, Ep: float | None = None):
         self.params = p = params or BodyParams()
         self.scenario, self.layout = scenario, layout
-        self.world = World(scenario, layout, p.clocks, p.drive, gui=gui)
+        self.world = World(scenario, layout, p.clocks, p.drive, gui=gui, solver_iterations=p.solver_iterations,
+                           render_walls=p.render_walls)
         self.senses = Senses(self.world, p.senses)
         start = scenario.robot
         self.metabolism = Metabolism(scenario.metabolism, start.E if E is None else E,

@@ -45,18 +45,20 @@ class RangeRing:
         quarter = p.n_rays // 8  # rays per side within 45 degrees of the heading
         self.left_front = tuple(range(quarter))
         self.right_front = tuple(range(p.n_rays - quarter, p.n_rays))
+        self._ends = np.full((p.n_rays, 3), p.height)
 
     def read(self, x: float, y: float, yaw: float) -> np.ndarray:
         """Distances (m) of the ``n_rays`` rays from (x, y) with heading ``yaw``."""
         p = self.params
         a = yaw + self._angles
-        z = p.height
-        starts = [(x, y, z)] * p.n_rays
-        ends = np.column_stack((x + p.max_range * np.cos(a), y + p.max_range * np.sin(a),
-                                np.full(p.n_rays, z))).tolist()
-        hits = pb.rayTestBatch(starts, ends, physicsClientId=self.client)
-        return np.array([p.max_range if h[0] < 0 else h[2] * p.max_range for h in hits])
+        self._ends[:, 0] = x + p.max_range * np.cos(a)
+        self._ends[:, 1] = y + p.max_range * np.sin(a)
+        start = (x, y, p.height)
+        hits = pb.rayTestBatch([start] * p.n_rays, self._ends.tolist(), physicsClientId=self.client)
+        fractions = np.fromiter((h[2] if h[0] >= 0 else 1.0 for h in hits), float, p.n_rays)
+        return fractions * p.max_range
 
     def front(self, ranges: np.ndarray) -> tuple[float, float]:
         """(SFL, SFR) from a reading of the ring."""
-        return float(min(ranges[i] for i in self.left_front)), float(min(ranges[i] for i in self.right_front))
+        q = len(self.left_front)
+        return float(ranges[:q].min()), float(ranges[-q:].min())

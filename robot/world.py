@@ -12,6 +12,10 @@ several worlds can live in one process (tests and sweeps rely on it). Headless
   ``plane.urdf`` far more); hidden, the camera never rasterises the floor and the
   colour thresholding sees a clean background.
 - Walls and obstacles: static grey boxes with collision shapes (the rays see them).
+  The walls are drawn for the camera only when ``render_walls`` is set (and in the
+  GUI): they fill a band across every frame and cost TinyRenderer about 40 % of the
+  frame, yet the colour vision ignores grey and a boundary wall can never hide a
+  resource (all resources are inside it). Obstacles, which can hide one, are drawn.
 - Resources: visual-only coloured boxes (no collision shape: rays and wheels pass
   through them, "as if suspended" in Girard et al. 2008).
 """
@@ -32,7 +36,8 @@ OBSTACLE_RGBA = (0.45, 0.4, 0.35, 1.0)
 
 class World:
     def __init__(self, scenario: Scenario, layout: Layout, clocks: Clocks | None = None,
-                 drive: DriveParams | None = None, gui: bool = False):
+                 drive: DriveParams | None = None, gui: bool = False, solver_iterations: int = 10,
+                 render_walls: bool = False):
         self.scenario, self.layout = scenario, layout
         self.clocks = clocks or Clocks()
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
@@ -43,13 +48,16 @@ class World:
         pb.resetSimulation(physicsClientId=c)
         pb.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
         pb.setTimeStep(self.clocks.physics_dt, physicsClientId=c)
+        # 10 iterations instead of Bullet's 50 halve the cost of a step; the robot's few
+        # contacts converge well before (the drive fidelity tests hold, see the README).
+        pb.setPhysicsEngineParameter(numSolverIterations=solver_iterations, physicsClientId=c)
         if gui:
             pb.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0, physicsClientId=c)
-        hidden = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(0.01, 0.01, 0.01),
-                                      visualFramePosition=(0.0, 0.0, -1.0), physicsClientId=c)
+        self._hidden = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(0.01, 0.01, 0.01),
+                                            visualFramePosition=(0.0, 0.0, -1.0), physicsClientId=c)
         self.floor = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c),
-                                        hidden, physicsClientId=c)
-        self.walls = self._build_walls()
+                                        self._hidden, physicsClientId=c)
+        self.walls = self._build_walls(visible=render_walls or gui)
         self.obstacles = [self._box(o.position, (o.size[0] / 2, o.size[1] / 2, o.height / 2),
                                     math.radians(o.yaw_deg), OBSTACLE_RGBA, collide=True)
                           for o in scenario.obstacles]
@@ -59,14 +67,15 @@ class World:
                           for r in layout.resources]
         self.robot = DifferentialDrive(c, layout.robot_position, layout.robot_yaw, drive)
 
-    def _box(self, xy, half, yaw, rgba, collide: bool) -> int:
+    def _box(self, xy, half, yaw, rgba, collide: bool, visible: bool = True) -> int:
         c = self.client
         col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c) if collide else -1
-        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba, physicsClientId=c)
+        vis = (pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba, physicsClientId=c)
+               if visible else self._hidden)
         return pb.createMultiBody(0, col, vis, (xy[0], xy[1], half[2]),
                                   pb.getQuaternionFromEuler((0.0, 0.0, yaw)), physicsClientId=c)
 
-    def _build_walls(self) -> list[int]:
+    def _build_walls(self, visible: bool) -> list[int]:
         a = self.scenario.arena
         h, t = a.half, a.wall_thickness
         long = h + t  # overlap the corners
@@ -74,7 +83,7 @@ class World:
                  ((-h - t / 2, 0.0), (t / 2, long, a.wall_height / 2)),
                  ((0.0, h + t / 2), (long, t / 2, a.wall_height / 2)),
                  ((0.0, -h - t / 2), (long, t / 2, a.wall_height / 2))]
-        return [self._box(xy, half, 0.0, WALL_RGBA, collide=True) for xy, half in specs]
+        return [self._box(xy, half, 0.0, WALL_RGBA, collide=True, visible=visible) for xy, half in specs]
 
     def step(self, n: int | None = None) -> None:
         """Advance the physics by ``n`` steps (default: one decision cycle)."""

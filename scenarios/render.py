@@ -13,7 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Sequence
 
-from robot.body import Body
+from robot.body import Body, BodyParams
 from robot.frames import FrameWriter
 from robot.scenario import Scenario, load_scenario
 
@@ -25,7 +25,8 @@ def render_frames(scenario: Scenario, seed: int, out_dir: str | Path, hires: tup
                   ) -> list[Path]:
     """Build the world of ``scenario`` for ``seed`` and dump its frames into ``out_dir``."""
     layout = scenario.layout(streams(seed).layout)
-    with Body(scenario, layout) as body:
+    # walls drawn for the figure; trials hide them from the camera (robot/world.py)
+    with Body(scenario, layout, BodyParams(render_walls=True)) as body:
         writer = FrameWriter(out_dir, scenario, layout)
         pose = body.robot.camera_pose()
         sensor = body.senses.camera.render(*pose)

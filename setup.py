@@ -1,0 +1,34 @@
+"""Installs the simulator: robot/, urdf/, selection/, behaviours/, scenarios/ and their data."""
+
+from setuptools import setup
+
+setup(
+    name="adaptive-motivation-cbg",
+    version="0.1.0",
+    description=("A PyBullet robot whose contracting basal ganglia (CBG) model selects among eight "
+                 "behaviours with adaptive motivation (Coninx, Guillot & Girard; Girard et al. 2008)"),
+    long_description=open("README.md", encoding="utf-8").read(),
+    long_description_content_type="text/markdown",
+    license="MIT",
+    python_requires=">=3.10",
+    packages=["robot", "urdf", "selection", "behaviours", "scenarios"],
+    package_data={
+        "urdf": ["*.urdf"],
+        "selection": ["*.yaml"],
+        "scenarios": ["layouts/*.yaml", "rho/*.json"],
+    },
+    install_requires=[
+        "pybullet>=3.2.5",
+        "numpy>=1.24",
+        "opencv-python-headless>=4.8",
+        "scipy>=1.10",
+        "pyyaml>=6.0",
+        "numba>=0.58",
+        "matplotlib>=3.7",
+        "tqdm>=4.60",
+    ],
+    extras_require={
+        "test": ["pytest>=7.4", "hypothesis>=6.80"],
+        "distributed": ["dask>=2024.1", "distributed>=2024.1"],
+    },
+)
