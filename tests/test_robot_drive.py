@@ -74,3 +74,18 @@ def test_clocks_must_divide_the_decision_cycle():
         Clocks(physics_dt=0.03)
     with pytest.raises(ValueError, match="> 0"):
         Clocks(decision_dt=0.0)
+
+
+def test_urdf_masses_and_inertias_are_physical(body_factory):
+    from robot.bullet import pb
+
+    body = body_factory()
+    c, rid = body.world.client, body.robot.body
+    links = range(-1, pb.getNumJoints(rid, physicsClientId=c))
+    masses = [pb.getDynamicsInfo(rid, i, physicsClientId=c)[0] for i in links]
+    assert 8.0 <= sum(masses) <= 10.0  # a Pioneer 2-DX weighs about 9 kg
+    for i in links:
+        mass, _, inertia = pb.getDynamicsInfo(rid, i, physicsClientId=c)[:3]
+        a, b, d = sorted(inertia)
+        assert mass > 0 and a > 0
+        assert a + b >= d  # the triangle inequality every rigid body's principal moments obey

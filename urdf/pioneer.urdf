@@ -13,8 +13,8 @@
     <inertial>
       <origin xyz="-0.04 0 0.09"/>
       <mass value="8.0"/>
-      <!-- box 0.44 x 0.38 x 0.18: I = m/12 (b^2 + c^2) -->
-      <inertia ixx="0.1179" ixy="0" ixz="0" iyy="0.1507" iyz="0" izz="0.2254"/>
+      <!-- solid box 0.44 x 0.28 x 0.18: I = m/12 (b^2 + c^2) -->
+      <inertia ixx="0.0739" ixy="0" ixz="0" iyy="0.1507" iyz="0" izz="0.1813"/>
     </inertial>
     <visual>
       <origin xyz="-0.04 0 0.09"/>
