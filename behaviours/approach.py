@@ -1,0 +1,34 @@
+"""Approach: visual servoing on the bearing of the resource's blob (ApproachE, ApproachEp).
+
+Turn rate proportional to the bearing (``approach_gain``); forward speed highest when
+the blob is straight ahead, and lowered as the blob widens so the robot arrives on the
+resource (blob width 45 degrees) slowly instead of driving through it:
+
+    omega = k * bearing
+    v = cruise * cos(bearing) * clip(1 - (width - w_slow) / (w_on - w_slow), f_min, 1)
+"""
+
+from __future__ import annotations
+
+import math
+
+from robot.percept import Percept
+
+from .command import STOP, Command
+from .params import BehaviourParams
+
+
+def approach(percept: Percept, target: str, params: BehaviourParams) -> Command:
+    """Steer towards resource ``target`` ("E" or "Ep"); stop if it is not in sight."""
+    if target == "E":
+        seen, bearing, width = percept.see_e, percept.bearing_e, percept.width_e
+    elif target == "Ep":
+        seen, bearing, width = percept.see_ep, percept.bearing_ep, percept.width_ep
+    else:
+        raise ValueError(f"approach: target must be 'E' or 'Ep' (got {target!r})")
+    if not seen:
+        return STOP
+    p = params
+    closeness = (width - p.approach_slow_width) / (p.on_width - p.approach_slow_width)
+    slow = min(1.0, max(p.approach_min_speed_factor, 1.0 - closeness))
+    return Command(p.cruise_speed * math.cos(bearing) * slow, p.approach_gain * bearing)
