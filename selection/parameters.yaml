@@ -1,0 +1,77 @@
+# Parameters of the saliences and of the adaptive motivation: the one file for them.
+#
+# Loaded by selection.load_parameters() (yaml.safe_load) into frozen dataclasses,
+# SalienceParams and MotivationParams. A scenario overrides single keys, e.g.
+#   load_parameters(overrides={"saliences": {"weights": {"Sleep": 0.6}}})
+# and an unknown key raises an error naming the allowed ones. Per-channel values are
+# mappings by action name (selection.ACTIONS); a partial mapping overrides only those channels.
+#
+# Provenance: [seed] Coninx, Guillot & Girard; [2008] Girard et al. 2008 Appendix B, printed on a
+# 0-1000 scale and divided by 1000 here; [ours] a choice the papers leave open.
+
+saliences:
+  # salience_i = w_i * g(s_i, rho_i) + c_i * FC_i      [seed Eq. 1, 2008 Appendix B]
+  weights:                 # w_i
+    WanderEp: 0.38         # [ours] 2008's single constant Wander (380), split by need (see s_i below)
+    ApproachEp: 0.75       # [2008]
+    ReloadEp: 0.75         # [2008]
+    WanderE: 0.38          # [ours] as WanderEp
+    ApproachE: 0.75        # [2008]
+    ReloadE: 0.95          # [2008] ReloadOnE 950
+    AvoidObstacle: 0.95    # [2008]
+    Sleep: 0.55            # [2008]
+  persistence:             # c_i, gain of the channel's own FC output fed back into its salience
+    WanderEp: 0.0          # [2008] Wander had none
+    ApproachEp: 0.2        # [2008]
+    ReloadEp: 0.2          # [2008]
+    WanderE: 0.0
+    ApproachE: 0.2         # [2008]
+    ReloadE: 0.6           # [2008]
+    AvoidObstacle: 0.2     # [2008]
+    Sleep: 0.0             # [2008]
+  # s_i forms (selection/saliences.py); all s_i lie in [0, 1]:
+  #   WanderEp      (1 - Ep) (1 - seeEp)                [ours]
+  #   ApproachEp    seeEp (1 - Ep) (1 - onEp)           [2008]
+  #   ReloadEp      onEp (1 - Ep)                       [2008]
+  #   WanderE       Ep (1 - E) (1 - seeE)               [ours]
+  #   ApproachE     seeE Ep (1 - E) (1 - onE)           [2008]
+  #   ReloadE       onE Ep (1 - E)                      [2008]
+  #   AvoidObstacle (max(d - SFL, 0) + max(d - SFR, 0)) / (2 d)      [2008 form, scaled to [0, 1]]
+  #   Sleep         max(E Ep - theta, 0) / (1 - theta)              [2008 form, scaled to [0, 1]]
+  avoid_distance_m: 1.5    # d [2008]: front readings closer than this raise AvoidObstacle
+  sleep_threshold: 0.5     # theta [2008]: Sleep needs E * Ep above this
+  # What the frontal cortex receives as its salience input [ours; not stated anywhere]:
+  #   raw  = w_i g(s_i, rho_i)            (default; the persistence loop closes only through the BG)
+  #   full = w_i g(s_i, rho_i) + c_i FC_i (FC also gets its own feedback: much stronger hysteresis)
+  fc_input: raw
+
+motivation:
+  # Initial rho_i of g(s_i, rho_i) [ours], tuned so that the non-adaptive robot (model NA)
+  # survives in (1 E, 1 Ep). 0.5 is linear (no bias).
+  rho0:
+    WanderEp: 0.5
+    ApproachEp: 0.5
+    ReloadEp: 0.5
+    WanderE: 0.5
+    ApproachE: 0.5
+    ReloadE: 0.5
+    AvoidObstacle: 0.75    # steep, as 2008's tanh(8x) wrapping: avoid as soon as a wall is within d
+    Sleep: 0.5
+  # Availability a_X: resource sightings counted over each period, averaged over the last
+  # window_periods completed periods [seed: 25 s periods, "a moving average of the last counts"].
+  period_s: 25.0           # [seed]
+  window_periods: 8        # [ours] K, the moving-average length (8 x 25 s = 200 s)
+  count: appearances       # [ours] appearances: rising edges of the per-frame blob count,
+                           #   sum of max(n_t - n_(t-1), 0); frames: decision cycles with the colour seen
+  # Reference availabilities, sightings per period in (1 E, 1 Ep) with rho0.
+  # PLACEHOLDER values: a later calibration run measures them and replaces these two numbers.
+  a_ref_E: 2.0
+  a_ref_Ep: 2.0
+  # Linear rho laws [seed: linear; slopes and bounds ours]:
+  #   rho_WanderX, rho_ApproachX = clip(rho0 - k_appetitive (a_X / a_ref_X - 1), rho_min, rho_max)
+  #   rho_Sleep = clip(rho0 + k_sleep ((a_E / a_ref_E - 1) + (a_Ep / a_ref_Ep - 1)), rho_min, rho_max)
+  #   rho_ReloadE, rho_ReloadEp, rho_AvoidObstacle stay at rho0
+  k_appetitive: 0.1
+  k_sleep: 0.1
+  rho_min: 0.1
+  rho_max: 0.9

@@ -1,0 +1,135 @@
+"""Saliences of the eight channels from a Percept, ρ and the persistence feedback.
+
+Coninx, Guillot & Girard, Eq. 1 with g replacing f (their §2.1), and Girard et al. 2008,
+Appendix B for the s_i forms and the weights (divided by 1000):
+
+    salience_i = w_i · g(s_i, ρ_i) + c_i · FC_i
+
+The per-channel inputs s_i in [0, 1] (channel order `selection.ACTIONS`):
+
+- ReloadE       onE · Ep · (1 − E)                   [2008]
+- ReloadEp      onEp · (1 − Ep)                      [2008]
+- ApproachE     seeE · Ep · (1 − E) · (1 − onE)      [2008]
+- ApproachEp    seeEp · (1 − Ep) · (1 − onEp)        [2008]
+- AvoidObstacle (max(d − SFL, 0) + max(d − SFR, 0)) / (2d), d = avoid_distance_m   [2008 form]
+- Sleep         max(E · Ep − θ, 0) / (1 − θ), θ = sleep_threshold                  [2008 form]
+- WanderEp      (1 − Ep) · (1 − seeEp)               [ours]
+- WanderE       Ep · (1 − E) · (1 − seeE)            [ours]
+
+Why this Wander split: 2008 had one Wander channel at a constant 380/1000. Here WanderX is
+the search for resource X, so it carries the same need as ApproachX and ReloadX (Ep is
+needed when Ep is low; an E resource is only useful when E is low *and* there is Ep to
+convert, hence Ep · (1 − E)), and it hands over to ApproachX as soon as X is in sight
+(1 − seeX). At full need each Wander channel has 2008's constant weight; when both needs
+are met both Wander saliences vanish, which lets Sleep (not Wander) win in a sated robot.
+
+The frontal cortex receives either the raw salience w_i · g(s_i, ρ_i) (default) or the
+full one including c_i · FC_i (`fc_input` in parameters.yaml); `compute_saliences` returns
+both vectors so that the loop passes them on: ``selector.decide(full, percept, fc_input=to_fc)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robot.percept import Percept
+
+from .actions import N_ACTIONS
+from .params_io import ParameterError, SectionParams
+from .transfer import g_exponent, g_unchecked
+
+#: Allowed values of `SalienceParams.fc_input`.
+FC_INPUT_MODES = ("raw", "full")
+
+
+@dataclass(frozen=True)
+class SalienceParams(SectionParams):
+    """The ``saliences`` section of parameters.yaml (see that file for every value's source).
+
+    weights: w_i per channel; persistence: c_i per channel; avoid_distance_m: d of the
+    AvoidObstacle input (m); sleep_threshold: θ of the Sleep input; fc_input: "raw" or "full".
+    """
+
+    section = "saliences"
+    per_channel = frozenset({"weights", "persistence"})
+
+    weights: tuple
+    persistence: tuple
+    avoid_distance_m: float
+    sleep_threshold: float
+    fc_input: str
+
+    def __post_init__(self) -> None:
+        for key in ("weights", "persistence"):
+            values = np.array(getattr(self, key), dtype=np.float64)
+            if values.shape != (N_ACTIONS,) or not np.isfinite(values).all():
+                raise ParameterError(f"saliences.{key} must hold {N_ACTIONS} finite numbers, got {values}")
+            values.setflags(write=False)
+            object.__setattr__(self, key, tuple(float(v) for v in values))
+            object.__setattr__(self, f"_{key}_array", values)
+        if not self.avoid_distance_m > 0:
+            raise ParameterError(f"saliences.avoid_distance_m must be > 0, got {self.avoid_distance_m!r}")
+        if not 0.0 <= self.sleep_threshold < 1.0:
+            raise ParameterError(f"saliences.sleep_threshold must be in [0, 1), got {self.sleep_threshold!r}")
+        if self.fc_input not in FC_INPUT_MODES:
+            raise ParameterError(f"saliences.fc_input must be one of {list(FC_INPUT_MODES)}, got {self.fc_input!r}")
+
+    @property
+    def weight_array(self) -> np.ndarray:
+        """w_i as a read-only array in channel order."""
+        return self._weights_array
+
+    @property
+    def persistence_array(self) -> np.ndarray:
+        """c_i as a read-only array in channel order."""
+        return self._persistence_array
+
+
+def salience_inputs(percept: Percept, params: SalienceParams) -> np.ndarray:
+    """The s_i in [0, 1] of the eight channels (forms in the module docstring)."""
+    E, Ep = percept.E, percept.Ep
+    if not (0.0 <= E <= 1.0 and 0.0 <= Ep <= 1.0):
+        raise ValueError(f"percept E and Ep must lie in [0, 1], got E={E!r}, Ep={Ep!r}")
+    if not (percept.sfl >= 0.0 and percept.sfr >= 0.0):
+        raise ValueError(f"percept sfl and sfr must be >= 0, got sfl={percept.sfl!r}, sfr={percept.sfr!r}")
+    see_e, see_ep = float(percept.see_e), float(percept.see_ep)
+    on_e, on_ep = float(percept.on_e), float(percept.on_ep)
+    d = params.avoid_distance_m
+    theta = params.sleep_threshold
+    # One entry per channel, in `ACTIONS` order (WanderEp ... Sleep).
+    return np.array(
+        (
+            (1.0 - Ep) * (1.0 - see_ep),                                   # WanderEp
+            see_ep * (1.0 - Ep) * (1.0 - on_ep),                           # ApproachEp
+            on_ep * (1.0 - Ep),                                            # ReloadEp
+            Ep * (1.0 - E) * (1.0 - see_e),                                # WanderE
+            see_e * Ep * (1.0 - E) * (1.0 - on_e),                         # ApproachE
+            on_e * Ep * (1.0 - E),                                         # ReloadE
+            (max(d - percept.sfl, 0.0) + max(d - percept.sfr, 0.0)) / (2.0 * d),  # AvoidObstacle
+            max(E * Ep - theta, 0.0) / (1.0 - theta),                      # Sleep
+        )
+    )
+
+
+def compute_saliences(percept: Percept, rho, feedback, params: SalienceParams | None = None):
+    """(saliences_full, saliences_to_fc) for one decision cycle.
+
+    rho: ρ_i per channel, each in (0, 1) (from `AdaptiveMotivation.rho`); feedback: FC_i per
+    channel (the selector's `feedback`); params: defaults from parameters.yaml when None.
+    saliences_full = w·g(s, ρ) + c·FC goes to the basal ganglia; saliences_to_fc is the raw
+    w·g(s, ρ) or the full vector, as `params.fc_input` says.
+    """
+    p = SalienceParams.default() if params is None else params
+    rho = np.asarray(rho, dtype=np.float64)
+    feedback = np.asarray(feedback, dtype=np.float64)
+    if rho.shape != (N_ACTIONS,) or feedback.shape != (N_ACTIONS,):
+        raise ValueError(f"rho and feedback must have shape ({N_ACTIONS},), got {rho.shape} and {feedback.shape}")
+    if not ((rho > 0.0) & (rho < 1.0)).all():
+        raise ValueError(f"rho must lie in the open interval (0, 1), got {rho}")
+    if not np.isfinite(feedback).all():
+        raise ValueError(f"feedback must be finite, got {feedback}")
+    raw = p.weight_array * g_unchecked(salience_inputs(percept, p), g_exponent(rho))
+    full = raw + p.persistence_array * feedback
+    return full, (raw if p.fc_input == "raw" else full.copy())
