@@ -9,6 +9,11 @@ as in Girard et al. 2008, §4 and Eq. 17:
   zero state; computed once per (model, parameters, N) and cached;
 - channel i is active (selected) when GPi_i < rest level;
 - efficiency e_i = max(0, 1 − GPi_i / rest level).
+
+Because the rest level is read after 1 s, the CBG's GPi keeps creeping down a little after
+that under zero input: a few seconds into all-zero saliences every channel lies 1e-10 to
+1e-9 below the rest level, so all count as active with efficiencies below 1e-7 (the GPR
+approaches its rest level from below and shows no such effect).
 """
 
 from __future__ import annotations

@@ -70,9 +70,9 @@ class MotivationParams(SectionParams):
     def __post_init__(self) -> None:
         for key in ("period_s", "a_ref_E", "a_ref_Ep", "k_appetitive", "k_sleep", "rho_min", "rho_max"):
             finite_number(self.section, key, getattr(self, key))
-        rho0 = tuple(finite_number(self.section, f"rho0.{name}", v) for name, v in zip(ACTIONS, self.rho0))
-        if len(rho0) != N_ACTIONS:
+        if len(self.rho0) != N_ACTIONS:
             raise ParameterError(f"motivation.rho0 must hold {N_ACTIONS} values, got {len(self.rho0)}")
+        rho0 = tuple(finite_number(self.section, f"rho0.{name}", v) for name, v in zip(ACTIONS, self.rho0))
         object.__setattr__(self, "rho0", rho0)
         if self.period_s <= 0:
             raise ParameterError(f"motivation.period_s must be > 0, got {self.period_s!r}")

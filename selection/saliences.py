@@ -37,7 +37,7 @@ import numpy as np
 from robot.percept import Percept
 
 from .actions import N_ACTIONS
-from .params_io import ParameterError, SectionParams
+from .params_io import ParameterError, SectionParams, finite_number
 from .transfer import g_exponent, g_unchecked
 
 #: Allowed values of `SalienceParams.fc_input`.
@@ -69,6 +69,8 @@ class SalienceParams(SectionParams):
             values.setflags(write=False)
             object.__setattr__(self, key, tuple(float(v) for v in values))
             object.__setattr__(self, f"_{key}_array", values)
+        for key in ("avoid_distance_m", "sleep_threshold"):
+            finite_number(self.section, key, getattr(self, key))
         if not self.avoid_distance_m > 0:
             raise ParameterError(f"saliences.avoid_distance_m must be > 0, got {self.avoid_distance_m!r}")
         if not 0.0 <= self.sleep_threshold < 1.0:

@@ -82,7 +82,7 @@ def test_the_two_configurations_are_one_model_with_the_same_steady_state():
     paper, reference = CBG(6, config="paper"), CBG(6, config="reference")
     s = np.array([0.4, 0.6, 0.1, 0.0, 0.0, 0.2])
     np.testing.assert_allclose(paper.step(s, 5000), reference.step(s, 5000), atol=1e-7)
-    assert type(paper.kernel) is type(reference.kernel) and paper.kernel is reference.kernel
+    assert paper.kernel is reference.kernel
     p, r = CBG_CONFIGURATIONS["paper"], CBG_CONFIGURATIONS["reference"]
     assert (p.tau_d, p.tau_gpe, p.tau_gpi, p.tau_fs, p.tau_stn, p.tau_th, p.tau_trn, p.tau_fc) == (
         0.04, 0.04, 0.04, 0.005, 0.005, 0.005, 0.005, 0.08)

@@ -3,6 +3,7 @@
 import json
 import os
 import subprocess
+import timeit
 import sys
 from pathlib import Path
 
@@ -10,7 +11,7 @@ import numpy as np
 import pytest
 
 from selection import CBG, GPR, cbg_kernel, gpr_kernel
-from selection.jit import JIT_ENABLED, is_compiled
+from selection.jit import JIT_ENABLED, is_compiled, kernel
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEDULE_SEED = 11
@@ -57,3 +58,22 @@ def test_selection_no_jit_environment_variable_forces_the_pure_path():
     assert out["jit"] is False and out["compiled"] is False
     for model in (CBG, GPR):
         np.testing.assert_array_equal(np.array(out[model.__name__]), _run(model, jit=True))
+
+
+@pytest.mark.skipif(not JIT_ENABLED, reason="SELECTION_NO_JIT is set: numba disabled in this process")
+def test_kernel_compiles_without_disk_cache_when_numba_has_nowhere_to_cache():
+    namespace = {}
+    exec("def add(a, b):\n    return a + b\n", namespace)  # no source file: numba cannot cache it
+    with pytest.warns(UserWarning, match="disk cache unavailable"):
+        compiled = kernel(namespace["add"])
+    assert is_compiled(compiled) and compiled(2, 3) == 5
+
+
+@pytest.mark.skipif(not JIT_ENABLED, reason="SELECTION_NO_JIT is set: numba disabled in this process")
+@pytest.mark.parametrize("model", [CBG, GPR])
+def test_a_100_step_cycle_of_8_channels_costs_at_most_50_microseconds(model):
+    bg = model(8)
+    s = np.random.default_rng(0).uniform(0, 1, 8)
+    bg.step(s, 100)
+    best = min(timeit.repeat(lambda: bg.step(s, 100), number=500, repeat=7)) / 500
+    assert best <= 50e-6, f"{model.__name__}: {best * 1e6:.1f} µs per cycle"

@@ -1,6 +1,7 @@
 """Adaptive motivation: availabilities from sightings and the linear ρ laws."""
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -180,3 +181,8 @@ def test_bad_parameters_and_inputs_raise():
         _params(window_periods=0)
     with pytest.raises(ValueError, match="dt"):
         AdaptiveMotivation(_params()).observe(Percept(), dt=0.0)
+
+
+def test_rho0_must_name_every_channel_once():
+    with pytest.raises(ParameterError, match="8 values"):
+        replace(MotivationParams.default(), rho0=(0.5,) * 9)
