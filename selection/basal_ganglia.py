@@ -65,10 +65,7 @@ class KernelParams:
 @lru_cache(maxsize=None)
 def _rest_level(model: type, params, n_channels: int) -> float:
     """GPi output after `REST_STEPS` steps of zero salience from the zero state (channel 0)."""
-    probe = model(n_channels, params=params)
-    zeros = np.zeros(n_channels)
-    probe._integrate(REST_STEPS, zeros, zeros, probe._p, *probe._state)
-    return float(probe._gpi()[0])
+    return float(model(n_channels, params=params).step(np.zeros(n_channels), REST_STEPS)[0])
 
 
 class BasalGangliaModel(ABC):
