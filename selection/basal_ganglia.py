@@ -86,12 +86,19 @@ class BasalGangliaModel(ABC):
         params=None,
         steps_per_decision: int = 100,
         jit: Optional[bool] = None,
+        activity_margin: float = 1e-3,
     ) -> None:
         """n_channels: N >= 1. config: a configuration name (None: the first of
         `configurations`) or a parameter object.
         params: a parameter object (alternative to config). steps_per_decision: Euler steps
         run by `decide`. jit: False runs the uncompiled kernel (``kernel.py_func``); None or
-        True the compiled one (when numba is enabled, see `selection.jit`)."""
+        True the compiled one (when numba is enabled, see `selection.jit`).
+        activity_margin: a channel is active when GPi < rest · (1 − margin), i.e. when its
+        efficiency exceeds the margin. The rest level is read after 1 s and the GPi keeps
+        creeping down for a while after that (by 1e-10 to 1e-9 under zero saliences): with
+        no margin every channel of an idle model would count as selected, and Sleep could
+        never be "the only active action". 1e-3 of the rest level is far below any
+        disinhibition that moves the robot. 0 gives the spec's strict GPi < rest."""
         self.n_channels = operator.index(n_channels)
         if self.n_channels < 1:
             raise ValueError(f"n_channels must be >= 1, got {n_channels}")
@@ -99,6 +106,9 @@ class BasalGangliaModel(ABC):
         self.steps_per_decision = self._check_steps(steps_per_decision, "steps_per_decision")
         self._p = self.params.vector()
         self._integrate = self.kernel.py_func if jit is False else self.kernel
+        if not 0.0 <= activity_margin < 1.0:
+            raise ValueError(f"activity_margin must lie in [0, 1), got {activity_margin!r}")
+        self.activity_margin = float(activity_margin)
         self._rest: Optional[float] = None
         self.reset()
 
@@ -189,8 +199,9 @@ class BasalGangliaModel(ABC):
         return np.maximum(0.0, 1.0 - self._gpi() / rest)
 
     def active(self) -> np.ndarray:
-        """Channels whose GPi output is below the rest level (disinhibited)."""
-        return self._gpi() < self.rest_level
+        """Channels whose GPi output is below the rest level (disinhibited), by more than
+        `activity_margin` of it."""
+        return self._gpi() < self.rest_level * (1.0 - self.activity_margin)
 
     # -- selector interface ------------------------------------------------------------------
     def decide(self, saliences, percept: Optional[Percept] = None, fc_input=None) -> Decision:

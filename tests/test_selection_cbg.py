@@ -173,3 +173,15 @@ def test_bad_construction_raises_value_error():
 def test_zero_steps_changes_nothing():
     bg = CBG(8)
     np.testing.assert_array_equal(bg.step(np.ones(8), 0), np.zeros(8))
+
+
+def test_an_idle_cbg_selects_nothing_despite_the_rest_level_creep():
+    bg = CBG(8)
+    gpi = bg.step(np.zeros(8), 5000)
+    assert (gpi < bg.rest_level).all()  # the creep: every GPi a hair below the 1 s rest level
+    assert not bg.active().any()  # ... which the activity margin does not count as selection
+    strict = CBG(8, activity_margin=0.0)
+    strict.step(np.zeros(8), 5000)
+    assert strict.active().all()
+    with pytest.raises(ValueError, match="activity_margin"):
+        CBG(8, activity_margin=1.0)
