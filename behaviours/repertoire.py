@@ -15,7 +15,7 @@ import numpy as np
 from robot.percept import Percept
 
 from .approach import approach
-from .avoid import avoid
+from .avoid import Avoid
 from .command import Command
 from .params import BehaviourParams
 from .stop import stop
@@ -31,12 +31,13 @@ class Repertoire:
     def __init__(self, rng: np.random.Generator, params: BehaviourParams | None = None, dt: float = 0.1):
         self.params = p = params or BehaviourParams()
         self.wander = Wander(rng, p, dt)
+        self.avoid = Avoid(p, dt)
         self._by_action: dict[str, Callable[[Percept], Command]] = {
             "WanderEp": self.wander,
             "WanderE": self.wander,
             "ApproachEp": lambda q: approach(q, "Ep", p),
             "ApproachE": lambda q: approach(q, "E", p),
-            "AvoidObstacle": lambda q: avoid(q, p),
+            "AvoidObstacle": self.avoid,
             "ReloadEp": stop,
             "ReloadE": stop,
             "Sleep": stop,

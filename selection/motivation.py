@@ -136,6 +136,8 @@ class AdaptiveMotivation:
         self._counts = {r: 0 for r in RESOURCES}
         self._previous_blobs = {r: 0 for r in RESOURCES}
         self._history = {r: deque(maxlen=self.params.window_periods) for r in RESOURCES}
+        #: every completed period's sighting counts, (n_E, n_Ep), for calibration and reports
+        self.period_counts: list[tuple[int, int]] = []
 
     # -- observation -------------------------------------------------------------------------
     def observe(self, percept: Percept, dt: float = 0.1) -> None:
@@ -159,6 +161,7 @@ class AdaptiveMotivation:
             self._close_period()
 
     def _close_period(self) -> None:
+        self.period_counts.append(tuple(self._counts[r] for r in RESOURCES))
         for r in RESOURCES:
             self._history[r].append(self._counts[r])
             self._counts[r] = 0

@@ -46,17 +46,24 @@ saliences:
   fc_input: raw
 
 motivation:
-  # Initial rho_i of g(s_i, rho_i) [ours], tuned so that the non-adaptive robot (model NA)
-  # survives in (1 E, 1 Ep). 0.5 is linear (no bias).
+  # Initial rho_i of g(s_i, rho_i) [ours], chosen so that the non-adaptive robot (model NA)
+  # survives in (1 E, 1 Ep); 0.5 is linear (no bias), above 0.5 overstresses the drive.
+  # Why so steep: the CBG (8 channels, paper configuration) selects a lone channel only
+  # when its salience exceeds about 0.27, and a channel of 0.38 (2008's Wander) loses to
+  # one of 0.6 or more. The products of the s_i forms are small when a need is partly met
+  # (ReloadE at E = 0.85, Ep = 0.5: s = 0.075), so with rho = 0.5 the robot idled, left
+  # reloads half done and starved (0/10 survived in 1E1Ep, 900 s trials); with the values
+  # below 17/20 survive 30 min (README, "Calibration"). 2008 reached the same steepness
+  # with tanh(8x) sigmoids around each factor.
   rho0:
-    WanderEp: 0.5
-    ApproachEp: 0.5
-    ReloadEp: 0.5
-    WanderE: 0.5
-    ApproachE: 0.5
-    ReloadE: 0.5
+    WanderEp: 0.85         # fixed points of the adaptation: the rho laws move these...
+    ApproachEp: 0.8
+    ReloadEp: 0.9          # ...not these: a reload, once begun, is worth finishing [seed]
+    WanderE: 0.85
+    ApproachE: 0.8
+    ReloadE: 0.9
     AvoidObstacle: 0.75    # steep, as 2008's tanh(8x) wrapping: avoid as soon as a wall is within d
-    Sleep: 0.5
+    Sleep: 0.5             # linear: rises with resource abundance under adaptation
   # Availability a_X: resource sightings counted over each period, averaged over the last
   # window_periods completed periods [seed: 25 s periods, "a moving average of the last counts"].
   period_s: 25.0           # [seed]
@@ -64,9 +71,10 @@ motivation:
   count: appearances       # [ours] appearances: rising edges of the per-frame blob count,
                            #   sum of max(n_t - n_(t-1), 0); frames: decision cycles with the colour seen
   # Reference availabilities, sightings per period in (1 E, 1 Ep) with rho0.
-  # PLACEHOLDER values: a later calibration run measures them and replaces these two numbers.
-  a_ref_E: 2.0
-  a_ref_Ep: 2.0
+  # Measured, not chosen: `python -m scenarios.calibrate --seeds 20 --write` (model NA in
+  # 1E1Ep, seeds 100000-100019, 30 min, 1398 periods; sd about 0.7 per period) wrote them.
+  a_ref_E: 0.5401
+  a_ref_Ep: 0.5057
   # Linear rho laws [seed: linear; slopes and bounds ours]:
   #   rho_WanderX, rho_ApproachX = clip(rho0 - k_appetitive (a_X / a_ref_X - 1), rho_min, rho_max)
   #   rho_Sleep = clip(rho0 + k_sleep ((a_E / a_ref_E - 1) + (a_Ep / a_ref_Ep - 1)), rho_min, rho_max)

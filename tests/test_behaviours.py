@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from behaviours.approach import approach
-from behaviours.avoid import avoid
+from behaviours.avoid import Avoid, avoid
 from behaviours.command import STOP
 from behaviours.params import BehaviourParams
 from behaviours.repertoire import MOVEMENT, STILL, Repertoire
@@ -82,3 +82,21 @@ def test_repertoire_covers_the_eight_actions_of_the_selection():
 def test_behaviour_params_refuse_impossible_values():
     with pytest.raises(ValueError, match="cruise_speed"):
         BehaviourParams(cruise_speed=0)
+
+
+def test_avoid_keeps_its_turn_for_the_whole_bout_so_it_cannot_dither_in_a_corner():
+    a = Avoid(P)
+    first = a(Percept(sfl=0.5, sfr=0.6, time_s=1.0))
+    assert first.omega < 0
+    # the readings swap sides during the turn, the turn does not
+    for k in range(1, 10):
+        assert a(Percept(sfl=0.6, sfr=0.5, time_s=1.0 + 0.1 * k)).omega == first.omega
+    # a new bout (a gap of more than one cycle) chooses afresh
+    assert a(Percept(sfl=0.6, sfr=0.5, time_s=5.0)).omega > 0
+
+
+def test_avoid_head_on_turns_towards_the_freer_half_of_the_ring():
+    ranges = tuple([1.0] * 8 + [4.0] * 8)  # left half blocked, right half free
+    assert avoid(Percept(sfl=0.4, sfr=0.4, ranges=ranges), P).omega < 0
+    ranges = tuple([4.0] * 8 + [1.0] * 8)
+    assert avoid(Percept(sfl=0.4, sfr=0.4, ranges=ranges), P).omega > 0

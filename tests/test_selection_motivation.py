@@ -76,8 +76,11 @@ def test_a_rarer_resource_raises_its_appetitive_rho():
 def test_a_more_abundant_resource_lowers_its_appetitive_rho():
     m = AdaptiveMotivation(_params())
     _expose(m, 3, 9, 4)
-    assert m.rho[Action.WanderEp] < m.params.rho0[Action.WanderEp]
-    assert m.rho[Action.ApproachEp] == m.rho[Action.WanderEp]
+    rho0 = m.params.rho0
+    assert m.rho[Action.WanderEp] < rho0[Action.WanderEp]
+    # WanderEp and ApproachEp follow the same law: the same shift from their own rho0
+    assert rho0[Action.ApproachEp] - m.rho[Action.ApproachEp] == pytest.approx(
+        rho0[Action.WanderEp] - m.rho[Action.WanderEp])
 
 
 def test_more_resources_raise_rho_sleep():

@@ -1,0 +1,83 @@
+"""Calibration: the reference availabilities of the adaptive motivation.
+
+    python -m scenarios.calibrate [--seeds 20] [--duration 1800] [--write]
+
+Runs model NA (rho frozen at rho0) in the reference condition (1 E, 1 Ep) for ``--seeds``
+environments, counts resource sightings per 25 s period exactly as the adaptive
+motivation does, and prints the mean count per period of each resource type: the
+reference availabilities a_ref_E and a_ref_Ep that the rho laws compare against
+(Coninx et al. §2.2: "we associate them to the measured a_Ep and a_E values"). With
+``--write`` the two numbers are written into ``selection/parameters.yaml`` in place.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import sys
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from robot.scenario import load_scenario
+from selection.params_io import DEFAULT_PARAMETER_FILE
+
+from . import LAYOUTS
+from .cli import ArgumentParser, UsageError, run
+from .parallel import run_all
+from .trial import TrialConfig, run_trial
+
+SEED_OFFSET = 100_000  # calibration seeds never coincide with the experiments' 0..N-1
+
+
+def _trial(args: tuple[int, float]) -> dict:
+    seed, duration = args
+    return run_trial(TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), seed=seed, duration_s=duration))
+
+
+def measure(seeds: int, duration: float, workers: int | None = None) -> dict:
+    results = run_all(_trial, [(SEED_OFFSET + k, duration) for k in range(seeds)], workers)
+    counts = np.array([c for r in results for c in r["period_counts"]], dtype=float)
+    if counts.size == 0:
+        raise UsageError("no 25 s period completed; use a longer --duration")
+    return {"a_ref_E": float(counts[:, 0].mean()), "a_ref_Ep": float(counts[:, 1].mean()),
+            "periods": int(len(counts)), "sd_E": float(counts[:, 0].std()), "sd_Ep": float(counts[:, 1].std()),
+            "seeds": [SEED_OFFSET + k for k in range(seeds)], "duration_s": duration,
+            "survived": int(sum(r["survived"] for r in results))}
+
+
+def write_references(values: dict, path: Path = DEFAULT_PARAMETER_FILE) -> None:
+    text = path.read_text(encoding="utf-8")
+    for key in ("a_ref_E", "a_ref_Ep"):
+        text, n = re.subn(rf"^(\s*{key}:\s*)[-+0-9.eE]+", rf"\g<1>{values[key]:.4f}", text, count=1, flags=re.M)
+        if n != 1:
+            raise RuntimeError(f"{path}: no line '{key}: <number>' to replace")
+    tmp = path.with_suffix(".yaml.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = ArgumentParser(prog="python -m scenarios.calibrate", description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--duration", type=float, default=1800.0)
+    parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--write", action="store_true", help="write the values into selection/parameters.yaml")
+    args = parser.parse_args(argv)
+    if args.seeds < 1:
+        raise UsageError(f"--seeds: must be an integer >= 1 (got {args.seeds})")
+    if not args.duration > 0:
+        raise UsageError(f"--duration: must be > 0 s (got {args.duration})")
+    values = measure(args.seeds, args.duration, args.workers)
+    print(json.dumps(values if len(values["seeds"]) <= 5 else {**values, "seeds": "%d..%d" % (
+        values["seeds"][0], values["seeds"][-1])}, indent=1))
+    if args.write:
+        write_references(values)
+        print(f"wrote a_ref_E = {values['a_ref_E']:.4f}, a_ref_Ep = {values['a_ref_Ep']:.4f} "
+              f"into {DEFAULT_PARAMETER_FILE}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    run(main)

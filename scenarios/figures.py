@@ -1,0 +1,94 @@
+"""Figures from recordings and results (matplotlib, off-screen Agg backend)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+ACTION_COLOURS = {
+    "WanderEp": "#9ecae1", "ApproachEp": "#4292c6", "ReloadEp": "#08306b",
+    "WanderE": "#fcbba1", "ApproachE": "#ef3b2c", "ReloadE": "#67000d",
+    "AvoidObstacle": "#807dba", "Sleep": "#41ab5d", "none": "#d9d9d9",
+}
+
+
+def _save(fig, path: str | Path) -> Path:
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    os.replace(tmp, path)
+    return path
+
+
+def time_course(rec: Mapping, path: str | Path, title: str = "") -> Path:
+    """E and Ep, the action that took effect, GPi per channel and rho over one trial."""
+    t, actions = rec["time_s"], list(rec["actions"])
+    fig, axes = plt.subplots(4, 1, figsize=(11, 9), sharex=True,
+                             gridspec_kw={"height_ratios": [2, 1.2, 2.5, 2]})
+    ax = axes[0]
+    ax.plot(t, rec["E"], color="#cb181d", label="E")
+    ax.plot(t, rec["Ep"], color="#2171b5", label="Ep")
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_ylabel("inner state")
+    ax.legend(loc="upper right", ncol=2, fontsize=8)
+    ax.set_title(title)
+
+    ax = axes[1]
+    names = [*actions, "none"]
+    effect = np.where(rec["effect"] < 0, len(actions), rec["effect"])
+    for k, name in enumerate(names):
+        mask = effect == k
+        if mask.any():
+            ax.scatter(t[mask], np.full(mask.sum(), k), s=4, marker="|", color=ACTION_COLOURS.get(name, "k"))
+    ax.set_yticks(range(len(names)), names, fontsize=7)
+    ax.set_ylabel("took effect")
+
+    ax = axes[2]
+    gpi = rec["gpi"]
+    if np.isfinite(gpi).any():
+        for k, name in enumerate(actions):
+            ax.plot(t, gpi[:, k], lw=0.8, color=ACTION_COLOURS[name], label=name)
+        ax.set_ylabel("GPi output")
+        ax.legend(loc="upper right", ncol=4, fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "selector without GPi", ha="center", transform=ax.transAxes)
+
+    ax = axes[3]
+    for k, name in enumerate(actions):
+        ax.plot(t, rec["rho"][:, k], lw=1.0, color=ACTION_COLOURS[name], label=name)
+    ax.set_ylabel("rho")
+    ax.set_xlabel("time (s)")
+    ax.set_ylim(0, 1)
+    return _save(fig, path)
+
+
+def choice_map(E_values: Sequence[float], Ep_values: Sequence[float], chosen: np.ndarray, path: str | Path,
+               title: str = "") -> Path:
+    """Fig. 6 style: the resource chosen for each initial (E, Ep); chosen[i_ep, i_e] in {E, Ep, none}."""
+    code = {"E": 0, "Ep": 1, "none": 2}
+    grid = np.vectorize(code.get)(np.asarray(chosen, dtype=object)).astype(float)
+    from matplotlib.colors import ListedColormap
+
+    cmap = ListedColormap([ACTION_COLOURS["ApproachE"], ACTION_COLOURS["ApproachEp"], "#f0f0f0"])
+    fig, ax = plt.subplots(figsize=(5, 4.5))
+    de = (E_values[1] - E_values[0]) / 2 if len(E_values) > 1 else 0.05
+    dp = (Ep_values[1] - Ep_values[0]) / 2 if len(Ep_values) > 1 else 0.05
+    ax.imshow(grid, origin="lower", cmap=cmap, vmin=0, vmax=2, aspect="auto",
+              extent=(E_values[0] - de, E_values[-1] + de, Ep_values[0] - dp, Ep_values[-1] + dp))
+    ax.set_xlabel("initial E")
+    ax.set_ylabel("initial Ep")
+    ax.set_title(title)
+    from matplotlib.patches import Patch
+
+    ax.legend(handles=[Patch(color=cmap(0), label="E chosen"), Patch(color=cmap(1), label="Ep chosen"),
+                       Patch(color=cmap(2), label="none")], loc="upper left", bbox_to_anchor=(1.01, 1),
+              fontsize=8)
+    return _save(fig, path)

@@ -1,0 +1,177 @@
+"""One trial of the sense-select-act loop, every 100 ms (Girard et al. 2008, §5.1):
+
+    percept  = body.perceive()                                   camera, vision, rays, E, Ep
+    s        = saliences(percept, rho, selector.feedback)        Eq. 1 with g(s, rho)
+    decision = selector.decide(s, percept)                       CBG: 100 Euler steps of 1 ms
+    outcome  = arbitrate(decision, percept, behaviours)          Sleep alone, Reload still, blend
+    wheels <- outcome.command;  physics steps 100 ms
+    metabolism.step(0.1, outcome.activity)                       E, Ep from what took effect
+    motivation.observe(percept)                                  sightings -> a_E, a_Ep -> rho
+    recorder.record(...)
+
+The trial ends at E = 0 or at its duration (or, for the choice test, when the robot is on
+a resource). `run_trial` returns a JSON-able summary; wall-clock fields are named
+``wall_*`` so that two runs of the same seed compare equal without them.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from behaviours.params import BehaviourParams
+from behaviours.repertoire import Repertoire
+from robot.body import Body, BodyParams
+from robot.errors import ScenarioError
+from robot.frames import FrameWriter
+from robot.scenario import Scenario
+from selection import ACTIONS, AdaptiveMotivation, Decision, ParameterError, compute_saliences, load_parameters
+from selection import make_selector
+
+from .arbitration import NONE, arbitrate
+from .recorder import Recorder
+from .seeding import streams
+
+EFFECT_NAMES = (*ACTIONS, "none")
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    scenario: Scenario
+    seed: int = 0
+    adaptive: bool = False
+    selector: str = "cbg"
+    duration_s: float | None = None  # default: the scenario's
+    E: float | None = None  # start state; default: the scenario's
+    Ep: float | None = None
+    rho: Sequence[float] | None = None  # fixed rho (frozen), e.g. after an exposure
+    disabled: tuple[str, ...] = ()  # channels forced off (salience 0, never active)
+    stop_on_resource: bool = False  # the choice test: end when on a resource
+    record: str | Path | None = None  # .npz path
+    frames: str | Path | None = None  # folder for frame dumps
+    frame_every: int = 1  # decision cycles between frames
+    behaviour: BehaviourParams = field(default_factory=BehaviourParams)
+    body: BodyParams = field(default_factory=BodyParams)
+
+    def __post_init__(self) -> None:
+        unknown = [a for a in self.disabled if a not in ACTIONS]
+        if unknown:
+            raise ValueError(f"cannot disable {unknown[0]!r}; actions are {', '.join(ACTIONS)}")
+
+
+def selection_parameters(scenario: Scenario):
+    """The selection parameters with the scenario's ``selection:`` overrides applied."""
+    try:
+        return load_parameters(overrides=scenario.selection or None)
+    except ParameterError as err:
+        raise ScenarioError(scenario.source, "selection", str(err).removeprefix("overrides: ")) from None
+
+
+def run_trial(cfg: TrialConfig) -> dict[str, Any]:
+    wall_start = time.perf_counter()
+    scenario = cfg.scenario
+    params = selection_parameters(scenario)
+    rng = streams(cfg.seed)
+    layout = scenario.layout(rng.layout)
+    duration = scenario.duration_s if cfg.duration_s is None else cfg.duration_s
+    dt = cfg.body.clocks.decision_dt
+    n_cycles = int(math.ceil(duration / dt - 1e-9))
+
+    selector = make_selector(cfg.selector, len(ACTIONS))
+    motivation = AdaptiveMotivation(params.motivation, adaptive=cfg.adaptive)
+    if cfg.rho is not None:
+        motivation.set_rho(cfg.rho, freeze=True)
+    repertoire = Repertoire(rng.behaviour, cfg.behaviour, dt)
+    off = np.array([a in cfg.disabled for a in ACTIONS])
+    recorder = Recorder(n_cycles)
+    sal_params = params.saliences
+
+    with Body(scenario, layout, cfg.body, E=cfg.E, Ep=cfg.Ep) as body:
+        frames = FrameWriter(cfg.frames, scenario, layout) if cfg.frames is not None else None
+        robot, metabolism, world = body.robot, body.metabolism, body.world
+        chosen, chosen_time = None, None
+        for cycle in range(n_cycles):
+            percept = body.perceive()
+            if cfg.stop_on_resource and (percept.on_e or percept.on_ep):
+                chosen = "E" if percept.on_e else "Ep"
+                chosen_time = percept.time_s
+                break
+            rho = motivation.rho
+            full, to_fc = compute_saliences(percept, rho, selector.feedback, sal_params)
+            if off.any():
+                full[off] = 0.0
+                to_fc[off] = 0.0
+            decision = selector.decide(full, percept, fc_input=to_fc)
+            if off.any():
+                decision = Decision(decision.gpi, np.where(off, 0.0, decision.efficiencies),
+                                    decision.active & ~off)
+            outcome = arbitrate(decision, percept, repertoire)
+            robot.set_velocity(outcome.command.v, outcome.command.omega)
+            if frames is not None and cycle % cfg.frame_every == 0:
+                frames.write(body.senses.last_image, robot.pose())
+            recorder.record(percept.time_s, robot.pose(), percept.E, percept.Ep, full, decision,
+                            outcome.effect, motivation.availability, rho)
+            world.step()
+            metabolism.step(dt, outcome.activity)
+            motivation.observe(percept, dt)
+            if not metabolism.alive:
+                break
+        final_pose = robot.pose()
+
+    died = not metabolism.alive
+    survival = metabolism.death_time if died else min(metabolism.time_s, duration)
+    effects = recorder.effect[:recorder.n]
+    counts = np.bincount(np.where(effects == NONE, len(ACTIONS), effects), minlength=len(EFFECT_NAMES))
+    share = counts / max(1, recorder.n)
+    a_E, a_Ep = motivation.availability
+    wall = time.perf_counter() - wall_start
+    result: dict[str, Any] = {
+        "scenario": scenario.name,
+        "scenario_file": scenario.source,
+        "seed": cfg.seed,
+        "adaptive": cfg.adaptive,
+        "selector": cfg.selector,
+        "duration_s": duration,
+        "survived": not died and not cfg.stop_on_resource,
+        "survival_time_s": survival,
+        "ep_consumed": metabolism.ep_consumed,
+        "ep_consumption_rate": metabolism.ep_consumed / survival if survival > 0 else 0.0,
+        "action_share": {name: float(v) for name, v in zip(EFFECT_NAMES, share)},
+        "cycles": recorder.n,
+        "period_counts": [list(c) for c in motivation.period_counts],  # sightings (E, Ep) per period
+        "final": {"E": metabolism.E, "Ep": metabolism.Ep, "a_E": a_E, "a_Ep": a_Ep,
+                  "rho": dict(zip(ACTIONS, map(float, motivation.rho))), "pose": list(final_pose)},
+        "layout": {"resources": [{"type": r.type, "position": list(r.position)} for r in layout.resources],
+                   "robot": {"position": list(layout.robot_position), "yaw": layout.robot_yaw}},
+        "start": {"E": scenario.robot.E if cfg.E is None else cfg.E,
+                  "Ep": scenario.robot.Ep if cfg.Ep is None else cfg.Ep},
+        "disabled": list(cfg.disabled),
+        "parameters": {"selection": params.to_dict(), "behaviour": asdict(cfg.behaviour),
+                       "body": _jsonable(asdict(cfg.body)), "fixed_rho": list(map(float, cfg.rho))
+                       if cfg.rho is not None else None},
+        "wall_time_s": wall,
+        "wall_rtf": (recorder.n * dt) / wall if wall > 0 else float("inf"),
+    }
+    if cfg.stop_on_resource:
+        result["chosen"] = chosen or "none"
+        result["time_s"] = chosen_time
+    if cfg.record is not None:
+        recorder.save(cfg.record, {k: v for k, v in result.items() if not k.startswith("wall_")})
+    return result
+
+
+def _jsonable(value):
+    if isinstance(value, Mapping):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    return value
+
+
+def without_wall_fields(result: Mapping[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in result.items() if not k.startswith("wall_")}
