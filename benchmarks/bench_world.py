@@ -63,10 +63,13 @@ def main() -> int:
     parser.add_argument("--scenario", type=Path, default=LAYOUTS / "4E1Ep.yaml")
     parser.add_argument("--seconds", type=float, default=60.0)
     parser.add_argument("--seed", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=3, help="runs; the fastest is shown (shared machine)")
     args = parser.parse_args()
-    r = measure(args.scenario, args.seconds, args.seed)
+    r = min((measure(args.scenario, args.seconds, args.seed) for _ in range(args.repeat)),
+            key=lambda run: run["total_s"])
     print(f"scenario {args.scenario.name}, seed {args.seed}: {args.seconds:g} simulated s, "
-          f"{r['cycles']} decision cycles of 100 ms, {r['physics_steps']} physics steps each")
+          f"{r['cycles']} decision cycles of 100 ms, {r['physics_steps']} physics steps each "
+          f"(fastest of {args.repeat} runs)")
     print(f"  world build          {r['build_ms']:8.2f} ms (once)")
     for part in ("physics", "camera", "vision", "rays"):
         print(f"  {part:<20} {r[part + '_ms']:8.3f} ms per cycle")

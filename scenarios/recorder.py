@@ -2,7 +2,7 @@
 
 Arrays (one row per cycle): ``time_s``, ``pose`` (x, y, yaw), ``E``, ``Ep``,
 ``saliences`` (8), ``gpi`` (8; NaN for selectors without one), ``efficiencies`` (8),
-``active`` (8, bool), ``effect`` (index in ``actions`` of the action that took effect,
+``active`` (8, bool), ``command`` (v m/s, omega rad/s sent to the wheels), ``effect`` (index in ``actions`` of the action that took effect,
 -1 for none), ``a_E``, ``a_Ep``, ``rho`` (8). ``actions`` names the channels and
 ``meta`` is the JSON of the trial's parameters and seed.
 """
@@ -32,11 +32,12 @@ class Recorder:
         self.efficiencies = np.zeros((max_cycles, N))
         self.active = np.zeros((max_cycles, N), dtype=bool)
         self.effect = np.full(max_cycles, -1, dtype=np.int8)
+        self.command = np.zeros((max_cycles, 2))
         self.a_E = np.zeros(max_cycles)
         self.a_Ep = np.zeros(max_cycles)
         self.rho = np.zeros((max_cycles, N))
 
-    def record(self, time_s, pose, E, Ep, saliences, decision, effect, availability, rho) -> None:
+    def record(self, time_s, pose, E, Ep, saliences, decision, effect, availability, rho, command) -> None:
         i = self.n
         self.time_s[i] = time_s
         self.pose[i] = pose
@@ -49,12 +50,13 @@ class Recorder:
         self.effect[i] = effect
         self.a_E[i], self.a_Ep[i] = availability
         self.rho[i] = rho
+        self.command[i] = command
         self.n = i + 1
 
     def arrays(self) -> dict[str, np.ndarray]:
         n = self.n
         names = ("time_s", "pose", "E", "Ep", "saliences", "gpi", "efficiencies", "active", "effect",
-                 "a_E", "a_Ep", "rho")
+                 "command", "a_E", "a_Ep", "rho")
         return {k: getattr(self, k)[:n] for k in names}
 
     def save(self, path: str | Path, meta: dict) -> Path:

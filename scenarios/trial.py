@@ -112,10 +112,11 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
                                     decision.active & ~off)
             outcome = arbitrate(decision, percept, repertoire)
             robot.set_velocity(outcome.command.v, outcome.command.omega)
+            pose = robot.pose()
             if frames is not None and cycle % cfg.frame_every == 0:
-                frames.write(body.senses.last_image, robot.pose())
-            recorder.record(percept.time_s, robot.pose(), percept.E, percept.Ep, full, decision,
-                            outcome.effect, motivation.availability, rho)
+                frames.write(body.senses.last_image, pose)
+            recorder.record(percept.time_s, pose, percept.E, percept.Ep, full, decision,
+                            outcome.effect, motivation.availability, rho, (outcome.command.v, outcome.command.omega))
             world.step()
             metabolism.step(dt, outcome.activity)
             motivation.observe(percept, dt)

@@ -18,6 +18,7 @@ updated in place once those are taken from the previous step.
 from __future__ import annotations
 
 from .jit import kernel
+from .numerics import clip
 
 #: Parameter vector layout: `CBGParams.vector()` lists these fields in this order.
 PARAMETERS = (
@@ -147,24 +148,24 @@ def integrate(n_steps, s_bg, s_fc, p, x, shared):
             cortical = w_fc_d * fc - w_gpe_d * gpe + w_s_d * s_bg[i]
             # Eqs. 6, 7: striatal D1 and D2 medium spiny neurons.
             v = d1 + k_d * (-d1 + (1.0 + gamma) * cortical - w_fs_d * fs + i_d)
-            x[D1, i] = min(max(v, 0.0), u_d)
+            x[D1, i] = clip(v, u_d)
             v = d2 + k_d * (-d2 + (1.0 - gamma) * cortical - w_fs_d * fs + i_d)
-            x[D2, i] = min(max(v, 0.0), u_d)
+            x[D2, i] = clip(v, u_d)
             # Eq. 9: STN.
             v = stn + k_stn * (-stn + w_fc_stn * fc - w_gpe_stn * sum_gpe + i_stn)
-            x[STN, i] = min(max(v, 0.0), u_stn)
+            x[STN, i] = clip(v, u_stn)
             # Eq. 10: GPe.
             v = gpe + k_gpe * (-gpe - w_d1_gpe * d1 - w_d2_gpe * d2 + w_stn_gpe * sum_stn + i_gpe)
-            x[GPE, i] = min(max(v, 0.0), u_gpe)
+            x[GPE, i] = clip(v, u_gpe)
             # Eq. 11: GPi/SNr, the output.
             v = gpi + k_gpi * (-gpi - w_d1_gpi * d1 + w_stn_gpi * sum_stn - w_gpe_gpi * sum_gpe + i_gpi)
-            x[GPI, i] = min(max(v, 0.0), u_gpi)
+            x[GPI, i] = clip(v, u_gpi)
             # Eq. 12: thalamus.
             v = th + k_th * (-th + w_fc_th * fc - w_trn_th * trn - w_gpi_th * gpi + i_th)
-            x[TH, i] = min(max(v, 0.0), u_th)
+            x[TH, i] = clip(v, u_th)
             # Eq. 13: frontal cortex.
             v = fc + k_fc * (-fc + s_fc[i] + w_th_fc * th)
-            x[FC, i] = min(max(v, 0.0), u_fc)
+            x[FC, i] = clip(v, u_fc)
 
-        shared[FS] = min(max(new_fs, 0.0), u_fs)
-        shared[TRN] = min(max(new_trn, 0.0), u_trn)
+        shared[FS] = clip(new_fs, u_fs)
+        shared[TRN] = clip(new_trn, u_trn)

@@ -19,6 +19,7 @@ reference code; the thalamus and TRN read FC's output y. Channels only interact 
 from __future__ import annotations
 
 from .jit import kernel
+from .numerics import clip, flush
 
 #: Parameter vector layout: `GPRParams.vector()` lists these fields in this order.
 PARAMETERS = (
@@ -114,12 +115,14 @@ def integrate(n_steps, s_bg, s_fc, p, a, y):
             a[FC, i] += k * (-fc_a + w_th_fc * y[TH, i] + s_fc[i])
             a[TRN, i] += k * (-a[TRN, i] + w_fc_trn * y[FC, i] + w_th_trn * y[TH, i] - w_gpi_trn * y[GPI, i])
 
+            for row in range(a.shape[0]):  # subnormals flushed (selection/numerics.py)
+                a[row, i] = flush(a[row, i])
             # Outputs y = clip(a + I, 0, y_max), read by the next step.
-            y[D1, i] = min(max(a[D1, i] + i_d, 0.0), y_max)
-            y[D2, i] = min(max(a[D2, i] + i_d, 0.0), y_max)
-            y[STN, i] = min(max(a[STN, i] + i_stn, 0.0), y_max)
-            y[GPE, i] = min(max(a[GPE, i] + i_gpe, 0.0), y_max)
-            y[GPI, i] = min(max(a[GPI, i] + i_gpi, 0.0), y_max)
-            y[TH, i] = min(max(a[TH, i] + i_th, 0.0), y_max)
-            y[FC, i] = min(max(a[FC, i] + i_fc, 0.0), y_max)
-            y[TRN, i] = min(max(a[TRN, i] + i_trn, 0.0), y_max)
+            y[D1, i] = clip(a[D1, i] + i_d, y_max)
+            y[D2, i] = clip(a[D2, i] + i_d, y_max)
+            y[STN, i] = clip(a[STN, i] + i_stn, y_max)
+            y[GPE, i] = clip(a[GPE, i] + i_gpe, y_max)
+            y[GPI, i] = clip(a[GPI, i] + i_gpi, y_max)
+            y[TH, i] = clip(a[TH, i] + i_th, y_max)
+            y[FC, i] = clip(a[FC, i] + i_fc, y_max)
+            y[TRN, i] = clip(a[TRN, i] + i_trn, y_max)

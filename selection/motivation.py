@@ -179,7 +179,8 @@ class AdaptiveMotivation:
     def availability(self) -> tuple[float, float]:
         """(a_E, a_Ep): mean counts of the last completed periods, or the references before any."""
         return tuple(
-            float(np.mean(self._history[r])) if self._history[r] else self.params.reference(r) for r in RESOURCES
+            sum(self._history[r]) / len(self._history[r]) if self._history[r] else self.params.reference(r)
+            for r in RESOURCES
         )
 
     @property

@@ -77,3 +77,21 @@ def test_a_100_step_cycle_of_8_channels_costs_at_most_50_microseconds(model):
     bg.step(s, 100)
     best = min(timeit.repeat(lambda: bg.step(s, 100), number=500, repeat=7)) / 500
     assert best <= 50e-6, f"{model.__name__}: {best * 1e6:.1f} µs per cycle"
+
+
+def test_a_long_silent_channel_does_not_slow_the_kernel_down():
+    """States decaying to zero are flushed before they become subnormal (selection/numerics.py)."""
+    import timeit
+
+    from selection import CBG, GPR
+
+    for model in (CBG, GPR):
+        bg = model(8)
+        s = np.array([0.38, 0, 0, 0, 0, 0, 0.9, 0.2])
+        bg.step(s, 200_000)  # 200 s: long enough for the silent channels to reach 1e-308
+        state = np.concatenate([np.ravel(a) for a in bg._state])
+        assert not ((state != 0) & (np.abs(state) < 1e-200)).any()
+        busy = min(timeit.repeat(lambda: bg.step(s, 100), number=200, repeat=3))
+        bg.reset()
+        fresh = min(timeit.repeat(lambda: bg.step(s, 100), number=200, repeat=3))
+        assert busy < 3 * fresh

@@ -1,0 +1,91 @@
+"""One survival trial of the minimal survival task (Coninx et al. §2.2).
+
+    python -m scenarios.survival --scenario scenarios/layouts/4E1Ep.yaml --seed 3 \\
+        [--adaptive] [--selector cbg|gpr|wta|ite] [--duration 1800] [--record trial.npz] \\
+        [--frames DIR] [--frame-every 10] [--figure trial.png] [--disable ReloadE] [--json]
+
+Stops at E = 0 or at the duration. ``--json`` prints one JSON object (survived,
+survival_time_s, ep_consumption_rate, action_share, seed, adaptive, scenario, the
+parameters, ...); the same seed gives the same object apart from the ``wall_*`` fields.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Sequence
+
+from robot.scenario import load_scenario
+from selection import ACTIONS, SELECTORS
+
+from .cli import ArgumentParser, UsageError, run
+from .trial import TrialConfig, run_trial
+
+
+def check_output_file(path: str | None, flag: str) -> None:
+    if path is not None and not Path(path).resolve().parent.is_dir():
+        raise UsageError(f"{flag}: the folder of {path} does not exist")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = ArgumentParser(prog="python -m scenarios.survival", description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", required=True, help="scenario YAML file")
+    parser.add_argument("--seed", type=int, default=0, help="environment seed (layout and behaviour noise)")
+    parser.add_argument("--adaptive", action="store_true", help="model A: rho adapts (default: model NA)")
+    parser.add_argument("--selector", default="cbg", choices=sorted(SELECTORS))
+    parser.add_argument("--duration", type=float, default=None, help="s (default: the scenario's)")
+    parser.add_argument("--record", default=None, help="save every cycle's signals to this .npz")
+    parser.add_argument("--frames", default=None, help="dump camera and overhead PNGs into this folder")
+    parser.add_argument("--frame-every", type=int, default=1, help="decision cycles between frames")
+    parser.add_argument("--figure", default=None, help="time-course PNG (needs no --record)")
+    parser.add_argument("--disable", action="append", default=[], metavar="ACTION",
+                        help=f"force a channel off (repeatable): {', '.join(ACTIONS)}")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    args = parser.parse_args(argv)
+    if args.seed < 0:
+        raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
+    if args.duration is not None and not args.duration > 0:
+        raise UsageError(f"--duration: must be > 0 s (got {args.duration})")
+    if args.frame_every < 1:
+        raise UsageError(f"--frame-every: must be an integer >= 1 (got {args.frame_every})")
+    for action in args.disable:
+        if action not in ACTIONS:
+            raise UsageError(f"--disable: unknown action {action!r}; allowed: {', '.join(ACTIONS)}")
+    check_output_file(args.record, "--record")
+    check_output_file(args.figure, "--figure")
+    scenario = load_scenario(args.scenario)
+
+    record = args.record
+    temp_record = None
+    if args.figure and not record:
+        import tempfile
+
+        temp_record = Path(tempfile.mkdtemp()) / "trial.npz"
+        record = temp_record
+    result = run_trial(TrialConfig(scenario, seed=args.seed, adaptive=args.adaptive, selector=args.selector,
+                                   duration_s=args.duration, disabled=tuple(args.disable), record=record,
+                                   frames=args.frames, frame_every=args.frame_every))
+    if args.figure:
+        from .figures import time_course
+        from .recorder import load_recording
+
+        model = "A" if args.adaptive else "NA"
+        time_course(load_recording(record), args.figure,
+                    f"{scenario.name}, seed {args.seed}, {args.selector.upper()} {model}")
+        if temp_record is not None:
+            temp_record.unlink()
+            temp_record.parent.rmdir()
+    if args.json:
+        print(json.dumps(result))
+    else:
+        fate = "survived" if result["survived"] else "ran out of energy"
+        print(f"{scenario.name}, seed {args.seed}, {args.selector} {'A' if args.adaptive else 'NA'}: {fate} at "
+              f"{result['survival_time_s']:.1f} s; C_Ep = {result['ep_consumption_rate']:.5f} Ep/s; "
+              f"real-time factor {result['wall_rtf']:.0f}")
+        shares = ", ".join(f"{k} {v:.1%}" for k, v in result["action_share"].items() if v > 0)
+        print(f"  time share: {shares}")
+    return 0
+
+
+if __name__ == "__main__":
+    run(main)
