@@ -1,0 +1,161 @@
+"""The behavioural choice test (Coninx et al., Figs. 5-6).
+
+    python -m scenarios.choice_test --E 0.4 --Ep 0.7 [--exposure 1E1Ep|4E1Ep|1E4Ep] [--rho FILE]
+        [--seed 0] [--selector cbg] [--time-limit 60] [--json]
+    python -m scenarios.choice_test --grid --exposure 4E1Ep [--step 0.1] [--out results/choice]
+
+The robot stands in the choice arena (``scenarios/layouts/choice.yaml``) facing one E and
+one Ep resource at equal distance, with its inner state set to (E, Ep) and its rho set to
+the values reached after exposure to a condition (``--exposure``; see
+`scenarios.exposure`), or read from a file (``--rho``), or the initial rho0 (neither),
+and then frozen. It runs until it is on one resource (blob width 45 degrees) or until the
+time limit: the resource it is on is its choice ("none" at the limit). ``--grid`` runs
+every (E, Ep) cell of a grid and writes the Fig. 6 style map (PNG) and its data (CSV).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import sys
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from robot.scenario import load_scenario
+from selection import ACTIONS, SELECTORS, load_parameters
+
+from . import LAYOUTS
+from .cli import ArgumentParser, UsageError, run
+from .exposure import CONDITIONS, exposure_rho, load_rho_file
+from .parallel import run_all
+from .trial import TrialConfig, run_trial
+
+ARENA = LAYOUTS / "choice.yaml"
+
+
+def run_cell(E: float, Ep: float, rho: Sequence[float], seed: int = 0, selector: str = "cbg",
+             time_limit: float = 60.0) -> dict:
+    """One cell: which resource the robot reaches first from (E, Ep) with frozen ``rho``."""
+    result = run_trial(TrialConfig(load_scenario(ARENA), seed=seed, selector=selector, duration_s=time_limit,
+                                   E=E, Ep=Ep, rho=list(rho), stop_on_resource=True))
+    return {"chosen": result["chosen"], "time_s": result["time_s"], "E": E, "Ep": Ep, "seed": seed,
+            "selector": selector, "rho": dict(zip(ACTIONS, map(float, rho))), "time_limit_s": time_limit,
+            "cycles": result["cycles"], "wall_time_s": result["wall_time_s"]}
+
+
+def _cell(args) -> dict:
+    return run_cell(*args)
+
+
+def grid_values(step: float) -> list[float]:
+    n = int(round(1.0 / step))
+    return [round(k * step, 10) for k in range(1, n)]
+
+
+def run_grid(rho: Sequence[float], step: float, seed: int, selector: str, time_limit: float,
+             workers: int | None = None) -> tuple[list[float], list[float], list[dict]]:
+    Es = Eps = grid_values(step)
+    jobs = [(E, Ep, list(rho), seed, selector, time_limit) for Ep in Eps for E in Es]
+    return Es, Eps, run_all(_cell, jobs, workers)
+
+
+def write_grid(out: Path, label: str, Es, Eps, cells: list[dict], meta: dict) -> dict:
+    from .figures import choice_map
+
+    out.mkdir(parents=True, exist_ok=True)
+    chosen = np.array([[next(c["chosen"] for c in cells if c["E"] == E and c["Ep"] == Ep) for E in Es]
+                       for Ep in Eps], dtype=object)
+    csv_path = out / f"choice_{label}.csv"
+    tmp = csv_path.with_name(f".{csv_path.name}.tmp")
+    with open(tmp, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["E", "Ep", "chosen", "time_s", "seed", "exposure"])
+        for c in cells:
+            w.writerow([c["E"], c["Ep"], c["chosen"], "" if c["time_s"] is None else f"{c['time_s']:.1f}",
+                        c["seed"], label])
+    os.replace(tmp, csv_path)
+    n = len(cells)
+    summary = {"exposure": label, "cells": n,
+               "share_E": sum(c["chosen"] == "E" for c in cells) / n,
+               "share_Ep": sum(c["chosen"] == "Ep" for c in cells) / n,
+               "share_none": sum(c["chosen"] == "none" for c in cells) / n, **meta}
+    png = choice_map(Es, Eps, chosen, out / f"choice_{label}.png",
+                     f"choice after exposure to {label}: E chosen in {summary['share_E']:.0%} of cells")
+    meta_path = out / f"choice_{label}.json"
+    meta_path.write_text(json.dumps(summary, indent=1) + "\n")
+    summary["files"] = [str(csv_path), str(png), str(meta_path)]
+    return summary
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = ArgumentParser(prog="python -m scenarios.choice_test", description=__doc__.splitlines()[0])
+    parser.add_argument("--E", type=float, default=None, help="initial E in [0, 1]")
+    parser.add_argument("--Ep", type=float, default=None, help="initial Ep in [0, 1]")
+    parser.add_argument("--exposure", default=None, help=f"rho adapted to a condition: {', '.join(CONDITIONS)}")
+    parser.add_argument("--rho", default=None, help="JSON file with rho (overrides --exposure)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--selector", default="cbg", choices=sorted(SELECTORS))
+    parser.add_argument("--time-limit", type=float, default=None, help="s (default: the arena's duration)")
+    parser.add_argument("--grid", action="store_true", help="run the whole E x Ep grid")
+    parser.add_argument("--step", type=float, default=0.1, help="grid step (default 0.1: 9 x 9 cells)")
+    parser.add_argument("--out", default="results/choice", help="grid output folder")
+    parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args(argv)
+
+    if args.grid:
+        if args.E is not None or args.Ep is not None:
+            raise UsageError("--grid runs every (E, Ep) cell: give no --E / --Ep with it")
+        if not (0.0 < args.step <= 0.5) or abs(1.0 / args.step - round(1.0 / args.step)) > 1e-9:
+            raise UsageError(f"--step: must divide 1 into whole steps, e.g. 0.1, 0.2, 0.25 (got {args.step})")
+    else:
+        for name in ("E", "Ep"):
+            value = getattr(args, name)
+            if value is None:
+                raise UsageError(f"--{name}: required (a number in [0, 1]), or use --grid")
+            if not (math.isfinite(value) and 0.0 <= value <= 1.0):
+                raise UsageError(f"--{name}: must be a number in [0, 1] (got {value})")
+    if args.seed < 0:
+        raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
+    arena = load_scenario(ARENA)
+    time_limit = arena.duration_s if args.time_limit is None else args.time_limit
+    if not time_limit > 0:
+        raise UsageError(f"--time-limit: must be > 0 s (got {time_limit})")
+    if args.rho is not None:
+        rho, label = load_rho_file(args.rho), Path(args.rho).stem
+    elif args.exposure is not None:
+        rho, label = [exposure_rho(args.exposure)["rho"][a] for a in ACTIONS], args.exposure
+    else:
+        rho, label = list(load_parameters().motivation.rho0), "rho0"
+
+    if args.grid:
+        Es, Eps, cells = run_grid(rho, args.step, args.seed, args.selector, time_limit, args.workers)
+        summary = write_grid(Path(args.out), label, Es, Eps, cells,
+                             {"seed": args.seed, "selector": args.selector, "time_limit_s": time_limit,
+                              "rho": dict(zip(ACTIONS, rho)), "step": args.step})
+        if args.json:
+            print(json.dumps(summary))
+        else:
+            print(f"exposure {label}: E chosen in {summary['share_E']:.0%} of {summary['cells']} cells, "
+                  f"Ep in {summary['share_Ep']:.0%}, none in {summary['share_none']:.0%}")
+            for f in summary["files"]:
+                print(f"  {f}")
+        return 0
+
+    cell = run_cell(args.E, args.Ep, rho, args.seed, args.selector, time_limit)
+    cell["exposure"] = label
+    if args.json:
+        print(json.dumps(cell))
+    elif cell["chosen"] == "none":
+        print(f"E={args.E:g}, Ep={args.Ep:g}, rho {label}: no resource reached within {time_limit:g} s")
+    else:
+        print(f"E={args.E:g}, Ep={args.Ep:g}, rho {label}: chose {cell['chosen']} after {cell['time_s']:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    run(main)
