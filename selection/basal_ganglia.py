@@ -29,7 +29,7 @@ import numpy as np
 
 from robot.percept import Percept
 
-from .decision import Decision, check_vector
+from .decision import Decision, check_vector, trusted_decision
 
 #: Duration of the rest-level run, in Euler steps (1 s at dt = 1 ms).
 REST_STEPS = 1000
@@ -210,7 +210,9 @@ class BasalGangliaModel(ABC):
         The percept is not used: the basal ganglia see the world only through the saliences.
         """
         self.step(saliences, self.steps_per_decision, fc_input)
-        return Decision(gpi=self._gpi(), efficiencies=self.efficiencies(), active=self.active())
+        gpi = self._gpi().copy()
+        rest = self.rest_level
+        return trusted_decision(gpi, np.maximum(0.0, 1.0 - gpi / rest), gpi < rest * (1.0 - self.activity_margin))
 
     @property
     def feedback(self) -> np.ndarray:

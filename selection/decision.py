@@ -59,6 +59,17 @@ class Decision:
             object.__setattr__(self, "gpi", gpi)
 
 
+def trusted_decision(gpi: Optional[np.ndarray], efficiencies: np.ndarray, active: np.ndarray) -> Decision:
+    """A `Decision` from fresh arrays that are valid by construction (the selectors' own
+    readouts), made read-only in place: no copies and no checks on the 100 ms hot path."""
+    decision = object.__new__(Decision)
+    for name, value in (("gpi", gpi), ("efficiencies", efficiencies), ("active", active)):
+        if value is not None:
+            value.setflags(write=False)
+        object.__setattr__(decision, name, value)
+    return decision
+
+
 @runtime_checkable
 class Selector(Protocol):
     """The interface the robot loop relies on (see the module docstring)."""
