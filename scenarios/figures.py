@@ -92,3 +92,29 @@ def choice_map(E_values: Sequence[float], Ep_values: Sequence[float], chosen: np
                        Patch(color=cmap(2), label="none")], loc="upper left", bbox_to_anchor=(1.01, 1),
               fontsize=8)
     return _save(fig, path)
+
+
+def main(argv=None) -> int:
+    """python -m scenarios.figures RECORDING.npz --out trial.png: a recording's time course."""
+    from .cli import ArgumentParser, UsageError
+    from .recorder import load_recording
+
+    parser = ArgumentParser(prog="python -m scenarios.figures", description="time course of a recorded trial")
+    parser.add_argument("recording")
+    parser.add_argument("--out", required=True)
+    args = parser.parse_args(argv)
+    try:
+        rec = load_recording(args.recording)
+    except (OSError, ValueError, KeyError) as err:
+        raise UsageError(f"{args.recording}: not a trial recording ({err.__class__.__name__}: {err})") from None
+    meta = rec["meta"]
+    title = (f"{meta.get('scenario')}, seed {meta.get('seed')}, {str(meta.get('selector')).upper()} "
+             f"{'A' if meta.get('adaptive') else 'NA'}")
+    print(time_course(rec, args.out, title))
+    return 0
+
+
+if __name__ == "__main__":
+    from .cli import run
+
+    run(main)
