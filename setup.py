@@ -28,7 +28,7 @@ setup(
         "tqdm>=4.60",
     ],
     extras_require={
-        "test": ["pytest>=7.4", "hypothesis>=6.80"],
-        "distributed": ["dask>=2024.1", "distributed>=2024.1"],
+        "test": ["pytest>=7.4", "hypothesis>=6.80", "dask[distributed]>=2024.1"],
+        "distributed": ["dask[distributed]>=2024.1"],
     },
 )

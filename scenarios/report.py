@@ -1,0 +1,243 @@
+"""The report of a survival experiment, rebuilt from ``results.jsonl`` alone.
+
+    python -m scenarios.report results/table1
+
+writes ``table1.md`` and ``table1.csv`` (per condition and model: trials, mean survival
+time, mean C_Ep, survivors, Sleep share and idle share, with the paper's Table 1 values
+beside ours; two-sample Kolmogorov-Smirnov D and p between NA and A for the survival
+times, the durations of the unsuccessful runs and C_Ep) and the figures
+``survival.png``, ``consumption.png``, ``action_shares.png``. If ``choice/`` holds
+choice maps (``scenarios.experiment --choice``), their E shares are tabulated too.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+from scipy.stats import ks_2samp
+
+from .cli import ArgumentParser, UsageError, run
+from .experiment import CONDITIONS, MODELS, read_results
+from .trial import EFFECT_NAMES
+
+# Coninx et al., Table 1 and §3 (Sleep shares in the text; none given for 1E1Ep)
+PAPER = {
+    ("1E1Ep", "NA"): {"T": 926.5, "C": 0.0062, "n": 11, "sleep": None},
+    ("1E1Ep", "A"): {"T": 1092.0, "C": 0.0062, "n": 18, "sleep": None},
+    ("4E1Ep", "NA"): {"T": 1591.4, "C": 0.0060, "n": 37, "sleep": 0.174},
+    ("4E1Ep", "A"): {"T": 1504.4, "C": 0.0050, "n": 33, "sleep": 0.500},
+    ("1E4Ep", "NA"): {"T": 1559.5, "C": 0.0057, "n": 34, "sleep": 0.287},
+    ("1E4Ep", "A"): {"T": 1386.4, "C": 0.0056, "n": 29, "sleep": 0.315},
+}
+PAPER_KS = {("1E1Ep", "survival"): (0.11, 0.97), ("1E1Ep", "C_Ep"): (0.12, 0.84),
+            ("4E1Ep", "C_Ep"): (0.86, 0.001), ("1E4Ep", "C_Ep"): (0.2, 0.24)}
+
+
+def summarise(records: list[dict]) -> dict:
+    groups: dict = {}
+    for r in records:
+        groups.setdefault((r["condition"], r["model"]), []).append(r)
+    rows = {}
+    for key, rs in groups.items():
+        rs.sort(key=lambda r: r["seed"])
+        T = np.array([r["survival_time_s"] for r in rs])
+        rows[key] = {
+            "trials": len(rs),
+            "T": T, "C": np.array([r["ep_consumption_rate"] for r in rs]),
+            "survived": np.array([r["survived"] for r in rs]),
+            "sleep": float(np.mean([r["action_share"]["Sleep"] for r in rs])),
+            "none": float(np.mean([r["action_share"]["none"] for r in rs])),
+            "shares": {a: float(np.mean([r["action_share"][a] for r in rs])) for a in EFFECT_NAMES},
+            "a_E": float(np.mean([r["final"]["a_E"] for r in rs])),
+            "a_Ep": float(np.mean([r["final"]["a_Ep"] for r in rs])),
+            "seeds": [r["seed"] for r in rs],
+            "duration": rs[0]["duration_s"],
+            "selector": rs[0]["selector"],
+        }
+    return rows
+
+
+def ks(a: np.ndarray, b: np.ndarray) -> tuple[float, float] | None:
+    if len(a) < 1 or len(b) < 1:
+        return None
+    res = ks_2samp(a, b)
+    return float(res.statistic), float(res.pvalue)
+
+
+def tests(rows: dict) -> dict:
+    out = {}
+    for c in CONDITIONS:
+        if (c, "NA") not in rows or (c, "A") not in rows:
+            continue
+        na, a = rows[(c, "NA")], rows[(c, "A")]
+        out[c] = {"survival": ks(na["T"], a["T"]),
+                  "unsuccessful": ks(na["T"][~na["survived"]], a["T"][~a["survived"]]),
+                  "C_Ep": ks(na["C"], a["C"]),
+                  "n_unsuccessful": (int((~na["survived"]).sum()), int((~a["survived"]).sum()))}
+    return out
+
+
+def _fmt_ks(v) -> str:
+    if v is None:
+        return "n/a"
+    d, p = v
+    return f"D = {d:.2f}, p = {p:.3g}" if p >= 0.001 else f"D = {d:.2f}, p < 0.001"
+
+
+def _write(path: Path, text: str) -> Path:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+    return path
+
+
+def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict]) -> list[Path]:
+    header = ["condition", "model", "trials", "mean_T_survival_s", "mean_C_Ep", "n_survived", "sleep_share",
+              "idle_share", "mean_final_a_E", "mean_final_a_Ep",
+              "paper_mean_T_survival_s", "paper_mean_C_Ep", "paper_n_survived_of_50", "paper_sleep_share"]
+    lines = []
+    for c in CONDITIONS:
+        for m in MODELS:
+            if (c, m) not in rows:
+                continue
+            r, p = rows[(c, m)], PAPER[(c, m)]
+            lines.append([c, m, r["trials"], f"{r['T'].mean():.1f}", f"{r['C'].mean():.5f}",
+                          int(r["survived"].sum()), f"{r['sleep']:.3f}", f"{r['none']:.3f}",
+                          f"{r['a_E']:.2f}", f"{r['a_Ep']:.2f}", p["T"], p["C"], p["n"],
+                          "" if p["sleep"] is None else p["sleep"]])
+    tmp = out / ".table1.csv.tmp"
+    with open(tmp, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(lines)
+        for c, t in ks_results.items():
+            for name in ("survival", "unsuccessful", "C_Ep"):
+                v = t[name]
+                w.writerow([c, f"KS NA vs A: {name}", "", "" if v is None else f"{v[0]:.4f}",
+                            "" if v is None else f"{v[1]:.4g}"])
+    os.replace(tmp, out / "table1.csv")
+
+    any_row = next(iter(rows.values()))
+    md = ["# Table 1, reproduced",
+          "",
+          f"Selector {any_row['selector'].upper()}, trials of at most {any_row['duration']:g} s; each row's "
+          "environments are seeds "
+          f"{min(any_row['seeds'])}..{max(any_row['seeds'])}, run with model NA (rho frozen) and model A (rho "
+          "adapts) on the same layouts. Paper values (Coninx et al., Table 1 and §3) in brackets; the paper ran "
+          "50 environments per condition.",
+          "",
+          "| resources | model | trials | ⟨T_survival⟩ (s) | ⟨C_Ep⟩ (Ep/s) | n_survival | Sleep share | idle share |",
+          "|---|---|---|---|---|---|---|---|"]
+    for c in CONDITIONS:
+        for m in MODELS:
+            if (c, m) not in rows:
+                continue
+            r, p = rows[(c, m)], PAPER[(c, m)]
+            ps = "" if p["sleep"] is None else f" [{p['sleep']:.1%}]"
+            md.append(f"| {c} | {m} | {r['trials']} | {r['T'].mean():.1f} [{p['T']}] | {r['C'].mean():.4f} "
+                      f"[{p['C']}] | {int(r['survived'].sum())}/{r['trials']} [{p['n']}/50] | {r['sleep']:.1%}{ps} | "
+                      f"{r['none']:.1%} |")
+    md += ["", "Idle share: the time no channel was selected (the robot stands still at the waking rate); "
+           "the paper reports none.", "",
+           "## Kolmogorov–Smirnov tests, NA vs A (two-sample, two-sided, scipy.stats.ks_2samp)", "",
+           "| resources | survival times | survival times of the unsuccessful runs (n NA, n A) | C_Ep |",
+           "|---|---|---|---|"]
+    for c, t in ks_results.items():
+        ps = PAPER_KS.get((c, "survival"))
+        pc = PAPER_KS.get((c, "C_Ep"))
+        paper_s = f" [D = {ps[0]}, p = {ps[1]}]" if ps else ""
+        paper_c = f" [D = {pc[0]}, p {'<' if pc[1] <= 0.001 else '='} {pc[1]}]" if pc else ""
+        n_na, n_a = t["n_unsuccessful"]
+        md.append(f"| {c} | {_fmt_ks(t['survival'])}{paper_s} | {_fmt_ks(t['unsuccessful'])} ({n_na}, {n_a}) | "
+                  f"{_fmt_ks(t['C_Ep'])}{paper_c} |")
+    md += ["", "The paper reports the survival-time test only for 1E1Ep and, for the unsuccessful runs, only "
+           "that none differed significantly.", "",
+           "## Action shares (mean share of the time each action took effect)", "",
+           "| resources | model | " + " | ".join(any_row["shares"]) + " |",
+           "|---|---|" + "---|" * len(any_row["shares"])]
+    for c in CONDITIONS:
+        for m in MODELS:
+            if (c, m) in rows:
+                md.append(f"| {c} | {m} | " + " | ".join(f"{v:.1%}" for v in rows[(c, m)]["shares"].values()) + " |")
+    if choice:
+        md += ["", "## Behavioural choice test (Fig. 6)", "",
+               "Share of the 9 × 9 (E, Ep) cells in which the robot chose each resource, by exposure "
+               "(rho0 is the initial rho, before any exposure).", "",
+               "| exposure | E chosen | Ep chosen | none |", "|---|---|---|---|"]
+        for s in choice:
+            md.append(f"| {s['exposure']} | {s['share_E']:.0%} | {s['share_Ep']:.0%} | {s['share_none']:.0%} |")
+    return [out / "table1.csv", _write(out / "table1.md", "\n".join(md) + "\n")]
+
+
+def write_figures(out: Path, rows: dict) -> list[Path]:
+    from .figures import ACTION_COLOURS, _save, plt
+
+    paths = []
+    conditions = [c for c in CONDITIONS if (c, "NA") in rows or (c, "A") in rows]
+    for name, key, label in (("survival.png", "T", "survival time (s)"),
+                             ("consumption.png", "C", "C_Ep (Ep consumed per second alive)")):
+        fig, axes = plt.subplots(1, len(conditions), figsize=(4.2 * len(conditions), 3.4), squeeze=False)
+        for ax, c in zip(axes[0], conditions):
+            for m, colour in (("NA", "#636363"), ("A", "#e6550d")):
+                if (c, m) not in rows:
+                    continue
+                v = np.sort(rows[(c, m)][key])
+                ax.step(v, np.arange(1, len(v) + 1) / len(v), where="post", color=colour, label=f"{m} (n={len(v)})")
+            ax.set_title(c)
+            ax.set_xlabel(label)
+            ax.set_ylabel("cumulative share of trials")
+            ax.legend(fontsize=8, loc="upper left")
+        paths.append(_save(fig, out / name))
+    fig, ax = plt.subplots(figsize=(9, 3.8))
+    labels, bottom = [], None
+    keys = [(c, m) for c in conditions for m in MODELS if (c, m) in rows]
+    actions = list(rows[keys[0]]["shares"])
+    x = np.arange(len(keys))
+    bottom = np.zeros(len(keys))
+    for a in actions:
+        v = np.array([rows[k]["shares"][a] for k in keys])
+        ax.bar(x, v, bottom=bottom, color=ACTION_COLOURS.get(a, "k"), label=a, width=0.7)
+        bottom += v
+    ax.set_xticks(x, [f"{c}\n{m}" for c, m in keys])
+    ax.set_ylabel("share of time")
+    ax.legend(fontsize=7, ncol=1, loc="upper left", bbox_to_anchor=(1.01, 1))
+    paths.append(_save(fig, out / "action_shares.png"))
+    return paths
+
+
+def build_report(out: Path) -> list[Path]:
+    out = Path(out)
+    records = [r for r in read_results(out / "results.jsonl") if "error" not in r]
+    if not records:
+        raise UsageError(f"{out / 'results.jsonl'}: no finished trial to report")
+    rows = summarise(records)
+    ks_results = tests(rows)
+    choice = []
+    for label in ("rho0", *CONDITIONS):
+        path = out / "choice" / f"choice_{label}.json"
+        if path.exists():
+            choice.append(json.loads(path.read_text()))
+    paths = write_tables(out, rows, ks_results, choice)
+    paths += write_figures(out, rows)
+    return paths
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = ArgumentParser(prog="python -m scenarios.report", description=__doc__.splitlines()[0])
+    parser.add_argument("dir", help="an experiment folder holding results.jsonl")
+    args = parser.parse_args(argv)
+    out = Path(args.dir)
+    if not (out / "results.jsonl").is_file():
+        raise UsageError(f"{out}: no results.jsonl here (run scenarios.experiment --out {out} first)")
+    for path in build_report(out):
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    run(main)
