@@ -153,3 +153,14 @@ def test_bad_rho_file_names_the_file_and_the_key(tmp_path):
     bad.write_text(json.dumps({"rho": {"WanderEp": 0.5}}))
     res = run_cli("scenarios.choice_test", "--E", "0.5", "--Ep", "0.5", "--rho", str(bad))
     assert res.returncode == 2 and f"{bad}: rho: missing ApproachEp" in res.stderr
+
+
+def test_a_bad_selection_override_in_a_scenario_is_one_line_and_exit_2(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: b\nresources: {random: {E: 1, Ep: 1}}\nselection: {saliences: {weights: {Dance: 1}}}\n")
+    res = run_cli("scenarios.survival", "--scenario", str(bad), "--duration", "5", "--record",
+                  str(tmp_path / "t.npz"))
+    assert res.returncode == 2, res.stderr
+    line = res.stderr.strip()
+    assert "\n" not in line and line.startswith(f"error: {bad}: selection: ") and "'Dance'" in line
+    assert "allowed" in line and not (tmp_path / "t.npz").exists()
