@@ -18,7 +18,7 @@ class BodyParams:
     clocks: Clocks = field(default_factory=Clocks)
     drive: DriveParams = field(default_factory=DriveParams)
     senses: SensesParams = field(default_factory=SensesParams)
-    solver_iterations: int = 15  # Bullet default 50; see the README, "Speed"
+    solver_iterations: int = 30  # Bullet default 50; see the README, "Speed"
     render_walls: bool = False  # see robot/world.py: a speed choice that hides nothing
 
 

@@ -36,7 +36,7 @@ OBSTACLE_RGBA = (0.45, 0.4, 0.35, 1.0)
 
 class World:
     def __init__(self, scenario: Scenario, layout: Layout, clocks: Clocks | None = None,
-                 drive: DriveParams | None = None, gui: bool = False, solver_iterations: int = 10,
+                 drive: DriveParams | None = None, gui: bool = False, solver_iterations: int = 30,
                  render_walls: bool = False):
         self.scenario, self.layout = scenario, layout
         self.clocks = clocks or Clocks()
@@ -48,8 +48,9 @@ class World:
         pb.resetSimulation(physicsClientId=c)
         pb.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
         pb.setTimeStep(self.clocks.physics_dt, physicsClientId=c)
-        # 10 iterations instead of Bullet's 50 halve the cost of a step; the robot's few
-        # contacts converge well before (the drive fidelity tests hold, see the README).
+        # Fewer iterations than Bullet's 50 make a step cheaper, but the sequential-impulse
+        # solver then favours one wheel: heading drift over 5 m of straight driving was
+        # 2.6 deg at 10 iterations, 1.9 at 15, 0.64 at 30, 0.18 at 50 (README, "Speed").
         pb.setPhysicsEngineParameter(numSolverIterations=solver_iterations, physicsClientId=c)
         if gui:
             pb.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0, physicsClientId=c)

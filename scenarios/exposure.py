@@ -14,8 +14,9 @@ Computing it takes a minute, so it is kept:
 3. otherwise it is computed and cached.
 
 A stored file is used only if its ``fingerprint`` (a hash of every parameter that shapes
-the exposure: selection and behaviour parameters, duration and seeds) matches the
-current one, so changing a parameter can never silently reuse stale rho.
+the exposure) matches the current one, so changing a parameter can never silently reuse stale rho.
+The fingerprint covers the selection and behaviour parameters, the body (physics, camera,
+rays: `robot.body.BodyParams`), the seeds and the duration.
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from typing import Sequence
 import numpy as np
 
 from behaviours.params import BehaviourParams
+from robot.body import BodyParams
 from robot.scenario import load_scenario
 from selection import ACTIONS, load_parameters
 
@@ -48,7 +50,7 @@ DEFAULT_DURATION = 1800.0
 
 def fingerprint(seeds: int, duration: float) -> str:
     data = {"selection": load_parameters().to_dict(), "behaviour": asdict(BehaviourParams()),
-            "seeds": seeds, "duration": duration, "version": 1}
+            "body": asdict(BodyParams()), "seeds": seeds, "duration": duration, "version": 2}
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
 
 

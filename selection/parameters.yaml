@@ -72,9 +72,9 @@ motivation:
                            #   sum of max(n_t - n_(t-1), 0); frames: decision cycles with the colour seen
   # Reference availabilities, sightings per period in (1 E, 1 Ep) with rho0.
   # Measured, not chosen: `python -m scenarios.calibrate --seeds 20 --write` (model NA in
-  # 1E1Ep, seeds 100000-100019, 30 min, 1398 periods; sd about 0.7 per period) wrote them.
-  a_ref_E: 0.5401
-  a_ref_Ep: 0.5057
+  # 1E1Ep, seeds 100000-100019, 30 min, 1315 periods; sd about 0.6 per period) wrote them.
+  a_ref_E: 0.4905
+  a_ref_Ep: 0.4806
   # Linear rho laws [seed: linear; slopes and bounds ours]:
   #   rho_WanderX, rho_ApproachX = clip(rho0 - k_appetitive (a_X / a_ref_X - 1), rho_min, rho_max)
   #   rho_Sleep = clip(rho0 + k_sleep ((a_E / a_ref_E - 1) + (a_Ep / a_ref_Ep - 1)), rho_min, rho_max)
