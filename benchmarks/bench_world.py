@@ -58,13 +58,45 @@ def measure(scenario_path: Path, seconds: float, seed: int) -> dict[str, float]:
             "physics_steps": world.clocks.physics_steps_per_decision}
 
 
+def solver_sweep(iterations=(10, 15, 20, 30, 50), metres: float = 5.0) -> list[tuple[int, float, float]]:
+    """(iterations, heading drift in degrees after ``metres`` of straight driving, physics ms
+    per decision cycle) for each solver setting."""
+    import math
+
+    from robot.body import BodyParams
+    from robot.scenario import scenario_from_dict
+
+    scenario = scenario_from_dict({"name": "straight", "resources": {"random": {"E": 1}},
+                                   "robot": {"position": [-6.0, 0.0], "yaw_deg": 0.0}})
+    rows = []
+    for n in iterations:
+        with Body(scenario, scenario.layout(streams(0).layout), BodyParams(solver_iterations=n)) as body:
+            body.robot.set_velocity(0.4, 0.0)
+            x0, cycles, spent = body.robot.pose()[0], 0, 0.0
+            while body.robot.pose()[0] - x0 < metres:
+                t = time.perf_counter()
+                body.world.step()
+                spent += time.perf_counter() - t
+                cycles += 1
+            rows.append((n, abs(math.degrees(body.robot.pose()[2])), spent / cycles * 1e3))
+    return rows
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", type=Path, default=LAYOUTS / "4E1Ep.yaml")
     parser.add_argument("--seconds", type=float, default=60.0)
     parser.add_argument("--seed", type=int, default=3)
     parser.add_argument("--repeat", type=int, default=3, help="runs; the fastest is shown (shared machine)")
+    parser.add_argument("--solver-sweep", action="store_true",
+                        help="heading drift over 5 m and physics cost for 10 to 50 solver iterations")
     args = parser.parse_args()
+    if args.solver_sweep:
+        print("| solver iterations | heading drift over 5 m | physics per 100 ms cycle |")
+        print("|---|---|---|")
+        for n, drift, ms in solver_sweep():
+            print(f"| {n} | {drift:.2f} deg | {ms:.3f} ms |")
+        return 0
     r = min((measure(args.scenario, args.seconds, args.seed) for _ in range(args.repeat)),
             key=lambda run: run["total_s"])
     print(f"scenario {args.scenario.name}, seed {args.seed}: {args.seconds:g} simulated s, "

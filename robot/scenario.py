@@ -107,6 +107,7 @@ class Scenario:
     duration_s: float = 1800.0
     metabolism: MetabolismParams = MetabolismParams()
     selection: Mapping[str, Any] = field(default_factory=dict)  # overrides, checked by selection
+    selector: str | None = None  # a selector name (selection.SELECTORS), checked by the loop
     source: str = "<scenario>"
 
     # -- resolution -------------------------------------------------------------------------
@@ -234,7 +235,8 @@ def _range_text(lo, hi, lo_open) -> str:
     return ""
 
 
-TOP_KEYS = ("name", "arena", "obstacles", "resources", "robot", "duration_s", "metabolism", "selection")
+TOP_KEYS = ("name", "arena", "obstacles", "resources", "robot", "duration_s", "metabolism", "selection",
+            "selector")
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -338,9 +340,10 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
     if not isinstance(selection, dict):
         raise top.fail("selection", f"must be a mapping of selection-parameter overrides (got {_kind(selection)})")
 
+    selector = top.text("selector", "cbg") if "selector" in top.data else None
     return Scenario(name=name, arena=arena, obstacles=tuple(obstacles), resources=resources, robot=start,
                     duration_s=top.number("duration_s", 1800.0, lo=0.0, lo_open=True),
-                    metabolism=metabolism, selection=selection, source=source)
+                    metabolism=metabolism, selection=selection, selector=selector, source=source)
 
 
 def _inside(source: str, key: str, xy: tuple[float, float], half: float, margin: float) -> None:

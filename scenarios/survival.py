@@ -32,7 +32,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--scenario", required=True, help="scenario YAML file")
     parser.add_argument("--seed", type=int, default=0, help="environment seed (layout and behaviour noise)")
     parser.add_argument("--adaptive", action="store_true", help="model A: rho adapts (default: model NA)")
-    parser.add_argument("--selector", default="cbg", choices=sorted(SELECTORS))
+    parser.add_argument("--selector", default=None, choices=sorted(SELECTORS),
+                        help="default: the scenario's selector:, else cbg")
     parser.add_argument("--duration", type=float, default=None, help="s (default: the scenario's)")
     parser.add_argument("--record", default=None, help="save every cycle's signals to this .npz")
     parser.add_argument("--frames", default=None, help="dump camera and overhead PNGs into this folder")
@@ -71,7 +72,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         model = "A" if args.adaptive else "NA"
         time_course(load_recording(record), args.figure,
-                    f"{scenario.name}, seed {args.seed}, {args.selector.upper()} {model}")
+                    f"{scenario.name}, seed {args.seed}, {result['selector'].upper()} {model}")
         if temp_record is not None:
             temp_record.unlink()
             temp_record.parent.rmdir()
@@ -79,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(json.dumps(result))
     else:
         fate = "survived" if result["survived"] else "ran out of energy"
-        print(f"{scenario.name}, seed {args.seed}, {args.selector} {'A' if args.adaptive else 'NA'}: {fate} at "
+        print(f"{scenario.name}, seed {args.seed}, {result['selector']} {'A' if args.adaptive else 'NA'}: {fate} at "
               f"{result['survival_time_s']:.1f} s; C_Ep = {result['ep_consumption_rate']:.5f} Ep/s; "
               f"real-time factor {result['wall_rtf']:.0f}")
         shares = ", ".join(f"{k} {v:.1%}" for k, v in result["action_share"].items() if v > 0)

@@ -31,7 +31,7 @@ from robot.errors import ScenarioError
 from robot.frames import FrameWriter
 from robot.scenario import Scenario
 from selection import ACTIONS, AdaptiveMotivation, Decision, ParameterError, compute_saliences, load_parameters
-from selection import make_selector
+from selection import SELECTORS, make_selector
 
 from .arbitration import NONE, arbitrate
 from .recorder import Recorder
@@ -45,7 +45,7 @@ class TrialConfig:
     scenario: Scenario
     seed: int = 0
     adaptive: bool = False
-    selector: str = "cbg"
+    selector: str | None = None  # default: the scenario's ``selector:``, else "cbg"
     duration_s: float | None = None  # default: the scenario's
     E: float | None = None  # start state; default: the scenario's
     Ep: float | None = None
@@ -72,17 +72,32 @@ def selection_parameters(scenario: Scenario):
         raise ScenarioError(scenario.source, "selection", str(err).removeprefix("overrides: ")) from None
 
 
+def selector_name(cfg: TrialConfig) -> str:
+    """The flag's selector, else the scenario's, else the CBG; unknown names are refused."""
+    if cfg.selector is not None:
+        name = cfg.selector
+        if name not in SELECTORS:
+            raise ValueError(f"unknown selector {name!r}; allowed: {', '.join(sorted(SELECTORS))}")
+        return name
+    name = cfg.scenario.selector or "cbg"
+    if name not in SELECTORS:
+        raise ScenarioError(cfg.scenario.source, "selector",
+                            f"unknown selector {name!r}; allowed: {', '.join(sorted(SELECTORS))}")
+    return name
+
+
 def run_trial(cfg: TrialConfig) -> dict[str, Any]:
     wall_start = time.perf_counter()
     scenario = cfg.scenario
     params = selection_parameters(scenario)
+    selector_used = selector_name(cfg)
     rng = streams(cfg.seed)
     layout = scenario.layout(rng.layout)
     duration = scenario.duration_s if cfg.duration_s is None else cfg.duration_s
     dt = cfg.body.clocks.decision_dt
     n_cycles = int(math.ceil(duration / dt - 1e-9))
 
-    selector = make_selector(cfg.selector, len(ACTIONS))
+    selector = make_selector(selector_used, len(ACTIONS))
     motivation = AdaptiveMotivation(params.motivation, adaptive=cfg.adaptive)
     if cfg.rho is not None:
         motivation.set_rho(cfg.rho, freeze=True)
@@ -136,7 +151,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
         "scenario_file": scenario.source,
         "seed": cfg.seed,
         "adaptive": cfg.adaptive,
-        "selector": cfg.selector,
+        "selector": selector_used,
         "duration_s": duration,
         "survived": not died and not cfg.stop_on_resource,
         "survival_time_s": survival,

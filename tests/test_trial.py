@@ -164,3 +164,16 @@ def test_a_bad_selection_override_in_a_scenario_is_one_line_and_exit_2(tmp_path)
     line = res.stderr.strip()
     assert "\n" not in line and line.startswith(f"error: {bad}: selection: ") and "'Dance'" in line
     assert "allowed" in line and not (tmp_path / "t.npz").exists()
+
+
+def test_a_scenario_can_pick_the_selector_and_a_flag_overrides_it(tmp_path):
+    path = tmp_path / "ite.yaml"
+    path.write_text("name: ite\nresources: {random: {E: 1, Ep: 1}}\nselector: ite\n")
+    scenario = load_scenario(path)
+    assert run_trial(TrialConfig(scenario, seed=0, duration_s=5))["selector"] == "ite"
+    assert run_trial(TrialConfig(scenario, seed=0, duration_s=5, selector="gpr"))["selector"] == "gpr"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: b\nresources: {random: {E: 1, Ep: 1}}\nselector: basal\n")
+    res = run_cli("scenarios.survival", "--scenario", str(bad), "--duration", "5")
+    assert res.returncode == 2
+    assert res.stderr.strip() == f"error: {bad}: selector: unknown selector 'basal'; allowed: cbg, gpr, ite, wta"
