@@ -2,7 +2,7 @@
 
     python benchmarks/bench_trial.py [--seconds 600] [--repeat 3]
 
-- trial: `scenarios.trial.run_trial` (4E1Ep, seed 3, model A, CBG): senses, saliences,
+- trial: `scenarios.trial.run_trial` (4E1Ep, seed 1, model A, CBG): senses, saliences,
   CBG, arbitration, behaviours, physics, metabolism, adaptation, recorder;
 - floor: the same world, physics rate, camera and ray schedule (``Body.perceive`` every
   100 ms, then one cycle of physics) with no selection and no behaviours: the wheel
@@ -75,7 +75,7 @@ def choice_cell_seconds() -> float:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=600.0)
-    parser.add_argument("--seed", type=int, default=3)
+    parser.add_argument("--seed", type=int, default=1, help="4E1Ep seed (1: model A survives the 10 minutes)")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--no-cli", action="store_true", help="skip the choice-test cell timing")
     args = parser.parse_args()

@@ -51,10 +51,10 @@ motivation:
   # Why so steep: the CBG (8 channels, paper configuration) selects a lone channel only
   # when its salience exceeds about 0.27, and a channel of 0.38 (2008's Wander) loses to
   # one of 0.6 or more. The products of the s_i forms are small when a need is partly met
-  # (ReloadE at E = 0.85, Ep = 0.5: s = 0.075), so with rho = 0.5 the robot idled, left
-  # reloads half done and starved (0/10 survived in 1E1Ep, 900 s trials); with the values
-  # below 17/20 survive 30 min (README, "Calibration"). 2008 reached the same steepness
-  # with tanh(8x) sigmoids around each factor.
+  # (ReloadE at E = 0.85, Ep = 0.5: s = 0.075), so with rho = 0.5 the robot idles, leaves
+  # reloads half done and starves (0 of 20 seeds survive 30 min of 1E1Ep:
+  # scenarios/layouts/1E1Ep_linear_rho.yaml); with the values below 17 of 20 survive
+  # (scenarios.calibrate). 2008 reached the same steepness with tanh(8x) sigmoids.
   rho0:
     WanderEp: 0.85         # fixed points of the adaptation: the rho laws move these...
     ApproachEp: 0.8
