@@ -103,6 +103,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
         motivation.set_rho(cfg.rho, freeze=True)
     repertoire = Repertoire(rng.behaviour, cfg.behaviour, dt)
     off = np.array([a in cfg.disabled for a in ACTIONS])
+    any_off = bool(off.any())
     recorder = Recorder(n_cycles)
     sal_params = params.saliences
 
@@ -118,11 +119,11 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
                 break
             rho = motivation.rho
             full, to_fc = compute_saliences(percept, rho, selector.feedback, sal_params)
-            if off.any():
+            if any_off:
                 full[off] = 0.0
                 to_fc[off] = 0.0
             decision = selector.decide(full, percept, fc_input=to_fc)
-            if off.any():
+            if any_off:
                 decision = Decision(decision.gpi, np.where(off, 0.0, decision.efficiencies),
                                     decision.active & ~off)
             outcome = arbitrate(decision, percept, repertoire)
