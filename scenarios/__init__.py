@@ -3,3 +3,5 @@
 from pathlib import Path
 
 LAYOUTS = Path(__file__).resolve().parent / "layouts"
+#: The resource conditions of the paper's Table 1, each a layout in LAYOUTS.
+CONDITIONS = ("1E1Ep", "4E1Ep", "1E4Ep")

@@ -20,24 +20,19 @@ from typing import Sequence
 
 import numpy as np
 
-from robot.scenario import load_scenario
 from selection.params_io import DEFAULT_PARAMETER_FILE
 
-from . import LAYOUTS
 from .cli import ArgumentParser, UsageError, run
+from .files import write_text
 from .parallel import run_all
-from .trial import TrialConfig, run_trial
+from .experiment import TrialKey, run_one
 
 SEED_OFFSET = 100_000  # calibration seeds never coincide with the experiments' 0..N-1
 
 
-def _trial(args: tuple[int, float]) -> dict:
-    seed, duration = args
-    return run_trial(TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), seed=seed, duration_s=duration))
-
-
 def measure(seeds: int, duration: float, workers: int | None = None) -> dict:
-    results = run_all(_trial, [(SEED_OFFSET + k, duration) for k in range(seeds)], workers)
+    keys = [TrialKey("1E1Ep", SEED_OFFSET + k, "NA", "cbg", duration) for k in range(seeds)]
+    results = run_all(run_one, keys, workers)
     counts = np.array([c for r in results for c in r["period_counts"]], dtype=float)
     if counts.size == 0:
         raise UsageError("no 25 s period completed; use a longer --duration")
@@ -53,9 +48,7 @@ def write_references(values: dict, path: Path = DEFAULT_PARAMETER_FILE) -> None:
         text, n = re.subn(rf"^(\s*{key}:\s*)[-+0-9.eE]+", rf"\g<1>{values[key]:.4f}", text, count=1, flags=re.M)
         if n != 1:
             raise RuntimeError(f"{path}: no line '{key}: <number>' to replace")
-    tmp = path.with_suffix(".yaml.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
+    write_text(path, text)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

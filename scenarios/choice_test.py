@@ -18,19 +18,19 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
-import sys
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 
 from robot.scenario import load_scenario
-from selection import ACTIONS, SELECTORS, load_parameters
+from selection import ACTIONS, SELECTORS
 
 from . import LAYOUTS
 from .cli import ArgumentParser, UsageError, run
-from .exposure import CONDITIONS, exposure_rho, load_rho_file
+from . import CONDITIONS
+from .exposure import load_rho_file, rho_for
+from .files import atomic_path, write_text
 from .parallel import run_all
 from .trial import TrialConfig, run_trial
 
@@ -63,21 +63,29 @@ def run_grid(rho: Sequence[float], step: float, seed: int, selector: str, time_l
     return Es, Eps, run_all(_cell, jobs, workers)
 
 
+def choice_grid(out: Path, label: str, rho: Sequence[float], step: float = 0.1, seed: int = 0,
+                selector: str = "cbg", time_limit: float = 60.0, workers: int | None = None) -> dict:
+    """Run the grid for ``rho`` and write its map (PNG), data (CSV) and summary (JSON) into
+    ``out`` as ``choice_<label>.*``; return the summary (shares of each choice, files)."""
+    Es, Eps, cells = run_grid(rho, step, seed, selector, time_limit, workers)
+    meta = {"seed": seed, "selector": selector, "time_limit_s": time_limit, "rho": dict(zip(ACTIONS, rho)),
+            "step": step}
+    return write_grid(out, label, Es, Eps, cells, meta)
+
+
 def write_grid(out: Path, label: str, Es, Eps, cells: list[dict], meta: dict) -> dict:
     from .figures import choice_map
 
     out.mkdir(parents=True, exist_ok=True)
-    chosen = np.array([[next(c["chosen"] for c in cells if c["E"] == E and c["Ep"] == Ep) for E in Es]
-                       for Ep in Eps], dtype=object)
+    by_cell = {(c["E"], c["Ep"]): c["chosen"] for c in cells}
+    chosen = np.array([[by_cell[(E, Ep)] for E in Es] for Ep in Eps], dtype=object)
     csv_path = out / f"choice_{label}.csv"
-    tmp = csv_path.with_name(f".{csv_path.name}.tmp")
-    with open(tmp, "w", newline="") as fh:
+    with atomic_path(csv_path) as tmp, open(tmp, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["E", "Ep", "chosen", "time_s", "seed", "exposure"])
         for c in cells:
             w.writerow([c["E"], c["Ep"], c["chosen"], "" if c["time_s"] is None else f"{c['time_s']:.1f}",
                         c["seed"], label])
-    os.replace(tmp, csv_path)
     n = len(cells)
     summary = {"exposure": label, "cells": n,
                "share_E": sum(c["chosen"] == "E" for c in cells) / n,
@@ -86,7 +94,7 @@ def write_grid(out: Path, label: str, Es, Eps, cells: list[dict], meta: dict) ->
     png = choice_map(Es, Eps, chosen, out / f"choice_{label}.png",
                      f"choice after exposure to {label}: E chosen in {summary['share_E']:.0%} of cells")
     meta_path = out / f"choice_{label}.json"
-    meta_path.write_text(json.dumps(summary, indent=1) + "\n")
+    write_text(meta_path, json.dumps(summary, indent=1) + "\n")
     summary["files"] = [str(csv_path), str(png), str(meta_path)]
     return summary
 
@@ -127,16 +135,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError(f"--time-limit: must be > 0 s (got {time_limit})")
     if args.rho is not None:
         rho, label = load_rho_file(args.rho), Path(args.rho).stem
-    elif args.exposure is not None:
-        rho, label = [exposure_rho(args.exposure)["rho"][a] for a in ACTIONS], args.exposure
     else:
-        rho, label = list(load_parameters().motivation.rho0), "rho0"
+        label = args.exposure or "rho0"
+        rho = rho_for(label)
 
     if args.grid:
-        Es, Eps, cells = run_grid(rho, args.step, args.seed, args.selector, time_limit, args.workers)
-        summary = write_grid(Path(args.out), label, Es, Eps, cells,
-                             {"seed": args.seed, "selector": args.selector, "time_limit_s": time_limit,
-                              "rho": dict(zip(ACTIONS, rho)), "step": args.step})
+        summary = choice_grid(Path(args.out), label, rho, args.step, args.seed, args.selector, time_limit,
+                              args.workers)
         if args.json:
             print(json.dumps(summary))
         else:

@@ -32,12 +32,11 @@ from typing import Iterator, Sequence
 from robot.scenario import load_scenario
 from selection import SELECTORS
 
-from . import LAYOUTS
+from . import CONDITIONS, LAYOUTS
 from .cli import ArgumentParser, UsageError, run
 from .parallel import default_workers, imap_unordered
 from .trial import TrialConfig, run_trial
 
-CONDITIONS = ("1E1Ep", "4E1Ep", "1E4Ep")
 MODELS = {"NA": False, "A": True}
 
 
@@ -212,17 +211,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"{counts['ran']} trials run, {counts['reused']} reused from {out / 'results.jsonl'}, "
           f"{counts['crashed']} crashed (see {out / 'errors.jsonl'}); {counts['wall_s']:.0f} s")
     if args.choice:
-        from .choice_test import run_grid, write_grid
-        from .exposure import exposure_rho
-        from selection import ACTIONS, load_parameters
+        from .choice_test import choice_grid
+        from .exposure import rho_for
 
-        grids = [("rho0", list(load_parameters().motivation.rho0))]
-        grids += [(c, [exposure_rho(c)["rho"][a] for a in ACTIONS]) for c in CONDITIONS]
-        for label, rho in grids:
-            Es, Eps, cells = run_grid(rho, 0.1, 0, args.selector, 60.0, args.workers)
-            s = write_grid(out / "choice", label, Es, Eps, cells,
-                           {"seed": 0, "selector": args.selector, "time_limit_s": 60.0,
-                            "rho": dict(zip(ACTIONS, rho)), "step": 0.1})
+        for label in ("rho0", *CONDITIONS):
+            s = choice_grid(out / "choice", label, rho_for(label), selector=args.selector, workers=args.workers)
             print(f"choice after {label}: E chosen in {s['share_E']:.0%} of cells, Ep in {s['share_Ep']:.0%}")
     wall = time.time() - started
     log = JsonlAppender(out / "runs.jsonl")  # one line per invocation: what ran and how long it took

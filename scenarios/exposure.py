@@ -33,15 +33,14 @@ import numpy as np
 
 from behaviours.params import BehaviourParams
 from robot.body import BodyParams
-from robot.scenario import load_scenario
 from selection import ACTIONS, load_parameters
 
-from . import LAYOUTS
+from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, run
+from .files import write_text
 from .parallel import run_all
-from .trial import TrialConfig, run_trial
+from .experiment import TrialKey, run_one
 
-CONDITIONS = ("1E1Ep", "4E1Ep", "1E4Ep")
 SHIPPED = Path(__file__).resolve().parent / "rho"
 SEED_BASE = 200_000
 DEFAULT_SEEDS = 6
@@ -59,15 +58,10 @@ def cache_dir() -> Path:
     return Path(base) / "adaptive-motivation-cbg"
 
 
-def _trial(args) -> dict:
-    condition, seed, duration = args
-    return run_trial(TrialConfig(load_scenario(LAYOUTS / f"{condition}.yaml"), seed=seed, adaptive=True,
-                                 duration_s=duration))
-
-
 def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
             workers: int | None = None) -> dict:
-    results = run_all(_trial, [(condition, SEED_BASE + k, duration) for k in range(seeds)], workers)
+    keys = [TrialKey(condition, SEED_BASE + k, "A", "cbg", duration) for k in range(seeds)]
+    results = run_all(run_one, keys, workers)
     rho = np.mean([[r["final"]["rho"][a] for a in ACTIONS] for r in results], axis=0)
     return {
         "condition": condition,
@@ -90,9 +84,7 @@ def _read(path: Path) -> dict | None:
 
 def _write(path: Path, data: dict) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n", encoding="utf-8")
-    tmp.replace(path)
+    write_text(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
 def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
@@ -114,6 +106,13 @@ def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = D
     except OSError as err:  # a read-only home still gets its answer
         print(f"warning: could not cache the exposure ({err})", file=sys.stderr)
     return data
+
+
+def rho_for(label: str) -> list[float]:
+    """rho in channel order: "rho0" (the initial rho, no exposure) or a condition's exposure."""
+    if label == "rho0":
+        return list(load_parameters().motivation.rho0)
+    return [exposure_rho(label)["rho"][a] for a in ACTIONS]
 
 
 def load_rho_file(path: str | Path) -> list[float]:

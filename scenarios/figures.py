@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Mapping, Sequence
 
@@ -12,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .files import atomic_path  # noqa: E402
+
 ACTION_COLOURS = {
     "WanderEp": "#9ecae1", "ApproachEp": "#4292c6", "ReloadEp": "#08306b",
     "WanderE": "#fcbba1", "ApproachE": "#ef3b2c", "ReloadE": "#67000d",
@@ -20,12 +21,10 @@ ACTION_COLOURS = {
 
 
 def _save(fig, path: str | Path) -> Path:
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=120, bbox_inches="tight")
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120, bbox_inches="tight")
     plt.close(fig)
-    os.replace(tmp, path)
-    return path
+    return Path(path)
 
 
 def time_course(rec: Mapping, path: str | Path, title: str = "") -> Path:

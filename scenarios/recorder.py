@@ -10,12 +10,13 @@ Arrays (one row per cycle): ``time_s``, ``pose`` (x, y, yaw), ``E``, ``Ep``,
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import numpy as np
 
 from selection import ACTIONS
+
+from .files import atomic_path
 
 N = len(ACTIONS)
 
@@ -61,13 +62,10 @@ class Recorder:
 
     def save(self, path: str | Path, meta: dict) -> Path:
         """Write the recording atomically (temporary file, then rename)."""
-        path = Path(path)
-        tmp = path.with_name(f".{path.name}.tmp")
-        with open(tmp, "wb") as fh:
+        with atomic_path(path) as tmp, open(tmp, "wb") as fh:
             np.savez_compressed(fh, actions=np.array(ACTIONS), meta=np.array(json.dumps(meta, sort_keys=True)),
                                 **self.arrays())
-        os.replace(tmp, path)
-        return path
+        return Path(path)
 
 
 def load_recording(path: str | Path) -> dict:

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import csv
 import json
-import os
 from pathlib import Path
 from typing import Sequence
 
@@ -22,7 +21,9 @@ import numpy as np
 from scipy.stats import ks_2samp
 
 from .cli import ArgumentParser, UsageError, run
-from .experiment import CONDITIONS, MODELS, read_results
+from . import CONDITIONS
+from .experiment import MODELS, read_results
+from .files import atomic_path, write_text
 from .trial import EFFECT_NAMES
 
 # Coninx et al., Table 1 and §3 (Sleep shares in the text; none given for 1E1Ep)
@@ -89,13 +90,6 @@ def _fmt_ks(v) -> str:
     return f"D = {d:.2f}, p = {p:.3g}" if p >= 0.001 else f"D = {d:.2f}, p < 0.001"
 
 
-def _write(path: Path, text: str) -> Path:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-    return path
-
-
 def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict]) -> list[Path]:
     header = ["condition", "model", "trials", "mean_T_survival_s", "mean_C_Ep", "n_survived", "sleep_share",
               "idle_share", "mean_final_a_E", "mean_final_a_Ep",
@@ -110,8 +104,7 @@ def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict]) ->
                           int(r["survived"].sum()), f"{r['sleep']:.3f}", f"{r['none']:.3f}",
                           f"{r['a_E']:.2f}", f"{r['a_Ep']:.2f}", p["T"], p["C"], p["n"],
                           "" if p["sleep"] is None else p["sleep"]])
-    tmp = out / ".table1.csv.tmp"
-    with open(tmp, "w", newline="") as fh:
+    with atomic_path(out / "table1.csv") as tmp, open(tmp, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(header)
         w.writerows(lines)
@@ -120,7 +113,6 @@ def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict]) ->
                 v = t[name]
                 w.writerow([c, f"KS NA vs A: {name}", "", "" if v is None else f"{v[0]:.4f}",
                             "" if v is None else f"{v[1]:.4g}"])
-    os.replace(tmp, out / "table1.csv")
 
     any_row = next(iter(rows.values()))
     md = ["# Table 1, reproduced",
@@ -171,7 +163,7 @@ def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict]) ->
                "| exposure | E chosen | Ep chosen | none |", "|---|---|---|---|"]
         for s in choice:
             md.append(f"| {s['exposure']} | {s['share_E']:.0%} | {s['share_Ep']:.0%} | {s['share_none']:.0%} |")
-    return [out / "table1.csv", _write(out / "table1.md", "\n".join(md) + "\n")]
+    return [out / "table1.csv", write_text(out / "table1.md", "\n".join(md) + "\n")]
 
 
 def write_figures(out: Path, rows: dict) -> list[Path]:
@@ -194,7 +186,6 @@ def write_figures(out: Path, rows: dict) -> list[Path]:
             ax.legend(fontsize=8, loc="upper left")
         paths.append(_save(fig, out / name))
     fig, ax = plt.subplots(figsize=(9, 3.8))
-    labels, bottom = [], None
     keys = [(c, m) for c in conditions for m in MODELS if (c, m) in rows]
     actions = list(rows[keys[0]]["shares"])
     x = np.arange(len(keys))
