@@ -32,12 +32,13 @@ class Senses:
         self.rays = RangeRing(world.client, p.rays)
         self.last_image: np.ndarray | None = None
         self.last_views: dict[str, ColourView] = {}
+        self.last_pose: tuple[float, float, float] | None = None  # (x, y, yaw) the rays were cast from
 
     def perceive(self, metabolism: Metabolism) -> Percept:
         robot = self.world.robot
         self.last_image = image = self.camera.render(*robot.camera_pose())
         self.last_views = views = self.detector.detect(image)
-        x, y, yaw = robot.pose()
+        self.last_pose = x, y, yaw = robot.pose()
         ranges = self.rays.read(x, y, yaw)
         sfl, sfr = self.rays.front(ranges)
         e, ep = views["E"], views["Ep"]

@@ -110,6 +110,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
     with Body(scenario, layout, cfg.body, E=cfg.E, Ep=cfg.Ep) as body:
         frames = FrameWriter(cfg.frames, scenario, layout) if cfg.frames is not None else None
         robot, metabolism, world = body.robot, body.metabolism, body.world
+        start = {"E": metabolism.E, "Ep": metabolism.Ep}
         chosen, chosen_time = None, None
         for cycle in range(n_cycles):
             percept = body.perceive()
@@ -128,7 +129,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
                                     decision.active & ~off)
             outcome = arbitrate(decision, percept, repertoire)
             robot.set_velocity(outcome.command.v, outcome.command.omega)
-            pose = robot.pose()
+            pose = body.senses.last_pose  # no physics step since perceive(): still the pose now
             if frames is not None and cycle % cfg.frame_every == 0:
                 frames.write(body.senses.last_image, pose)
             recorder.record(percept.time_s, pose, percept.E, percept.Ep, full, decision,
@@ -165,8 +166,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
                   "rho": dict(zip(ACTIONS, map(float, motivation.rho))), "pose": list(final_pose)},
         "layout": {"resources": [{"type": r.type, "position": list(r.position)} for r in layout.resources],
                    "robot": {"position": list(layout.robot_position), "yaw": layout.robot_yaw}},
-        "start": {"E": scenario.robot.E if cfg.E is None else cfg.E,
-                  "Ep": scenario.robot.Ep if cfg.Ep is None else cfg.Ep},
+        "start": start,
         "disabled": list(cfg.disabled),
         "parameters": {"selection": params.to_dict(), "behaviour": asdict(cfg.behaviour),
                        "body": _jsonable(asdict(cfg.body)), "fixed_rho": list(map(float, cfg.rho))

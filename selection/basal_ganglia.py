@@ -193,15 +193,21 @@ class BasalGangliaModel(ABC):
 
     def efficiencies(self) -> np.ndarray:
         """e_i = max(0, 1 − GPi_i / rest level) (Girard et al. 2008, Eq. 17)."""
-        rest = self.rest_level
-        if rest <= 0.0:
-            raise ValueError(f"{type(self).__name__}: the rest level is {rest}; efficiencies are undefined")
-        return np.maximum(0.0, 1.0 - self._gpi() / rest)
+        return self._efficiencies(self._gpi())
 
     def active(self) -> np.ndarray:
         """Channels whose GPi output is below the rest level (disinhibited), by more than
         `activity_margin` of it."""
-        return self._gpi() < self.rest_level * (1.0 - self.activity_margin)
+        return self._active(self._gpi())
+
+    def _efficiencies(self, gpi: np.ndarray) -> np.ndarray:
+        rest = self.rest_level
+        if rest <= 0.0:
+            raise ValueError(f"{type(self).__name__}: the rest level is {rest}; efficiencies are undefined")
+        return np.maximum(0.0, 1.0 - gpi / rest)
+
+    def _active(self, gpi: np.ndarray) -> np.ndarray:
+        return gpi < self.rest_level * (1.0 - self.activity_margin)
 
     # -- selector interface ------------------------------------------------------------------
     def decide(self, saliences, percept: Optional[Percept] = None, fc_input=None) -> Decision:
@@ -211,8 +217,7 @@ class BasalGangliaModel(ABC):
         """
         self.step(saliences, self.steps_per_decision, fc_input)
         gpi = self._gpi().copy()
-        rest = self.rest_level
-        return trusted_decision(gpi, np.maximum(0.0, 1.0 - gpi / rest), gpi < rest * (1.0 - self.activity_margin))
+        return trusted_decision(gpi, self._efficiencies(gpi), self._active(gpi))
 
     @property
     def feedback(self) -> np.ndarray:
