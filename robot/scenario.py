@@ -7,8 +7,12 @@ Keys not listed here are errors; so are wrong types, positions outside the arena
 overlapping, unknown resource types and impossible values. Every error is a
 :class:`~robot.errors.ScenarioError` naming the file, the dotted key and what is allowed.
 
-The file is read with ``yaml.safe_load``: a scenario can never construct objects or run
-code. Example (see ``scenarios/layouts/`` for the shipped ones)::
+The file is read with :class:`robot.strict_yaml.StrictLoader`, a ``yaml.SafeLoader``: a
+scenario can never construct objects or run code, and anchors/aliases (alias bombs),
+duplicate keys, nesting deeper than 20 levels and files over 1 MB are refused before
+anything is built. Sizes are bounded too (walls, obstacles, resource counts, the duration
+at most :data:`MAX_DURATION_S`), so that no value can make a trial allocate or spin without
+end. Example (see ``scenarios/layouts/`` for the shipped ones)::
 
     name: 4E1Ep
     arena: {size: 15.0}
@@ -19,7 +23,8 @@ code. Example (see ``scenarios/layouts/`` for the shipped ones)::
 
 A random layout is resolved by :meth:`Scenario.layout` from a ``numpy.random.Generator``
 (placement by rejection sampling: centres at least ``wall_clearance`` from the walls
-[Girard et al. 2008] and ``min_separation`` apart [ours]).
+[Girard et al. 2008] and ``min_separation`` apart [ours]); counts that cannot fit
+(:func:`max_random_resources`) are refused before any sampling.
 """
 
 from __future__ import annotations
@@ -32,13 +37,41 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
-from .errors import ScenarioError
+from . import strict_yaml
+from .errors import ScenarioError, quote
 from .metabolism import MetabolismParams
 
 RESOURCE_TYPES = ("E", "Ep")
 RESOURCE_COLOURS = {"E": (1.0, 0.0, 0.0, 1.0), "Ep": (0.0, 0.0, 1.0, 1.0)}  # 2008: E red, Ep blue
 ROBOT_RADIUS = 0.3  # m, a circle around the Pioneer-like body, for start-pose checks
 MAX_PLACEMENT_TRIES = 10_000
+#: Longest trial a scenario may ask for, s (24 h). CLIs may import it to bound ``--duration``.
+MAX_DURATION_S = 86_400.0
+#: Most resources (placed and random together) and most obstacles in one scenario.
+MAX_RESOURCES = 1000
+MAX_OBSTACLES = 1000
+#: Highest wall, obstacle or resource, m.
+MAX_HEIGHT_M = 10.0
+#: Longest scenario name, characters.
+MAX_NAME_LENGTH = 100
+
+
+def max_random_resources(arena_size: float, wall_clearance: float, min_separation: float,
+                         resource_size: float) -> int:
+    """How many resources random placement may be asked for in such an arena.
+
+    A packing bound: the free square of side ``arena_size - 2 * wall_clearance`` (where
+    centres may fall) divided by the disc of diameter ``max(min_separation, resource_size)``
+    that each resource keeps free; at least 1 when the free square is not empty, and never
+    more than :data:`MAX_RESOURCES`. Obstacles and placed resources are not subtracted: the
+    rejection sampler still reports a layout it cannot complete, but only after a bounded
+    number of tries per resource.
+    """
+    side = arena_size - 2.0 * wall_clearance
+    if side <= 0.0:
+        return 0
+    disc = math.pi * max(min_separation, resource_size) ** 2 / 4.0
+    return int(min(MAX_RESOURCES, max(1, math.floor(side * side / disc))))
 
 
 @dataclass(frozen=True)
@@ -114,6 +147,15 @@ class Scenario:
     def layout(self, rng: np.random.Generator) -> Layout:
         """Resolve random placements with ``rng``; the same generator state gives the same layout."""
         res = self.resources
+        wanted = sum(res.random_counts.get(t, 0) for t in RESOURCE_TYPES)
+        if wanted:
+            most = max_random_resources(self.arena.size, res.wall_clearance, res.min_separation, res.size)
+            if wanted > most:
+                raise ScenarioError(self.source, "resources.random",
+                                    f"cannot place {wanted} random resources: at most {most} fit in this arena "
+                                    f"(free square {self.arena.size - 2 * res.wall_clearance:g} m wide, each "
+                                    f"resource keeping {max(res.min_separation, res.size):g} m free); lower the "
+                                    "counts, min_separation or wall_clearance")
         placed = list(res.placed)
         lo, hi = -self.arena.half + res.wall_clearance, self.arena.half - res.wall_clearance
         for rtype in RESOURCE_TYPES:
@@ -177,7 +219,7 @@ class _Reader:
                                 f"must be a mapping with keys {', '.join(allowed)} (got {_kind(data)})")
         unknown = [k for k in data if k not in allowed]
         if unknown:
-            raise ScenarioError(source, self.key(str(unknown[0])),
+            raise ScenarioError(source, self.key(quote(unknown[0], 40, plain=True)),
                                 f"unknown key; allowed keys are {', '.join(allowed)}")
         self.data = data
 
@@ -192,21 +234,24 @@ class _Reader:
         value = self.data.get(name, default)
         allowed = _range_text(lo, hi, lo_open)
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise self.fail(name, f"must be a number {allowed} (got {value!r})")
+            raise self.fail(name, f"must be a number {allowed} (got {quote(value)})")
         if (lo is not None and (value < lo or (lo_open and value == lo))) or (hi is not None and value > hi):
-            raise self.fail(name, f"must be a number {allowed} (got {value!r})")
+            raise self.fail(name, f"must be a number {allowed} (got {quote(value)})")
         return float(value)
 
-    def integer(self, name: str, default: int, lo: int = 0) -> int:
+    def integer(self, name: str, default: int, lo: int = 0, hi: int | None = None) -> int:
         value = self.data.get(name, default)
-        if isinstance(value, bool) or not isinstance(value, int) or value < lo:
-            raise self.fail(name, f"must be an integer >= {lo} (got {value!r})")
+        if isinstance(value, bool) or not isinstance(value, int) or value < lo or (hi is not None and value > hi):
+            upper = f" and <= {hi}" if hi is not None else ""
+            raise self.fail(name, f"must be an integer >= {lo}{upper} (got {quote(value)})")
         return value
 
     def text(self, name: str, default: str) -> str:
         value = self.data.get(name, default)
-        if not isinstance(value, str) or not value:
-            raise self.fail(name, f"must be a non-empty string (got {value!r})")
+        if (not isinstance(value, str) or not value or len(value) > MAX_NAME_LENGTH
+                or not value.isprintable()):
+            raise self.fail(name, f"must be a non-empty string of at most {MAX_NAME_LENGTH} printable "
+                                  f"characters on one line (got {quote(value)})")
         return value
 
     def pair(self, name: str, key: str | None = None) -> tuple[float, float]:
@@ -215,7 +260,7 @@ class _Reader:
                 or any(isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
                        for v in value)):
             raise ScenarioError(self.source, key or self.key(name),
-                                f"must be a list of two numbers [x, y] in metres (got {value!r})")
+                                f"must be a list of two numbers [x, y] in metres (got {quote(value)})")
         return float(value[0]), float(value[1])
 
     def mapping(self, name: str) -> Any:
@@ -244,60 +289,73 @@ def load_scenario(path: str | Path) -> Scenario:
     path = Path(path)
     source = str(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = strict_yaml.read_text(path)
     except FileNotFoundError:
         raise ScenarioError(source, "", "no such file") from None
+    except strict_yaml.FileTooLarge as err:
+        raise ScenarioError(source, "", f"cannot be read: it {err}; a scenario is a few hundred bytes") from None
     except (OSError, UnicodeDecodeError) as err:
-        raise ScenarioError(source, "", f"cannot be read ({err.__class__.__name__}: {err})") from None
+        raise ScenarioError(source, "", f"cannot be read ({err.__class__.__name__}: "
+                                        f"{quote(err, 120, plain=True)})") from None
     try:
-        data = yaml.safe_load(text)
+        data = strict_yaml.load(text)
     except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(err, "problem", None) or err.__class__.__name__
-        raise ScenarioError(source, "", f"is not valid YAML{where}: {problem}") from None
+        raise ScenarioError(source, "", f"is not valid YAML{strict_yaml.one_line(err)}") from None
     return scenario_from_dict(data, source=source, default_name=path.stem)
 
 
 def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str = "scenario") -> Scenario:
-    """Validate a plain mapping (as ``yaml.safe_load`` gives) into a :class:`Scenario`."""
+    """Validate a plain mapping (as ``yaml.safe_load`` gives) into a :class:`Scenario`.
+
+    Besides types and keys, every size is bounded: ``arena.wall_thickness`` <= size / 2,
+    heights <= :data:`MAX_HEIGHT_M`, obstacle sides and heights <= the arena size, at most
+    :data:`MAX_OBSTACLES` obstacles and :data:`MAX_RESOURCES` resources, ``duration_s`` in
+    (0, :data:`MAX_DURATION_S`].
+    """
     top = _Reader(source, data, "", TOP_KEYS)
     name = top.text("name", default_name)
 
     a = _Reader(source, top.mapping("arena"), "arena", ("size", "wall_height", "wall_thickness"))
-    arena = Arena(size=a.number("size", 15.0, lo=2.0, hi=100.0),
-                  wall_height=a.number("wall_height", 0.5, lo=0.0, lo_open=True),
-                  wall_thickness=a.number("wall_thickness", 0.1, lo=0.0, lo_open=True))
+    arena_size = a.number("size", 15.0, lo=2.0, hi=100.0)
+    arena = Arena(size=arena_size,
+                  wall_height=a.number("wall_height", 0.5, lo=0.0, hi=MAX_HEIGHT_M, lo_open=True),
+                  wall_thickness=a.number("wall_thickness", 0.1, lo=0.0, hi=arena_size / 2.0, lo_open=True))
     half = arena.half
 
     obstacles = []
     raw_obstacles = top.mapping("obstacles") or []
     if not isinstance(raw_obstacles, list):
         raise top.fail("obstacles", f"must be a list of obstacles (got {_kind(raw_obstacles)})")
+    if len(raw_obstacles) > MAX_OBSTACLES:
+        raise top.fail("obstacles", f"at most {MAX_OBSTACLES} obstacles are allowed (got {len(raw_obstacles)})")
     for i, raw in enumerate(raw_obstacles):
         o = _Reader(source, raw, f"obstacles[{i}]", ("position", "size", "height", "yaw_deg"))
         pos = o.pair("position")
         size = o.pair("size")
-        if min(size) <= 0:
-            raise o.fail("size", f"both sides must be > 0 m (got {list(size)})")
+        if min(size) <= 0 or max(size) > arena.size:
+            raise o.fail("size", f"both sides must be > 0 m and at most the arena size {arena.size:g} m "
+                                 f"(got {quote(list(size))})")
         _inside(source, o.key("position"), pos, half, 0.0)
-        obstacles.append(Obstacle(pos, size, o.number("height", 0.5, lo=0.0, lo_open=True),
+        obstacles.append(Obstacle(pos, size, o.number("height", 0.5, lo=0.0, hi=min(arena.size, MAX_HEIGHT_M),
+                                                      lo_open=True),
                                   o.number("yaw_deg", 0.0)))
 
     r = _Reader(source, top.mapping("resources"), "resources",
                 ("placed", "random", "wall_clearance", "min_separation", "size", "height"))
     size = r.number("size", 0.5, lo=0.05, hi=5.0)
     clearance = r.number("wall_clearance", 1.0, lo=size / 2.0)
-    separation = r.number("min_separation", 1.0, lo=0.0)
+    separation = r.number("min_separation", 1.0, lo=0.0, hi=arena.size)
     placed = []
     raw_placed = r.mapping("placed") or []
     if not isinstance(raw_placed, list):
         raise r.fail("placed", f"must be a list of {{type, position}} (got {_kind(raw_placed)})")
+    if len(raw_placed) > MAX_RESOURCES:
+        raise r.fail("placed", f"at most {MAX_RESOURCES} resources are allowed (got {len(raw_placed)})")
     for i, raw in enumerate(raw_placed):
         p = _Reader(source, raw, f"resources.placed[{i}]", ("type", "position"))
         rtype = p.data.get("type")
         if rtype not in RESOURCE_TYPES:
-            raise p.fail("type", f"unknown resource type {rtype!r}; allowed types are {', '.join(RESOURCE_TYPES)}")
+            raise p.fail("type", f"unknown resource type {quote(rtype)}; allowed types are {', '.join(RESOURCE_TYPES)}")
         pos = p.pair("position")
         _inside(source, p.key("position"), pos, half, size / 2.0)
         for j, other in enumerate(placed):
@@ -309,13 +367,16 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
                 raise p.fail("position", f"overlaps obstacles[{k}]; a resource must be reachable")
         placed.append(Resource(rtype, pos))
     rnd = _Reader(source, r.mapping("random"), "resources.random", RESOURCE_TYPES)
-    counts = {t: rnd.integer(t, 0) for t in RESOURCE_TYPES}
+    counts = {t: rnd.integer(t, 0, hi=MAX_RESOURCES) for t in RESOURCE_TYPES}
+    if len(placed) + sum(counts.values()) > MAX_RESOURCES:
+        raise r.fail("random", f"at most {MAX_RESOURCES} resources are allowed, placed and random together "
+                               f"(got {len(placed)} placed + {sum(counts.values())} random)")
     if not placed and not any(counts.values()):
         raise r.fail("placed", "the scenario has no resources; give resources.placed or resources.random")
     if any(counts.values()) and 2 * clearance >= arena.size:
         raise r.fail("wall_clearance", f"must be < {arena.size / 2:g} m so random resources fit in the arena")
     resources = ResourceSpec(tuple(placed), counts, clearance, separation, size,
-                             r.number("height", 0.5, lo=0.0, lo_open=True))
+                             r.number("height", 0.5, lo=0.0, hi=MAX_HEIGHT_M, lo_open=True))
 
     b = _Reader(source, top.mapping("robot"), "robot", ("position", "yaw_deg", "E", "Ep", "clearance"))
     position = None
@@ -341,8 +402,13 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
         raise top.fail("selection", f"must be a mapping of selection-parameter overrides (got {_kind(selection)})")
 
     selector = top.text("selector", "cbg") if "selector" in top.data else None
+    duration = top.data.get("duration_s", 1800.0)
+    if (isinstance(duration, bool) or not isinstance(duration, (int, float)) or not math.isfinite(duration)
+            or not 0.0 < duration <= MAX_DURATION_S):
+        raise top.fail("duration_s", f"must be a number of seconds > 0 and at most {MAX_DURATION_S:g} (24 h) "
+                                     f"(got {quote(duration)})")
     return Scenario(name=name, arena=arena, obstacles=tuple(obstacles), resources=resources, robot=start,
-                    duration_s=top.number("duration_s", 1800.0, lo=0.0, lo_open=True),
+                    duration_s=float(duration),
                     metabolism=metabolism, selection=selection, selector=selector, source=source)
 
 
