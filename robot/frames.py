@@ -6,20 +6,23 @@ is exact, cheap and independent of the renderer. The camera frame is the sensor 
 itself, enlarged without interpolation so every pixel the vision used stays visible,
 or a larger render from the same pose for figures.
 
-Files are written whole (to a temporary name, then renamed), so an interrupted dump
-never leaves a truncated PNG.
+Files are written whole (to a unique temporary name in the same folder, then renamed),
+so an interrupted dump never leaves a truncated PNG, a failed one leaves nothing, and two
+processes writing the same frame do not collide.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import tempfile
 from pathlib import Path
 from typing import Iterable, Sequence
 
 import cv2
 import numpy as np
 
+from .camera import CameraParams
 from .scenario import Layout, Scenario
 
 # BGR colours for OpenCV drawing
@@ -29,8 +32,11 @@ _BGR = {"E": (40, 40, 230), "Ep": (230, 60, 40), "wall": (110, 110, 110), "obsta
 
 def overhead_image(scenario: Scenario, layout: Layout, pose: tuple[float, float, float],
                    trail: Sequence[tuple[float, float]] | None = None, px_per_m: float = 40.0,
-                   hfov_deg: float = 60.0) -> np.ndarray:
-    """A top-down RGB image of the arena with the robot at ``pose`` = (x, y, yaw)."""
+                   hfov_deg: float | None = None) -> np.ndarray:
+    """A top-down RGB image of the arena with the robot at ``pose`` = (x, y, yaw); the cone
+    drawn is ``hfov_deg`` wide (default: the camera's, `robot.camera.CameraParams`)."""
+    if hfov_deg is None:
+        hfov_deg = CameraParams.hfov_deg
     a = scenario.arena
     margin = a.wall_thickness + 0.2
     extent = a.half + margin
@@ -74,13 +80,24 @@ def enlarge(rgb: np.ndarray, factor: int = 8) -> np.ndarray:
     return cv2.resize(rgb, None, fx=factor, fy=factor, interpolation=cv2.INTER_NEAREST)
 
 
+_UMASK = os.umask(0o022)
+os.umask(_UMASK)
+
+
 def write_png(path: str | Path, rgb: np.ndarray) -> Path:
-    """Write an RGB image as PNG atomically (temporary file, then rename)."""
+    """Write an RGB image as PNG atomically: to a unique temporary ``.<name>.<random>.tmp.png``
+    beside it (the suffix tells OpenCV the format), then renamed; removed on any failure."""
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    if not cv2.imwrite(str(tmp), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
-        raise OSError(f"could not write {path}")
-    os.replace(tmp, path)
+    fd, name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp.png", dir=path.parent)
+    os.close(fd)
+    try:
+        if not cv2.imwrite(name, cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
+            raise OSError(f"could not write {path}")
+        os.chmod(name, 0o666 & ~_UMASK)
+        os.replace(name, path)
+    finally:
+        if os.path.exists(name):
+            os.unlink(name)
     return path
 
 
@@ -91,11 +108,12 @@ class FrameWriter:
     """
 
     def __init__(self, out_dir: str | Path, scenario: Scenario, layout: Layout, enlarge_by: int = 8,
-                 px_per_m: float = 40.0):
+                 px_per_m: float = 40.0, hfov_deg: float | None = None):
         self.out_dir = Path(out_dir)
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self.scenario, self.layout = scenario, layout
         self.enlarge_by, self.px_per_m = enlarge_by, px_per_m
+        self.hfov_deg = hfov_deg  # the camera's field of view, for the overhead cone
         self.index = 0
         self.trail: list[tuple[float, float]] = []
 
@@ -105,7 +123,8 @@ class FrameWriter:
         i = self.index
         paths = [write_png(self.out_dir / f"camera_{i:05d}.png", enlarge(camera_rgb, self.enlarge_by)),
                  write_png(self.out_dir / f"overhead_{i:05d}.png",
-                           overhead_image(self.scenario, self.layout, pose, self.trail, self.px_per_m))]
+                           overhead_image(self.scenario, self.layout, pose, self.trail, self.px_per_m,
+                                          self.hfov_deg))]
         paths += [write_png(self.out_dir / f"{name}_{i:05d}.png", rgb) for name, rgb in extra]
         self.index += 1
         return paths
