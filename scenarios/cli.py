@@ -1,14 +1,36 @@
-"""What every entry point shares: one-line errors with exit code 2, no tracebacks."""
+"""What every entry point shares: one-line errors with exit code 2, no tracebacks.
+
+- a bad flag, value, scenario file or output path: ``error: <message>`` on one line of
+  stderr, exit 2 (`USAGE_ERROR`), before anything is simulated;
+- a result computed but not saved (its file could not be written at the end): the result
+  is printed first, then ``error: cannot write ...``, exit 1 (`OUTPUT_ERROR`);
+- stdout closed early by the reader (``... | head``): no BrokenPipeError traceback; the
+  rest of the output goes to /dev/null and the exit code is 141 (`BROKEN_PIPE`,
+  128 + SIGPIPE, what a shell reports for a writer killed by the pipe), so a pipeline
+  under ``set -o pipefail`` still sees that the output was cut;
+- Ctrl-C: ``interrupted``, exit 130.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import sys
 from typing import Callable, NoReturn, Sequence
 
 from robot.errors import ScenarioError
 
+from .files import OutputPathError, check_output_file, check_output_folder
+
+try:
+    from robot.scenario import MAX_DURATION_S
+except ImportError:  # robot/scenario.py is gaining MAX_DURATION_S; drop this guard once it has
+    MAX_DURATION_S = 86400.0
+
 USAGE_ERROR = 2
+OUTPUT_ERROR = 1
+BROKEN_PIPE = 141
 
 
 class ArgumentParser(argparse.ArgumentParser):
@@ -22,14 +44,69 @@ class UsageError(ValueError):
     """A bad value given on the command line (raised by entry points, printed on one line)."""
 
 
+class OutputError(RuntimeError):
+    """A result file could not be written after the work was done (printed on one line, exit 1)."""
+
+
+def shorten(value, limit: int = 80) -> str:
+    """``repr``-free text of a value for a message, cut to ``limit`` characters."""
+    text = str(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def check_duration(value: float | None, flag: str, maximum: float = MAX_DURATION_S) -> float | None:
+    """A duration in seconds from the command line: finite, > 0 and at most ``maximum``
+    (`robot.scenario.MAX_DURATION_S`, one day). None (flag not given) passes through."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise UsageError(f"{flag}: must be a number of seconds (got {shorten(value)})")
+    if not math.isfinite(value) or value <= 0:
+        raise UsageError(f"{flag}: must be a finite number of seconds > 0 (got {shorten(value)})")
+    if value > maximum:
+        raise UsageError(f"{flag}: must be at most {maximum:g} s (got {shorten(f'{value:g}')})")
+    return float(value)
+
+
+def check_output(path: str | None, flag: str, folder: bool = False) -> None:
+    """Refuse an output path given to ``flag`` before anything runs (see `scenarios.files`)."""
+    if path is None:
+        return
+    try:
+        (check_output_folder if folder else check_output_file)(path, flag)
+    except OutputPathError as err:
+        raise UsageError(str(err)) from None
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null, so the interpreter's final flush cannot fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
 def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> NoReturn:
     """Call ``main(argv)``; turn a bad scenario or value into one line on stderr and exit 2."""
     try:
-        code = main(argv)
-    except (ScenarioError, UsageError) as err:
-        print(f"error: {err}", file=sys.stderr)
-        code = USAGE_ERROR
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        code = 130
+        try:
+            code = main(argv)
+        except SystemExit as exc:  # argparse's --help and errors: flush their output below
+            code = exc.code
+        except (ScenarioError, UsageError, OutputPathError) as err:
+            print(f"error: {err}", file=sys.stderr)
+            code = USAGE_ERROR
+        except OutputError as err:
+            sys.stdout.flush()
+            print(f"error: {err}", file=sys.stderr)
+            code = OUTPUT_ERROR
+        except KeyboardInterrupt:
+            print("interrupted", file=sys.stderr)
+            code = 130
+        sys.stdout.flush()  # here, not at exit, so a closed pipe is caught below
+    except BrokenPipeError:
+        _silence_stdout()
+        code = BROKEN_PIPE
     sys.exit(code)
