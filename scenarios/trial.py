@@ -2,7 +2,7 @@
 
     percept  = body.perceive()                                   camera, vision, rays, E, Ep
     s        = saliences(percept, rho, selector.feedback)        Eq. 1 with g(s, rho)
-    decision = selector.decide(s, percept)                       CBG: 100 Euler steps of 1 ms
+    decision = selector.decide(s, percept)                       CBG: 100 Euler steps of 1 ms (clocks)
     outcome  = arbitrate(decision, percept, behaviours)          Sleep alone, Reload still, blend
     wheels <- outcome.command;  physics steps 100 ms
     metabolism.step(0.1, outcome.activity)                       E, Ep from what took effect
@@ -16,6 +16,7 @@ a resource). `run_trial` returns a JSON-able summary; wall-clock fields are name
 
 from __future__ import annotations
 
+import json
 import math
 import time
 from dataclasses import asdict, dataclass, field
@@ -27,13 +28,16 @@ import numpy as np
 from behaviours.params import BehaviourParams
 from behaviours.repertoire import Repertoire
 from robot.body import Body, BodyParams
+from robot.clocks import Clocks
 from robot.errors import ScenarioError
 from robot.frames import FrameWriter
 from robot.scenario import Scenario
 from selection import ACTIONS, AdaptiveMotivation, Decision, ParameterError, compute_saliences, load_parameters
 from selection import SELECTORS, make_selector
+from selection.basal_ganglia import BasalGangliaModel
 
 from .arbitration import NONE, arbitrate
+from .cli import shorten
 from .recorder import Recorder
 from .seeding import streams
 
@@ -72,18 +76,51 @@ def selection_parameters(scenario: Scenario):
         raise ScenarioError(scenario.source, "selection", str(err).removeprefix("overrides: ")) from None
 
 
+def scenario_selector(scenario: Scenario) -> str:
+    """The scenario's ``selector:``, else the CBG; an unknown name is a ScenarioError."""
+    name = scenario.selector or "cbg"
+    if name not in SELECTORS:
+        raise ScenarioError(scenario.source, "selector",
+                            f"unknown selector {shorten(repr(name))}; allowed: {', '.join(sorted(SELECTORS))}")
+    return name
+
+
 def selector_name(cfg: TrialConfig) -> str:
     """The flag's selector, else the scenario's, else the CBG; unknown names are refused."""
     if cfg.selector is not None:
         name = cfg.selector
         if name not in SELECTORS:
-            raise ValueError(f"unknown selector {name!r}; allowed: {', '.join(sorted(SELECTORS))}")
+            raise ValueError(f"unknown selector {shorten(repr(name))}; allowed: {', '.join(sorted(SELECTORS))}")
         return name
-    name = cfg.scenario.selector or "cbg"
-    if name not in SELECTORS:
-        raise ScenarioError(cfg.scenario.source, "selector",
-                            f"unknown selector {name!r}; allowed: {', '.join(sorted(SELECTORS))}")
-    return name
+    return scenario_selector(cfg.scenario)
+
+
+def validate_scenario(scenario: Scenario) -> None:
+    """Everything of a loaded scenario that `robot.scenario` cannot check itself: its
+    ``selection:`` overrides and its ``selector:`` name. Raises ScenarioError (file, key)."""
+    selection_parameters(scenario)
+    scenario_selector(scenario)
+
+
+def build_selector(name: str, clocks: Clocks):
+    """The selector ``name`` for the loop's clocks: a model with dynamics (CBG, GPR) runs
+    ``clocks.cbg_steps_per_decision`` Euler steps of ``clocks.cbg_dt`` per decision, i.e.
+    exactly one decision period; the others (wta, ite) have no clock to set."""
+    if issubclass(SELECTORS[name], BasalGangliaModel):
+        return make_selector(name, len(ACTIONS), dt=clocks.cbg_dt, steps_per_decision=clocks.cbg_steps_per_decision)
+    return make_selector(name, len(ACTIONS))
+
+
+class RecordWriteError(OSError):
+    """The trial ran but its recording could not be saved: ``result`` holds the summary
+    and ``recording`` the arrays (as `scenarios.recorder.load_recording` returns them)."""
+
+    def __init__(self, path, err: OSError, result: dict[str, Any], recording: dict[str, Any]):
+        super().__init__(err.errno, f"cannot write the recording {shorten(path, 200)} ({shorten(err.strerror or err)})")
+        self.path, self.result, self.recording = path, result, recording
+
+    def __str__(self) -> str:
+        return self.strerror
 
 
 def run_trial(cfg: TrialConfig) -> dict[str, Any]:
@@ -97,7 +134,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
     dt = cfg.body.clocks.decision_dt
     n_cycles = int(math.ceil(duration / dt - 1e-9))
 
-    selector = make_selector(selector_used, len(ACTIONS))
+    selector = build_selector(selector_used, cfg.body.clocks)
     motivation = AdaptiveMotivation(params.motivation, adaptive=cfg.adaptive)
     if cfg.rho is not None:
         motivation.set_rho(cfg.rho, freeze=True)
@@ -108,7 +145,8 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
     sal_params = params.saliences
 
     with Body(scenario, layout, cfg.body, E=cfg.E, Ep=cfg.Ep) as body:
-        frames = FrameWriter(cfg.frames, scenario, layout) if cfg.frames is not None else None
+        frames = (FrameWriter(cfg.frames, scenario, layout, hfov_deg=cfg.body.senses.camera.hfov_deg)
+                  if cfg.frames is not None else None)
         robot, metabolism, world = body.robot, body.metabolism, body.world
         start = {"E": metabolism.E, "Ep": metabolism.Ep}
         chosen, chosen_time = None, None
@@ -178,7 +216,12 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
         result["chosen"] = chosen or "none"
         result["time_s"] = chosen_time
     if cfg.record is not None:
-        recorder.save(cfg.record, {k: v for k, v in result.items() if not k.startswith("wall_")})
+        meta = without_wall_fields(result)
+        try:
+            recorder.save(cfg.record, meta)
+        except OSError as err:
+            recording = {**recorder.arrays(), "actions": list(ACTIONS), "meta": json.loads(json.dumps(meta))}
+            raise RecordWriteError(cfg.record, err, result, recording) from err
     return result
 
 

@@ -5,8 +5,9 @@ plus a parameter dataclass. This base class owns the state arrays, validates inp
 integrates ``n_steps`` Euler steps of ``dt`` in one kernel call, and reads the result out
 as in Girard et al. 2008, §4 and Eq. 17:
 
-- rest level: the GPi output after 1 s (1000 steps of 1 ms) with zero saliences, from the
-  zero state; computed once per (model, parameters, N) and cached;
+- rest level: the GPi output after 1 s (`REST_S`: 1000 steps of 1 ms, 500 of 2 ms ...)
+  with zero saliences, from the zero state; computed once per (model, parameters, N) and
+  cached;
 - channel i is active (selected) when GPi_i < rest level;
 - efficiency e_i = max(0, 1 − GPi_i / rest level).
 
@@ -21,7 +22,7 @@ from __future__ import annotations
 import math
 import operator
 from abc import ABC, abstractmethod
-from dataclasses import fields
+from dataclasses import fields, replace
 from functools import lru_cache
 from typing import Callable, ClassVar, Mapping, Optional
 
@@ -31,8 +32,13 @@ from robot.percept import Percept
 
 from .decision import Decision, check_vector, trusted_decision
 
-#: Duration of the rest-level run, in Euler steps (1 s at dt = 1 ms).
-REST_STEPS = 1000
+#: Duration of the rest-level run (s): `rest_steps` Euler steps of the model's dt.
+REST_S = 1.0
+
+
+def rest_steps(dt: float) -> int:
+    """Euler steps of ``dt`` in the rest-level run of `REST_S` (1000 at dt = 1 ms)."""
+    return max(1, round(REST_S / dt))
 
 
 class KernelParams:
@@ -64,8 +70,8 @@ class KernelParams:
 
 @lru_cache(maxsize=None)
 def _rest_level(model: type, params, n_channels: int) -> float:
-    """GPi output after `REST_STEPS` steps of zero salience from the zero state (channel 0)."""
-    return float(model(n_channels, params=params).step(np.zeros(n_channels), REST_STEPS)[0])
+    """GPi output after `REST_S` of zero salience from the zero state (channel 0)."""
+    return float(model(n_channels, params=params).step(np.zeros(n_channels), rest_steps(params.dt))[0])
 
 
 class BasalGangliaModel(ABC):
@@ -87,11 +93,14 @@ class BasalGangliaModel(ABC):
         steps_per_decision: int = 100,
         jit: Optional[bool] = None,
         activity_margin: float = 1e-3,
+        dt: Optional[float] = None,
     ) -> None:
         """n_channels: N >= 1. config: a configuration name (None: the first of
         `configurations`) or a parameter object.
         params: a parameter object (alternative to config). steps_per_decision: Euler steps
-        run by `decide`. jit: False runs the uncompiled kernel (``kernel.py_func``); None or
+        run by `decide`. dt: the Euler step (s), replacing the parameters' ``dt`` (None:
+        keep it); a decision integrates steps_per_decision · dt seconds, so a loop passes
+        its declared clocks here (`robot.clocks.Clocks`: cbg_dt, cbg_steps_per_decision). jit: False runs the uncompiled kernel (``kernel.py_func``); None or
         True the compiled one (when numba is enabled, see `selection.jit`).
         activity_margin: a channel is active when GPi < rest · (1 − margin), i.e. when its
         efficiency exceeds the margin. The rest level is read after 1 s and the GPi keeps
@@ -103,6 +112,10 @@ class BasalGangliaModel(ABC):
         if self.n_channels < 1:
             raise ValueError(f"n_channels must be >= 1, got {n_channels}")
         self.params = self._resolve_params(config, params)
+        if dt is not None:
+            if isinstance(dt, bool) or not isinstance(dt, (int, float)):
+                raise ValueError(f"dt must be a number of seconds, got {dt!r}")
+            self.params = replace(self.params, dt=float(dt))
         self.steps_per_decision = self._check_steps(steps_per_decision, "steps_per_decision")
         self._p = self.params.vector()
         self._integrate = self.kernel.py_func if jit is False else self.kernel
@@ -161,7 +174,8 @@ class BasalGangliaModel(ABC):
         self._state = self._zero_state()
 
     def step(self, saliences, n_steps: int = 100, fc_input=None) -> np.ndarray:
-        """Integrate `n_steps` Euler steps of dt (1 ms) with the saliences held; return GPi.
+        """Integrate `n_steps` Euler steps of dt (params.dt, 1 ms by default) with the saliences
+        held; return GPi.
 
         saliences: the salience vector S seen by the basal ganglia. fc_input: the salience
         input of the frontal cortex, by default the same vector (see
@@ -186,7 +200,7 @@ class BasalGangliaModel(ABC):
 
     @property
     def rest_level(self) -> float:
-        """GPi after 1000 steps of zero salience from the zero state (cached per params and N)."""
+        """GPi after 1 s of zero salience from the zero state (cached per params and N)."""
         if self._rest is None:
             self._rest = _rest_level(type(self), self.params, self.n_channels)
         return self._rest

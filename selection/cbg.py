@@ -17,6 +17,7 @@ Usage::
 
     bg = CBG(n_channels=8)
     gpi = bg.step(saliences, n_steps=100)   # 100 Euler steps of 1 ms
+    bg = CBG(8, dt=0.002, steps_per_decision=100)   # decide() integrates 100 x 2 ms = 0.2 s
     bg.efficiencies(); bg.active(); bg.fc; bg.rest_level
 """
 
