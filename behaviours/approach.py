@@ -2,7 +2,8 @@
 
 Turn rate proportional to the bearing (``approach_gain``); forward speed highest when
 the blob is straight ahead, and lowered as the blob widens so the robot arrives on the
-resource (blob width 45 degrees) slowly instead of driving through it:
+resource (blob width w_on = `robot.on_resource.ON_WIDTH`, 45 degrees, the vision's own
+criterion) slowly instead of driving through it:
 
     omega = k * bearing
     v = cruise * cos(bearing) * clip(1 - (width - w_slow) / (w_on - w_slow), f_min, 1)
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import math
 
+from robot.on_resource import ON_WIDTH
 from robot.percept import Percept
 
 from .command import STOP, Command
@@ -29,6 +31,6 @@ def approach(percept: Percept, target: str, params: BehaviourParams) -> Command:
     if not seen:
         return STOP
     p = params
-    closeness = (width - p.approach_slow_width) / (p.on_width - p.approach_slow_width)
+    closeness = (width - p.approach_slow_width) / (ON_WIDTH - p.approach_slow_width)
     slow = min(1.0, max(p.approach_min_speed_factor, 1.0 - closeness))
     return Command(p.cruise_speed * math.cos(bearing) * slow, p.approach_gain * bearing)

@@ -1,7 +1,9 @@
 """Speeds and gains of the behaviours [ours: the papers give none].
 
 A Pioneer 2-DX cruises at 0.3-0.5 m/s; the 2008 robot's behaviours are described, not
-parameterised, so every number here is a documented choice, overridable as data.
+parameterised, so every number here is a documented choice, overridable as data. The
+on-resource width the approach slows down towards is not one of them: it is the
+vision's, `robot.on_resource.ON_WIDTH` (45 degrees, Girard et al. 2008).
 """
 
 from __future__ import annotations
@@ -21,7 +23,6 @@ class BehaviourParams:
     approach_gain: float = 2.5  # rad/s per rad of bearing
     approach_min_speed_factor: float = 0.25  # near the resource, slow to this share of cruise
     approach_slow_width: float = math.radians(30.0)  # start slowing when the blob is this wide
-    on_width: float = math.radians(45.0)  # the on-resource width (2008), for the slow-down
     # AvoidObstacle: turn away from the nearer front side
     avoid_turn_rate: float = 1.2  # rad/s
     avoid_speed: float = 0.1  # m/s forward while turning

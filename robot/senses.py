@@ -25,10 +25,8 @@ class Senses:
     def __init__(self, world: World, params: SensesParams | None = None):
         self.world = world
         self.params = p = params or SensesParams()
-        if p.vision.hfov_deg != p.camera.hfov_deg:
-            raise ValueError("senses: the vision's field of view must equal the camera's")
         self.camera = Camera(world.client, p.camera)
-        self.detector = BlobDetector(p.camera.width, p.vision)
+        self.detector = BlobDetector(p.camera, p.vision)  # the camera's width and field of view
         self.rays = RangeRing(world.client, p.rays)
         self.last_image: np.ndarray | None = None
         self.last_views: dict[str, ColourView] = {}

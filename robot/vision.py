@@ -5,23 +5,26 @@ Each resource colour is a hue band with a saturation floor and a value floor (ab
 background have no saturation). The mask of each colour is projected onto the image
 columns and split into runs of consecutive columns: each run is a blob with a bearing
 and an angular width computed with the pinhole model of the camera (columns to angles
-through ``atan``), positive bearings to the robot's left. Resources stand upright on the
+through ``atan``; the field of view is the camera's, `robot.camera.CameraParams.hfov_deg`),
+positive bearings to the robot's left. Resources stand upright on the
 floor, so two of them are separate blobs exactly when their column ranges are
 separate, which is what OpenCV's connected components would say too at ten times the
 cost (about 55 us against 5 us per colour on an 80 x 16 image).
 
 - ``seen``: at least one blob of that colour;
-- ``on``: the widest blob spans at least ``on_width_deg`` (45 degrees, Girard et al. 2008):
-  the robot faces the resource from close by.
+- ``on``: the widest blob spans at least `robot.on_resource.ON_WIDTH_DEG` (45 degrees,
+  Girard et al. 2008): the robot faces the resource from close by.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
+
+from .on_resource import ON_WIDTH_DEG
 
 
 @dataclass(frozen=True)
@@ -42,8 +45,11 @@ DEFAULT_BANDS = {
 
 @dataclass(frozen=True)
 class VisionParams:
-    hfov_deg: float = 60.0
-    on_width_deg: float = 45.0  # [2008]
+    """The field of view is the camera's (`robot.camera.CameraParams.hfov_deg`), not a
+    parameter of its own. ``on_width_deg`` is recorded with the parameters but cannot be
+    set: it is `robot.on_resource.ON_WIDTH_DEG`, which the approach behaviour reads too."""
+
+    on_width_deg: float = field(default=ON_WIDTH_DEG, init=False)  # [2008]
     min_blob_px: int = 1  # a 50 cm resource at the far corner is about 2 columns wide
 
 
@@ -69,13 +75,23 @@ class ColourView:
 
 
 class BlobDetector:
-    """Turns an RGB image into one :class:`ColourView` per resource type."""
+    """Turns an RGB image into one :class:`ColourView` per resource type.
 
-    def __init__(self, width: int, params: VisionParams | None = None,
+    ``camera``: the camera's parameters (`robot.camera.CameraParams`, or anything with
+    ``width`` and ``hfov_deg``), whose image it reads; a bare int is an image width with
+    the camera's default field of view.
+    """
+
+    def __init__(self, camera, params: VisionParams | None = None,
                  bands: dict[str, HueBand] | None = None):
+        if isinstance(camera, int):
+            from .camera import CameraParams  # only for this shorthand: the module needs no PyBullet
+
+            camera = CameraParams(width=camera)
+        width, hfov_deg = camera.width, camera.hfov_deg
         self.params = p = params or VisionParams()
         self.bands = bands or DEFAULT_BANDS
-        focal = (width / 2.0) / math.tan(math.radians(p.hfov_deg) / 2.0)
+        focal = (width / 2.0) / math.tan(math.radians(hfov_deg) / 2.0)
         # Angle of every column *edge* (width + 1 of them), left edge of column 0 first.
         edges = np.arange(width + 1, dtype=float)
         self._edge_angle = np.arctan((width / 2.0 - edges) / focal)
