@@ -93,22 +93,61 @@ def choice_map(E_values: Sequence[float], Ep_values: Sequence[float], chosen: np
     return _save(fig, path)
 
 
+#: The arrays `time_course` reads, with the number of columns each row has (None: 1-d).
+RECORDING_ARRAYS = {"time_s": None, "E": None, "Ep": None, "effect": None, "gpi": "actions", "rho": "actions"}
+
+
+def check_recording(rec: Mapping, source: str) -> Mapping:
+    """Refuse a recording `time_course` cannot draw: missing arrays, wrong shapes or types,
+    a ``meta`` that is not a JSON object. Raises ValueError naming ``source`` and the key."""
+    missing = [k for k in ("actions", "meta", *RECORDING_ARRAYS) if k not in rec]
+    if missing:
+        raise ValueError(f"{source}: not a trial recording (missing {', '.join(missing)})")
+    if not isinstance(rec["meta"], Mapping):
+        raise ValueError(f"{source}: not a trial recording (meta is not a JSON object)")
+    actions = list(rec["actions"])
+    if not actions or len(actions) > 64:
+        raise ValueError(f"{source}: not a trial recording (actions: {len(actions)} names)")
+    n = None
+    for key, cols in RECORDING_ARRAYS.items():
+        a = np.asarray(rec[key])
+        if a.dtype.kind not in "biuf":
+            raise ValueError(f"{source}: not a trial recording ({key} is not numeric)")
+        shape = (a.shape[0],) if cols is None else (a.shape[0] if a.ndim else 0, len(actions))
+        if a.ndim != (1 if cols is None else 2) or a.shape != shape:
+            raise ValueError(f"{source}: not a trial recording ({key} has shape {a.shape})")
+        if n is not None and a.shape[0] != n:
+            raise ValueError(f"{source}: not a trial recording ({key} has {a.shape[0]} rows, time_s {n})")
+        n = a.shape[0]
+    return rec
+
+
 def main(argv=None) -> int:
-    """python -m scenarios.figures RECORDING.npz --out trial.png: a recording's time course."""
-    from .cli import ArgumentParser, UsageError
+    """python -m scenarios.figures RECORDING.npz --out trial.png: a recording's time course.
+
+    A file that is not a readable trial recording (empty, truncated, garbage, missing
+    arrays) is one line and exit 2, and nothing is written."""
+    import zipfile
+    import zlib
+
+    from .cli import ArgumentParser, UsageError, check_output, shorten
     from .recorder import load_recording
 
     parser = ArgumentParser(prog="python -m scenarios.figures", description="time course of a recorded trial")
     parser.add_argument("recording")
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
+    check_output(args.out, "--out")
+    source = shorten(args.recording, 200)
     try:
-        rec = load_recording(args.recording)
-    except (OSError, ValueError, KeyError) as err:
-        raise UsageError(f"{args.recording}: not a trial recording ({err.__class__.__name__}: {err})") from None
+        rec = check_recording(load_recording(args.recording), source)
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, zlib.error) as err:
+        text = str(err) if str(err).startswith(source) else (
+            f"{source}: not a trial recording ({type(err).__name__}: {shorten(err)})")
+        raise UsageError(text) from None
     meta = rec["meta"]
-    title = (f"{meta.get('scenario')}, seed {meta.get('seed')}, {str(meta.get('selector')).upper()} "
-             f"{'A' if meta.get('adaptive') else 'NA'}")
+    title = (f"{shorten(meta.get('scenario'), 60)}, seed {shorten(meta.get('seed'), 20)}, "
+             f"{shorten(meta.get('selector'), 20).upper()} {'A' if meta.get('adaptive') else 'NA'}")
     print(time_course(rec, args.out, title))
     return 0
 

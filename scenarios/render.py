@@ -5,6 +5,8 @@
 writes ``camera_00000.png`` (the sensor image, enlarged), ``camera_hires_00000.png`` (a
 larger render from the same pose, for figures) and ``overhead_00000.png`` (walls,
 resources, robot, heading and field of view). ``render_frames`` does the same from code.
+The whole scenario is checked first, ``selector:`` and ``selection:`` included, and the
+output folder too: a bad file or folder is one line and exit 2, with nothing written.
 Trials write frame sequences with ``--frames`` (see ``scenarios.survival``).
 """
 
@@ -17,8 +19,9 @@ from robot.body import Body, BodyParams
 from robot.frames import FrameWriter
 from robot.scenario import Scenario, load_scenario
 
-from .cli import ArgumentParser, UsageError, run
+from .cli import ArgumentParser, OutputError, UsageError, check_output, run, shorten
 from .seeding import streams
+from .trial import validate_scenario
 
 
 def render_frames(scenario: Scenario, seed: int, out_dir: str | Path, hires: tuple[int, int] = (640, 128)
@@ -26,8 +29,9 @@ def render_frames(scenario: Scenario, seed: int, out_dir: str | Path, hires: tup
     """Build the world of ``scenario`` for ``seed`` and dump its frames into ``out_dir``."""
     layout = scenario.layout(streams(seed).layout)
     # walls drawn for the figure; trials hide them from the camera (robot/world.py)
-    with Body(scenario, layout, BodyParams(render_walls=True)) as body:
-        writer = FrameWriter(out_dir, scenario, layout)
+    params = BodyParams(render_walls=True)
+    with Body(scenario, layout, params) as body:
+        writer = FrameWriter(out_dir, scenario, layout, hfov_deg=params.senses.camera.hfov_deg)
         pose = body.robot.camera_pose()
         sensor = body.senses.camera.render(*pose)
         still = body.senses.camera.render(*pose, width=hires[0], height=hires[1])
@@ -54,8 +58,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.seed < 0:
         raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
     hires = parse_size(args.hires)
+    check_output(args.out, "--out", folder=True)
     scenario = load_scenario(args.scenario)  # validated before anything is written
-    for path in render_frames(scenario, args.seed, args.out, hires):
+    validate_scenario(scenario)
+    try:
+        paths = render_frames(scenario, args.seed, args.out, hires)
+    except OSError as err:
+        raise OutputError(f"cannot write the frames into {shorten(args.out, 200)} "
+                          f"({shorten(err.strerror or err)})") from None
+    for path in paths:
         print(path)
     return 0
 

@@ -7,24 +7,24 @@
 Stops at E = 0 or at the duration. ``--json`` prints one JSON object (survived,
 survival_time_s, ep_consumption_rate, action_share, seed, adaptive, scenario, the
 parameters, ...); the same seed gives the same object apart from the ``wall_*`` fields.
+
+Every output path is checked before the trial runs; a file that still cannot be written
+at the end does not lose the result: it is printed, then ``error: cannot write ...``
+(exit 1).
 """
 
 from __future__ import annotations
 
 import json
+import tempfile
 from pathlib import Path
 from typing import Sequence
 
 from robot.scenario import load_scenario
 from selection import ACTIONS, SELECTORS
 
-from .cli import ArgumentParser, UsageError, run
-from .trial import TrialConfig, run_trial
-
-
-def check_output_file(path: str | None, flag: str) -> None:
-    if path is not None and not Path(path).resolve().parent.is_dir():
-        raise UsageError(f"{flag}: the folder of {path} does not exist")
+from .cli import ArgumentParser, OutputError, UsageError, check_duration, check_output, run, shorten
+from .trial import RecordWriteError, TrialConfig, run_trial, validate_scenario
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -45,37 +45,49 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.seed < 0:
         raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
-    if args.duration is not None and not args.duration > 0:
-        raise UsageError(f"--duration: must be > 0 s (got {args.duration})")
+    check_duration(args.duration, "--duration")
     if args.frame_every < 1:
         raise UsageError(f"--frame-every: must be an integer >= 1 (got {args.frame_every})")
     for action in args.disable:
         if action not in ACTIONS:
-            raise UsageError(f"--disable: unknown action {action!r}; allowed: {', '.join(ACTIONS)}")
-    check_output_file(args.record, "--record")
-    check_output_file(args.figure, "--figure")
+            raise UsageError(f"--disable: unknown action {shorten(repr(action))}; allowed: {', '.join(ACTIONS)}")
+    # every output is checked before anything is simulated
+    check_output(args.record, "--record")
+    check_output(args.figure, "--figure")
+    check_output(args.frames, "--frames", folder=True)
     scenario = load_scenario(args.scenario)
+    validate_scenario(scenario)
 
-    record = args.record
-    temp_record = None
-    if args.figure and not record:
-        import tempfile
+    with tempfile.TemporaryDirectory(prefix="survival-") as scratch:
+        record = args.record
+        if args.figure and not record:
+            record = Path(scratch) / "trial.npz"
+        cfg = TrialConfig(scenario, seed=args.seed, adaptive=args.adaptive, selector=args.selector,
+                          duration_s=args.duration, disabled=tuple(args.disable), record=record,
+                          frames=args.frames, frame_every=args.frame_every)
+        failures = []  # files that could not be written once the result was computed
+        recording = None
+        try:
+            result = run_trial(cfg)
+        except RecordWriteError as err:
+            result, recording = err.result, err.recording
+            failures.append(str(err))
+        except OSError as err:
+            if args.frames is None:
+                raise
+            raise OutputError(f"cannot write the frames into {shorten(args.frames, 200)} "
+                              f"({shorten(err.strerror or err)})") from None
+        if args.figure:
+            from .figures import time_course
+            from .recorder import load_recording
 
-        temp_record = Path(tempfile.mkdtemp()) / "trial.npz"
-        record = temp_record
-    result = run_trial(TrialConfig(scenario, seed=args.seed, adaptive=args.adaptive, selector=args.selector,
-                                   duration_s=args.duration, disabled=tuple(args.disable), record=record,
-                                   frames=args.frames, frame_every=args.frame_every))
-    if args.figure:
-        from .figures import time_course
-        from .recorder import load_recording
-
-        model = "A" if args.adaptive else "NA"
-        time_course(load_recording(record), args.figure,
-                    f"{scenario.name}, seed {args.seed}, {result['selector'].upper()} {model}")
-        if temp_record is not None:
-            temp_record.unlink()
-            temp_record.parent.rmdir()
+            model = "A" if args.adaptive else "NA"
+            try:
+                time_course(recording if recording is not None else load_recording(record), args.figure,
+                            f"{scenario.name}, seed {args.seed}, {result['selector'].upper()} {model}")
+            except OSError as err:
+                failures.append(f"cannot write the figure {shorten(args.figure, 200)} "
+                                f"({shorten(err.strerror or err)})")
     if args.json:
         print(json.dumps(result))
     else:
@@ -85,6 +97,8 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"real-time factor {result['wall_rtf']:.0f}")
         shares = ", ".join(f"{k} {v:.1%}" for k, v in result["action_share"].items() if v > 0)
         print(f"  time share: {shares}")
+    if failures:
+        raise OutputError("; ".join(failures))
     return 0
 
 
