@@ -37,7 +37,7 @@ import numpy as np
 from robot.percept import Percept
 
 from .actions import ACTIONS, N_ACTIONS, Action
-from .params_io import ParameterError, SectionParams, finite_number
+from .params_io import ParameterError, SectionParams, bounded_number, finite_number, quote
 
 #: Allowed values of `MotivationParams.count`.
 COUNT_MODES = ("appearances", "frames")
@@ -47,11 +47,29 @@ APPETITIVE = {"E": (Action.WanderE, Action.ApproachE), "Ep": (Action.WanderEp, A
 FIXED = (Action.ReloadE, Action.ReloadEp, Action.AvoidObstacle)
 RESOURCES = ("E", "Ep")
 STATE_VERSION = 1
+#: Shortest `period_s`: one decision cycle (the default ``robot.clocks.Clocks().decision_dt``,
+#: 0.1 s; a test keeps the two equal). A shorter period would close several periods per
+#: `observe` call (and a tiny one would loop almost without end).
+MIN_PERIOD_S = 0.1
+#: Longest `period_s`: 24 h, the longest trial a scenario may ask for (robot.scenario.MAX_DURATION_S).
+MAX_PERIOD_S = 86_400.0
+#: Longest moving-average window, in periods.
+MAX_WINDOW_PERIODS = 10_000
+#: Range of the reference availabilities a_ref_E, a_ref_Ep (mean sightings per period): below
+#: the minimum a / a_ref could overflow to inf (and 0 · inf is NaN in the ρ laws).
+A_REF_RANGE = (1e-6, 1e6)
 
 
 @dataclass(frozen=True)
 class MotivationParams(SectionParams):
-    """The ``motivation`` section of parameters.yaml (see the module docstring)."""
+    """The ``motivation`` section of parameters.yaml (see the module docstring).
+
+    Checked on construction: rho0 holds one finite number per channel within
+    [rho_min, rho_max], with 0 < rho_min < rho_max < 1; period_s in [`MIN_PERIOD_S`,
+    `MAX_PERIOD_S`]; window_periods an integer in [1, `MAX_WINDOW_PERIODS`]; count one of
+    `COUNT_MODES`; a_ref_E and a_ref_Ep in `A_REF_RANGE`; k_appetitive and k_sleep finite
+    and >= 0.
+    """
 
     section = "motivation"
     per_channel = frozenset({"rho0"})
@@ -70,18 +88,24 @@ class MotivationParams(SectionParams):
     def __post_init__(self) -> None:
         for key in ("period_s", "a_ref_E", "a_ref_Ep", "k_appetitive", "k_sleep", "rho_min", "rho_max"):
             finite_number(self.section, key, getattr(self, key))
-        if len(self.rho0) != N_ACTIONS:
-            raise ParameterError(f"motivation.rho0 must hold {N_ACTIONS} values, got {len(self.rho0)}")
+        if not isinstance(self.rho0, (tuple, list)) or len(self.rho0) != N_ACTIONS:
+            shown = len(self.rho0) if isinstance(self.rho0, (tuple, list)) else quote(self.rho0)
+            raise ParameterError(f"motivation.rho0 must hold {N_ACTIONS} values, got {shown}")
         rho0 = tuple(finite_number(self.section, f"rho0.{name}", v) for name, v in zip(ACTIONS, self.rho0))
         object.__setattr__(self, "rho0", rho0)
         if self.period_s <= 0:
-            raise ParameterError(f"motivation.period_s must be > 0, got {self.period_s!r}")
-        if isinstance(self.window_periods, bool) or not isinstance(self.window_periods, int) or self.window_periods < 1:
-            raise ParameterError(f"motivation.window_periods must be an integer >= 1, got {self.window_periods!r}")
-        if self.count not in COUNT_MODES:
-            raise ParameterError(f"motivation.count must be one of {list(COUNT_MODES)}, got {self.count!r}")
+            raise ParameterError(f"motivation.period_s must be > 0, got {quote(self.period_s)}")
+        bounded_number(self.section, "period_s", self.period_s, MIN_PERIOD_S, MAX_PERIOD_S)
+        if (isinstance(self.window_periods, bool) or not isinstance(self.window_periods, int)
+                or not 1 <= self.window_periods <= MAX_WINDOW_PERIODS):
+            raise ParameterError(f"motivation.window_periods must be an integer >= 1 and <= {MAX_WINDOW_PERIODS}, "
+                                 f"got {quote(self.window_periods)}")
+        if not isinstance(self.count, str) or self.count not in COUNT_MODES:
+            raise ParameterError(f"motivation.count must be one of {list(COUNT_MODES)}, got {quote(self.count)}")
         if self.a_ref_E <= 0 or self.a_ref_Ep <= 0:
             raise ParameterError(f"motivation.a_ref_E and a_ref_Ep must be > 0, got {self.a_ref_E!r}, {self.a_ref_Ep!r}")
+        for key in ("a_ref_E", "a_ref_Ep"):
+            bounded_number(self.section, key, getattr(self, key), *A_REF_RANGE)
         if self.k_appetitive < 0 or self.k_sleep < 0:
             raise ParameterError("motivation.k_appetitive and k_sleep must be >= 0 (the seed fixes the directions)")
         if not 0.0 < self.rho_min < self.rho_max < 1.0:

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any, Mapping, Optional
 
 from .motivation import MotivationParams
-from .params_io import DEFAULT_PARAMETER_FILE, ParameterError, read_yaml
+from .params_io import DEFAULT_PARAMETER_FILE, ParameterError, kind, quote, read_yaml
 from .saliences import SalienceParams
 
 SECTIONS = {"saliences": SalienceParams, "motivation": MotivationParams}
@@ -29,8 +29,10 @@ def load_parameters(
 ) -> SelectionParameters:
     """The packaged defaults, then the keys of the YAML file at `path`, then `overrides`.
 
-    Both `path` and `overrides` may be partial ({section: {key: value}}). An unknown section
-    or key raises ParameterError naming it (and the file) and the allowed ones.
+    Both `path` and `overrides` may be partial ({section: {key: value}}; a section given as
+    null changes nothing). An unknown section or key, or a value of the wrong type or out of
+    range anywhere, raises ParameterError naming it (and the file) and the allowed ones, on
+    one line.
     """
     layers = []
     if path is not None:
@@ -40,10 +42,11 @@ def load_parameters(
     result = {name: cls.default() for name, cls in SECTIONS.items()}
     for origin, data in layers:
         if not isinstance(data, Mapping):
-            raise ParameterError(f"{origin}: parameters must be a mapping of sections, got {type(data).__name__}")
+            raise ParameterError(f"{origin}: parameters must be a mapping of sections {list(SECTIONS)}, "
+                                 f"got {kind(data)}")
         for section, changes in data.items():
             if section not in SECTIONS:
-                raise ParameterError(f"{origin}: unknown section {section!r}; allowed: {list(SECTIONS)}")
+                raise ParameterError(f"{origin}: unknown section {quote(section, 40)}; allowed: {list(SECTIONS)}")
             try:
                 result[section] = result[section].override(changes)
             except ParameterError as exc:

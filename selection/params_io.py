@@ -4,7 +4,10 @@ The packaged defaults are `selection/parameters.yaml`. A parameter class (`Secti
 subclass, a frozen dataclass) maps one top-level section of that file; fields listed in
 `per_channel` are given per action name (`selection.ACTIONS`) in YAML and held as tuples in
 channel order. Unknown keys, unknown channels or missing keys raise `ParameterError`, which
-names the section, the key and the allowed keys.
+names the section, the key and the allowed keys; so does a value of the wrong type anywhere
+(a number for a section, null or a string for a per-channel map, a list of the wrong
+length, a bool for a number). Files are read with `robot.strict_yaml` (no anchors, aliases,
+duplicate keys or deep nesting); quoted values are cut to 60 characters.
 """
 
 from __future__ import annotations
@@ -27,12 +30,33 @@ class ParameterError(ValueError):
     """A parameter file or override names an unknown key, misses one, or has a bad value."""
 
 
+# `robot.strict_yaml` (the loader scenario files use too) and `robot.errors` import nothing but
+# PyYAML; they are imported only when needed because `import selection` must load no robot
+# module but robot.percept (tests/test_selection_imports.py).
+
+def quote(value: Any, limit: int = 60, plain: bool = False) -> str:
+    """`robot.errors.quote`: repr(value) (str with `plain`) cut to `limit` characters, for messages."""
+    from robot.errors import quote as _quote
+
+    return _quote(value, limit, plain)
+
+
 def read_yaml(path: Path) -> dict:
-    """The mapping in a YAML file (safe_load); ParameterError naming the file otherwise."""
+    """The mapping in a YAML file (`robot.strict_yaml`, as scenario files); ParameterError naming the file otherwise.
+
+    Anchors, aliases, merge keys, duplicate keys, nesting deeper than
+    `strict_yaml.MAX_DEPTH` and files over `strict_yaml.MAX_FILE_BYTES` are refused, each
+    with the line; every message is one line.
+    """
+    from robot import strict_yaml
+
     try:
-        data = yaml.safe_load(Path(path).read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise ParameterError(f"{path}: cannot read parameters: {exc}") from None
+        data = strict_yaml.load(strict_yaml.read_text(path))
+    except yaml.YAMLError as exc:
+        raise ParameterError(f"{path}: cannot read parameters: not valid YAML{strict_yaml.one_line(exc)}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ParameterError(f"{path}: cannot read parameters: {exc.__class__.__name__}: "
+                             f"{quote(exc, 120, plain=True)}") from None
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -56,8 +80,28 @@ def packaged_section(section: str) -> dict:
 def finite_number(section: str, key: str, value: Any) -> float:
     """`value` as a float; ParameterError unless it is a finite real number."""
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ParameterError(f"{section}.{key} must be a finite number, got {value!r}")
+        raise ParameterError(f"{section}.{key} must be a finite number, got {quote(value)}")
     return float(value)
+
+
+def bounded_number(section: str, key: str, value: Any, lo: float, hi: float, lo_open: bool = False) -> float:
+    """`value` as a float in [lo, hi] (or (lo, hi] with `lo_open`); ParameterError naming the range otherwise."""
+    number = finite_number(section, key, value)
+    if number < lo or (lo_open and number == lo) or number > hi:
+        raise ParameterError(f"{section}.{key} must be a number in {'(' if lo_open else '['}{lo:g}, {hi:g}], "
+                             f"got {quote(value)}")
+    return number
+
+
+def kind(value: Any) -> str:
+    """What a YAML value is, in words, for messages ("a mapping", "a list", "nothing", ...)."""
+    return {dict: "a mapping", list: "a list", str: "a string", type(None): "nothing (null)",
+            bool: "a bool", int: "a number", float: "a number"}.get(type(value), type(value).__name__)
+
+
+def described(value: Any) -> str:
+    """`kind` and the (cut) value, e.g. "a number 3", or "nothing (null)"."""
+    return kind(value) if value is None else f"{kind(value)} {quote(value)}"
 
 
 class SectionParams:
@@ -101,14 +145,26 @@ class SectionParams:
     @classmethod
     def _check_known(cls, data: Mapping[str, Any]) -> None:
         if not isinstance(data, Mapping):
-            raise ParameterError(f"{cls.section} must be a mapping, got {type(data).__name__}")
+            raise ParameterError(f"{cls.section} must be a mapping with keys {cls.allowed_keys()}, got {kind(data)}")
         for key in data:
             if key not in cls.allowed_keys():
-                raise ParameterError(f"unknown key {key!r} in {cls.section}; allowed: {cls.allowed_keys()}")
+                raise ParameterError(f"unknown key {quote(key, 40)} in {cls.section}; allowed: {cls.allowed_keys()}")
 
     def override(self, changes: Optional[Mapping[str, Any]] = None, **keywords):
-        """A copy with some keys changed; per-channel keys take a partial {action: value} mapping."""
-        merged = {**(changes or {}), **keywords}
+        """A copy with some keys changed; per-channel keys take a partial {action: value} mapping.
+
+        `changes` is a mapping (None is no change). A per-channel key takes a mapping
+        {action: number} or a list of one number per action; anything else (null, a string,
+        a number, a list of the wrong length) is a ParameterError naming section.key and what
+        is allowed, as is any bad scalar value (checked by the class's ``__post_init__``).
+        """
+        if changes is None:
+            changes = {}
+        if not isinstance(changes, Mapping):
+            raise ParameterError(
+                f"{self.section} must be a mapping with keys {self.allowed_keys()}, got {described(changes)}"
+            )
+        merged = {**changes, **keywords}
         self._check_known(merged)
         updates = {}
         for key, value in merged.items():
@@ -116,11 +172,16 @@ class SectionParams:
                 current = list(getattr(self, key))
                 if isinstance(value, Mapping):
                     for name, number in value.items():
-                        if name not in ACTIONS:
+                        if not isinstance(name, str) or name not in ACTIONS:
                             raise ParameterError(
-                                f"unknown action {name!r} in {self.section}.{key}; allowed: {list(ACTIONS)}"
+                                f"unknown action {quote(name, 40)} in {self.section}.{key}; allowed: {list(ACTIONS)}"
                             )
                         current[ACTIONS.index(name)] = finite_number(self.section, f"{key}.{name}", number)
+                elif not isinstance(value, (list, tuple)):
+                    raise ParameterError(
+                        f"{self.section}.{key} must be a mapping {{action: number}} (actions {list(ACTIONS)}) or a list "
+                        f"of {len(ACTIONS)} numbers in that order, got {described(value)}"
+                    )
                 else:
                     numbers = list(value)
                     if len(numbers) != len(ACTIONS):

@@ -36,8 +36,8 @@ import numpy as np
 
 from robot.percept import Percept
 
-from .actions import N_ACTIONS
-from .params_io import ParameterError, SectionParams, finite_number
+from .actions import ACTIONS, N_ACTIONS
+from .params_io import ParameterError, SectionParams, finite_number, quote
 from .transfer import g_exponent, g_unchecked
 
 #: Allowed values of `SalienceParams.fc_input`.
@@ -50,6 +50,10 @@ class SalienceParams(SectionParams):
 
     weights: w_i per channel; persistence: c_i per channel; avoid_distance_m: d of the
     AvoidObstacle input (m); sleep_threshold: θ of the Sleep input; fc_input: "raw" or "full".
+
+    Checked on construction: weights and persistence hold one finite number >= 0 per
+    channel (a negative weight would invert a drive, a negative c_i turn persistence into
+    self-inhibition), avoid_distance_m is finite and > 0, sleep_threshold lies in [0, 1).
     """
 
     section = "saliences"
@@ -63,20 +67,27 @@ class SalienceParams(SectionParams):
 
     def __post_init__(self) -> None:
         for key in ("weights", "persistence"):
-            values = np.array(getattr(self, key), dtype=np.float64)
-            if values.shape != (N_ACTIONS,) or not np.isfinite(values).all():
-                raise ParameterError(f"saliences.{key} must hold {N_ACTIONS} finite numbers, got {values}")
+            given = getattr(self, key)
+            if not isinstance(given, (tuple, list, np.ndarray)) or len(given) != N_ACTIONS:
+                raise ParameterError(f"saliences.{key} must hold {N_ACTIONS} finite numbers >= 0, got {quote(given)}")
+            values = np.array([finite_number(self.section, f"{key}.{name}", v.item() if isinstance(v, np.generic) else v)
+                               for name, v in zip(ACTIONS, given)], dtype=np.float64)
+            negative = [name for name, v in zip(ACTIONS, values) if v < 0.0]
+            if negative:
+                raise ParameterError(f"saliences.{key}.{negative[0]} must be >= 0 (weights and persistence are >= 0 for every "
+                                     f"channel), "
+                                     f"got {float(values[ACTIONS.index(negative[0])])!r}")
             values.setflags(write=False)
             object.__setattr__(self, key, tuple(float(v) for v in values))
             object.__setattr__(self, f"_{key}_array", values)
         for key in ("avoid_distance_m", "sleep_threshold"):
             finite_number(self.section, key, getattr(self, key))
         if not self.avoid_distance_m > 0:
-            raise ParameterError(f"saliences.avoid_distance_m must be > 0, got {self.avoid_distance_m!r}")
+            raise ParameterError(f"saliences.avoid_distance_m must be > 0, got {quote(self.avoid_distance_m)}")
         if not 0.0 <= self.sleep_threshold < 1.0:
-            raise ParameterError(f"saliences.sleep_threshold must be in [0, 1), got {self.sleep_threshold!r}")
-        if self.fc_input not in FC_INPUT_MODES:
-            raise ParameterError(f"saliences.fc_input must be one of {list(FC_INPUT_MODES)}, got {self.fc_input!r}")
+            raise ParameterError(f"saliences.sleep_threshold must be in [0, 1), got {quote(self.sleep_threshold)}")
+        if not isinstance(self.fc_input, str) or self.fc_input not in FC_INPUT_MODES:
+            raise ParameterError(f"saliences.fc_input must be one of {list(FC_INPUT_MODES)}, got {quote(self.fc_input)}")
 
     @property
     def weight_array(self) -> np.ndarray:
