@@ -19,14 +19,10 @@ import os
 import sys
 from typing import Callable, NoReturn, Sequence
 
-from robot.errors import ScenarioError
+from robot.errors import ScenarioError, quote
+from robot.scenario import MAX_DURATION_S
 
 from .files import OutputPathError, check_output_file, check_output_folder
-
-try:
-    from robot.scenario import MAX_DURATION_S
-except ImportError:  # robot/scenario.py is gaining MAX_DURATION_S; drop this guard once it has
-    MAX_DURATION_S = 86400.0
 
 USAGE_ERROR = 2
 OUTPUT_ERROR = 1
@@ -49,9 +45,9 @@ class OutputError(RuntimeError):
 
 
 def shorten(value, limit: int = 80) -> str:
-    """``repr``-free text of a value for a message, cut to ``limit`` characters."""
-    text = str(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
+    """``str(value)`` for a message, on one line and cut to ``limit`` characters
+    (`robot.errors.quote` without the quotes)."""
+    return quote(value, limit, plain=True)
 
 
 def check_duration(value: float | None, flag: str, maximum: float = MAX_DURATION_S) -> float | None:

@@ -17,14 +17,15 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
 
+from robot.errors import quote
+
 # mkstemp creates its file 0600; a result file gets the mode a plain open() would give it.
 _UMASK = os.umask(0o022)
 os.umask(_UMASK)
 
 
-def _shorten(text: str, limit: int = 200) -> str:
-    text = str(text)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
+def _shorten(value, limit: int = 200) -> str:
+    return quote(value, limit, plain=True)
 
 
 @contextmanager
