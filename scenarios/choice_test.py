@@ -27,7 +27,7 @@ from robot.scenario import load_scenario
 from selection import ACTIONS, SELECTORS
 
 from . import LAYOUTS
-from .cli import ArgumentParser, UsageError, run
+from .cli import ArgumentParser, UsageError, check_duration, check_output, run
 from . import CONDITIONS
 from .exposure import load_rho_file, rho_for
 from .files import atomic_path, write_text
@@ -129,10 +129,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                 raise UsageError(f"--{name}: must be a number in [0, 1] (got {value})")
     if args.seed < 0:
         raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
+    check_duration(args.time_limit, "--time-limit")
+    if args.grid:
+        check_output(args.out, "--out", folder=True)
     arena = load_scenario(ARENA)
     time_limit = arena.duration_s if args.time_limit is None else args.time_limit
-    if not time_limit > 0:
-        raise UsageError(f"--time-limit: must be > 0 s (got {time_limit})")
     if args.rho is not None:
         rho, label = load_rho_file(args.rho), Path(args.rho).stem
     else:
