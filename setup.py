@@ -1,10 +1,15 @@
 """Installs the simulator: robot/, urdf/, selection/, behaviours/, scenarios/ and their data."""
 
+import re
+from pathlib import Path
+
 from setuptools import setup
+
+VERSION = re.search(r'__version__ = "([^"]+)"', (Path(__file__).resolve().parent / "scenarios" / "version.py").read_text()).group(1)
 
 setup(
     name="adaptive-motivation-cbg",
-    version="0.1.0",
+    version=VERSION,
     description=("A PyBullet robot whose contracting basal ganglia (CBG) model selects among eight "
                  "behaviours with adaptive motivation (Coninx, Guillot & Girard; Girard et al. 2008)"),
     long_description=open("README.md", encoding="utf-8").read(),

@@ -8,6 +8,11 @@ motivation does, and prints the mean count per period of each resource type: the
 reference availabilities a_ref_E and a_ref_Ep that the rho laws compare against
 (Coninx et al. §2.2: "we associate them to the measured a_Ep and a_E values"). With
 ``--write`` the two numbers are written into ``selection/parameters.yaml`` in place.
+
+A measurement is cached under the fingerprint of everything that decides it (the 1E1Ep
+scenario, the selection parameters except the references it measures, which model NA
+never reads, the behaviour and body parameters, seeds, duration, project version): the
+same command reuses it, any change of those recomputes it.
 """
 
 from __future__ import annotations
@@ -20,18 +25,48 @@ from typing import Sequence
 
 import numpy as np
 
+from robot.scenario import load_scenario
 from selection.params_io import DEFAULT_PARAMETER_FILE
 
-from .cli import ArgumentParser, UsageError, run
+from .cache import cache_dir, read_cached, write_cached
+from .cli import ArgumentParser, UsageError, check_duration, run
 from .files import write_text
+from .fingerprint import digest
 from .parallel import run_all
-from .experiment import TrialKey, run_one
+from .sweep import condition_path, condition_settings, make_plan, run_one
 
 SEED_OFFSET = 100_000  # calibration seeds never coincide with the experiments' 0..N-1
 
 
-def measure(seeds: int, duration: float, workers: int | None = None) -> dict:
-    keys = [TrialKey("1E1Ep", SEED_OFFSET + k, "NA", "cbg", duration) for k in range(seeds)]
+MAX_SEEDS = 1000
+REFERENCE = "1E1Ep"
+
+
+def fingerprint(seeds: int, duration: float) -> str:
+    """Digest of what decides a calibration (a_ref_E and a_ref_Ep, its outputs, left out)."""
+    cond = condition_settings(load_scenario(condition_path(REFERENCE)), "cbg", duration)
+    for key in ("a_ref_E", "a_ref_Ep"):
+        cond["selection"]["motivation"].pop(key)
+    return digest({"kind": "calibration", "model": "NA", "condition": cond,
+                   "seeds": [SEED_OFFSET + k for k in range(seeds)]})
+
+
+def measure(seeds: int, duration: float, workers: int | None = None, reuse: bool = True) -> dict:
+    """The reference availabilities: cached under their fingerprint, computed if need be."""
+    fp = fingerprint(seeds, duration)
+    path = cache_dir() / f"calibration-{fp}.json"
+    cached = read_cached(path, fp) if reuse else None
+    if cached is not None:
+        return {**cached, "reused": str(path)}
+    values = _measure(seeds, duration, workers)
+    values["fingerprint"] = fp
+    write_cached(path, values)
+    return values
+
+
+def _measure(seeds: int, duration: float, workers: int | None) -> dict:
+    keys = [k for k in make_plan([REFERENCE], [SEED_OFFSET + k for k in range(seeds)], "cbg", duration).keys
+            if k.model == "NA"]
     results = run_all(run_one, keys, workers)
     counts = np.array([c for r in results for c in r["period_counts"]], dtype=float)
     if counts.size == 0:
@@ -58,10 +93,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--write", action="store_true", help="write the values into selection/parameters.yaml")
     args = parser.parse_args(argv)
-    if args.seeds < 1:
-        raise UsageError(f"--seeds: must be an integer >= 1 (got {args.seeds})")
-    if not args.duration > 0:
-        raise UsageError(f"--duration: must be > 0 s (got {args.duration})")
+    if not 1 <= args.seeds <= MAX_SEEDS:
+        raise UsageError(f"--seeds: must be an integer in [1, {MAX_SEEDS}] (got {args.seeds})")
+    check_duration(args.duration, "--duration")
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers: must be an integer >= 1 (got {args.workers})")
     values = measure(args.seeds, args.duration, args.workers)
     print(json.dumps(values if len(values["seeds"]) <= 5 else {**values, "seeds": "%d..%d" % (
         values["seeds"][0], values["seeds"][-1])}, indent=1))

@@ -30,8 +30,11 @@ from . import LAYOUTS
 from .cli import ArgumentParser, UsageError, check_duration, check_output, run
 from . import CONDITIONS
 from .exposure import load_rho_file, rho_for
+from .cache import read_cached
 from .files import atomic_path, write_text
+from .fingerprint import digest
 from .parallel import run_all
+from .sweep import condition_settings
 from .trial import TrialConfig, run_trial
 
 ARENA = LAYOUTS / "choice.yaml"
@@ -63,13 +66,34 @@ def run_grid(rho: Sequence[float], step: float, seed: int, selector: str, time_l
     return Es, Eps, run_all(_cell, jobs, workers)
 
 
+def grid_fingerprint(rho: Sequence[float], step: float, seed: int, selector: str, time_limit: float) -> str:
+    """Digest of everything that decides a choice map: the arena, every parameter (see
+    `scenarios.sweep.condition_settings`), the frozen rho, the grid step, seed and time limit."""
+    return digest({"kind": "choice-grid", "arena": condition_settings(load_scenario(ARENA), selector, time_limit),
+                   "rho": [float(v) for v in rho], "step": float(step), "seed": int(seed)})
+
+
+def _files(out: Path, label: str) -> list[Path]:
+    return [out / f"choice_{label}.{ext}" for ext in ("csv", "png", "json")]
+
+
 def choice_grid(out: Path, label: str, rho: Sequence[float], step: float = 0.1, seed: int = 0,
-                selector: str = "cbg", time_limit: float = 60.0, workers: int | None = None) -> dict:
+                selector: str = "cbg", time_limit: float = 60.0, workers: int | None = None,
+                reuse: bool = True) -> dict:
     """Run the grid for ``rho`` and write its map (PNG), data (CSV) and summary (JSON) into
-    ``out`` as ``choice_<label>.*``; return the summary (shares of each choice, files)."""
+    ``out`` as ``choice_<label>.*``; return the summary (shares of each choice, files).
+
+    With ``reuse``, a map already in ``out`` whose fingerprint matches is returned as it is
+    (``"reused": True``) instead of being run again."""
+    fp = grid_fingerprint(rho, step, seed, selector, time_limit)
+    csv_path, png, meta_path = _files(Path(out), label)
+    if reuse and csv_path.exists() and png.exists():
+        summary = read_cached(meta_path, fp)
+        if summary is not None:
+            return {**summary, "reused": True, "files": [str(p) for p in (csv_path, png, meta_path)]}
     Es, Eps, cells = run_grid(rho, step, seed, selector, time_limit, workers)
     meta = {"seed": seed, "selector": selector, "time_limit_s": time_limit, "rho": dict(zip(ACTIONS, rho)),
-            "step": step}
+            "step": step, "fingerprint": fp}
     return write_grid(out, label, Es, Eps, cells, meta)
 
 

@@ -13,54 +13,59 @@ Computing it takes a minute, so it is kept:
    ``~/.cache/...``);
 3. otherwise it is computed and cached.
 
-A stored file is used only if its ``fingerprint`` (a hash of every parameter that shapes
-the exposure) matches the current one, so changing a parameter can never silently reuse stale rho.
-The fingerprint covers the selection and behaviour parameters, the body (physics, camera,
-rays: `robot.body.BodyParams`), the seeds and the duration.
+A stored file is used only if its ``fingerprint`` matches the current one: a digest of
+everything that shapes the exposure (the condition's validated scenario, the selection,
+behaviour and body parameters, the seeds, the duration and the project version; see
+`scenarios.sweep.condition_settings`), so changing any of them, in the code defaults or in
+the condition's layout file, never silently reuses stale rho. A stored file that is
+unreadable, incomplete, or holds a rho outside the configured bounds is treated as absent
+(with one warning) and the exposure is recomputed.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
-import os
+import math
 import sys
-from dataclasses import asdict
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 
-from behaviours.params import BehaviourParams
-from robot.body import BodyParams
+from robot.scenario import load_scenario
 from selection import ACTIONS, load_parameters
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, run
-from .files import write_text
+from .cli import ArgumentParser, UsageError, check_duration, run
+from .cache import cache_dir, read_cached, write_cached
+from .fingerprint import digest
 from .parallel import run_all
-from .experiment import TrialKey, run_one
+from .sweep import condition_path, condition_settings, make_plan, run_one
 
 SHIPPED = Path(__file__).resolve().parent / "rho"
 SEED_BASE = 200_000
 DEFAULT_SEEDS = 6
 DEFAULT_DURATION = 1800.0
+MAX_SEEDS = 1000
 
 
-def fingerprint(seeds: int, duration: float) -> str:
-    data = {"selection": load_parameters().to_dict(), "behaviour": asdict(BehaviourParams()),
-            "body": asdict(BodyParams()), "seeds": seeds, "duration": duration, "version": 2}
-    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
+def seeds_of(n: int) -> list[int]:
+    return [SEED_BASE + k for k in range(n)]
 
 
-def cache_dir() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "adaptive-motivation-cbg"
+def settings(condition: str, seeds: int, duration: float) -> dict:
+    """Everything that decides an exposure's rho (its fingerprint is the digest of this)."""
+    return {"kind": "exposure", "model": "A", "seeds": seeds_of(seeds),
+            "condition": condition_settings(load_scenario(condition_path(condition)), "cbg", duration)}
+
+
+def fingerprint(condition: str, seeds: int, duration: float) -> str:
+    return digest(settings(condition, seeds, duration))
 
 
 def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
             workers: int | None = None) -> dict:
-    keys = [TrialKey(condition, SEED_BASE + k, "A", "cbg", duration) for k in range(seeds)]
+    keys = [k for k in make_plan([condition], seeds_of(seeds), "cbg", duration).keys if k.model == "A"]
     results = run_all(run_one, keys, workers)
     rho = np.mean([[r["final"]["rho"][a] for a in ACTIONS] for r in results], axis=0)
     return {
@@ -68,23 +73,32 @@ def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAUL
         "rho": dict(zip(ACTIONS, map(float, rho))),
         "a_E": float(np.mean([r["final"]["a_E"] for r in results])),
         "a_Ep": float(np.mean([r["final"]["a_Ep"] for r in results])),
-        "seeds": [SEED_BASE + k for k in range(seeds)],
+        "seeds": seeds_of(seeds),
         "duration_s": duration,
         "survived": int(sum(r["survived"] for r in results)),
-        "fingerprint": fingerprint(seeds, duration),
+        "fingerprint": fingerprint(condition, seeds, duration),
     }
 
 
-def _read(path: Path) -> dict | None:
-    try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
+def rho_problem(rho) -> str | None:
+    """What is wrong with a stored rho mapping (None if usable): every channel, a number in
+    (0, 1), within [rho_min, rho_max] for the channels that adapt and equal to rho0 for the
+    others, as the current motivation parameters say."""
+    m = load_parameters().motivation
+    if not isinstance(rho, dict) or set(rho) != set(ACTIONS):
+        return f"rho must map exactly the channels {', '.join(ACTIONS)}"
+    for a, rho0 in zip(ACTIONS, m.rho0):
+        v = rho[a]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            return f"rho.{a} is not a number"
+        lo, hi = min(m.rho_min, rho0), max(m.rho_max, rho0)
+        if not (0.0 < v < 1.0 and lo - 1e-12 <= v <= hi + 1e-12):
+            return f"rho.{a} = {v:.4g} lies outside the configured bounds [{lo:g}, {hi:g}]"
+    return None
 
 
-def _write(path: Path, data: dict) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_text(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
+def _problem(data: dict) -> str | None:
+    return rho_problem(data.get("rho"))
 
 
 def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
@@ -92,19 +106,17 @@ def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = D
     """The stored or cached exposure for ``condition``, computed (and cached) if need be."""
     if condition not in CONDITIONS:
         raise UsageError(f"--exposure: unknown condition {condition!r}; allowed: {', '.join(CONDITIONS)}")
-    fp = fingerprint(seeds, duration)
-    for path in (SHIPPED / f"{condition}.json", cache_dir() / f"rho-{condition}-{fp}.json"):
-        data = _read(path)
-        if data is not None and data.get("fingerprint") == fp:
+    fp = fingerprint(condition, seeds, duration)
+    cached = cache_dir() / f"rho-{condition}-{fp}.json"
+    for path in (SHIPPED / f"{condition}.json", cached):
+        data = read_cached(path, fp, _problem)
+        if data is not None:
             return data
     if not quiet:
         print(f"exposure to {condition}: running model A in {seeds} environments of {duration:g} s "
               f"(once; cached in {cache_dir()})", file=sys.stderr)
     data = compute(condition, seeds, duration)
-    try:
-        _write(cache_dir() / f"rho-{condition}-{fp}.json", data)
-    except OSError as err:  # a read-only home still gets its answer
-        print(f"warning: could not cache the exposure ({err})", file=sys.stderr)
+    write_cached(cached, data)  # a read-only home still gets its answer
     return data
 
 
@@ -155,13 +167,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     for condition in conditions:
         if condition not in CONDITIONS:
             raise UsageError(f"unknown condition {condition!r}; allowed: {', '.join(CONDITIONS)}")
-    if args.seeds < 1 or not args.duration > 0:
-        raise UsageError("--seeds must be >= 1 and --duration > 0")
+    if not 1 <= args.seeds <= MAX_SEEDS:
+        raise UsageError(f"--seeds: must be an integer in [1, {MAX_SEEDS}] (got {args.seeds})")
+    check_duration(args.duration, "--duration")
     for condition in conditions:
         data = compute(condition, args.seeds, args.duration)
         path = SHIPPED / f"{condition}.json" if args.ship else \
             cache_dir() / f"rho-{condition}-{data['fingerprint']}.json"
-        _write(path, data)
+        if not write_cached(path, data):
+            return 1
         rho = ", ".join(f"{a} {v:.3f}" for a, v in data["rho"].items())
         print(f"{condition}: a_E {data['a_E']:.2f}, a_Ep {data['a_Ep']:.2f}; rho {rho} -> {path}")
     return 0

@@ -8,22 +8,29 @@ beside ours; two-sample Kolmogorov-Smirnov D and p between NA and A for the surv
 times, the durations of the unsuccessful runs and C_Ep) and the figures
 ``survival.png``, ``consumption.png``, ``action_shares.png``. If ``choice/`` holds
 choice maps (``scenarios.experiment --choice``), their E shares are tabulated too.
+
+Only the trials of the folder's planned settings are counted: a record is used when its
+fingerprint is one of those in ``manifest.json`` (once, even if the file holds it twice);
+lines that are not complete records are skipped and named in one warning. The report's
+header states the settings (selector, duration, seeds, version, parameter digests).
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import sys
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 from scipy.stats import ks_2samp
 
-from .cli import ArgumentParser, UsageError, run
 from . import CONDITIONS
-from .experiment import MODELS, read_results
+from .cli import ArgumentParser, UsageError, run
 from .files import atomic_path, write_text
+from .fingerprint import digest
+from .results import MANIFEST, MODELS, RESULTS, dedupe, read_manifest, read_records
 from .trial import EFFECT_NAMES
 
 # Coninx et al., Table 1 and §3 (Sleep shares in the text; none given for 1E1Ep)
@@ -90,7 +97,23 @@ def _fmt_ks(v) -> str:
     return f"D = {d:.2f}, p = {p:.3g}" if p >= 0.001 else f"D = {d:.2f}, p < 0.001"
 
 
-def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict]) -> list[Path]:
+def seed_text(seeds: Sequence[int]) -> str:
+    """``0..49`` for a run of consecutive seeds, else the list."""
+    seeds = sorted(seeds)
+    if seeds and seeds == list(range(seeds[0], seeds[-1] + 1)) and len(seeds) > 2:
+        return f"{seeds[0]}..{seeds[-1]}"
+    return ", ".join(map(str, seeds))
+
+
+def settings_line(settings: dict) -> str:
+    """The folder's planned settings in one sentence (from its manifest)."""
+    conditions = ", ".join(f"{c} (parameters {digest(v)})" for c, v in settings["conditions"].items())
+    return (f"Planned settings (manifest.json): selector {settings['selector']}, duration {settings['duration_s']:g} s, "
+            f"seeds {seed_text(settings['seeds'])}, models {' and '.join(settings['models'])}, project version "
+            f"{settings['version']}; conditions {conditions}. Only trials with these fingerprints are counted.")
+
+
+def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict], settings: dict) -> list[Path]:
     header = ["condition", "model", "trials", "mean_T_survival_s", "mean_C_Ep", "n_survived", "sleep_share",
               "idle_share", "mean_final_a_E", "mean_final_a_Ep",
               "paper_mean_T_survival_s", "paper_mean_C_Ep", "paper_n_survived_of_50", "paper_sleep_share"]
@@ -116,6 +139,8 @@ def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict]) ->
 
     any_row = next(iter(rows.values()))
     md = ["# Table 1, reproduced",
+          "",
+          settings_line(settings),
           "",
           f"Selector {any_row['selector'].upper()}, trials of at most {any_row['duration']:g} s; each row's "
           "environments are seeds "
@@ -201,19 +226,55 @@ def write_figures(out: Path, rows: dict) -> list[Path]:
     return paths
 
 
-def build_report(out: Path) -> list[Path]:
+class ReportError(ValueError):
+    """The folder cannot be reported on (no manifest, no usable trial, a corrupt file)."""
+
+
+def planned_records(out: Path, warn=None) -> tuple[dict, list[dict]]:
+    """(the folder's planned settings, its valid records of those settings, one per trial)."""
     out = Path(out)
-    records = [r for r in read_results(out / "results.jsonl") if "error" not in r]
-    if not records:
-        raise UsageError(f"{out / 'results.jsonl'}: no finished trial to report")
-    rows = summarise(records)
-    ks_results = tests(rows)
-    choice = []
+    try:
+        manifest = read_manifest(out)
+    except ValueError as err:
+        raise ReportError(str(err)) from None
+    if manifest is None:
+        raise ReportError(f"{out}: no {MANIFEST} (not a sweep folder, or made before fingerprints: see "
+                          "python -m scenarios.migrate)")
+    reading = read_records(out / RESULTS)
+    message = reading.warning(out / RESULTS)
+    if message and warn is not None:
+        warn(message)
+    planned = set(manifest["fingerprints"])
+    records = [r for r in dedupe(reading.records) if r["fingerprint"] in planned]
+    return manifest["settings"], records
+
+
+def _choice_summaries(out: Path, warn=None) -> list[dict]:
+    found = []
     for label in ("rho0", *CONDITIONS):
         path = out / "choice" / f"choice_{label}.json"
-        if path.exists():
-            choice.append(json.loads(path.read_text()))
-    paths = write_tables(out, rows, ks_results, choice)
+        if not path.exists():
+            continue
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+            float(data["share_E"]), float(data["share_Ep"]), float(data["share_none"]), str(data["exposure"])
+        except (OSError, ValueError, KeyError, TypeError) as err:
+            if warn is not None:
+                warn(f"warning: {path}: not a choice-map summary ({err.__class__.__name__}); left out of the report")
+            continue
+        found.append(data)
+    return found
+
+
+def build_report(out: Path, warn=lambda m: print(m, file=sys.stderr)) -> list[Path]:
+    """Write table1.md/.csv and the figures of a sweep folder; ReportError if it has nothing to report."""
+    out = Path(out)
+    settings, records = planned_records(out, warn)
+    if not records:
+        raise ReportError(f"{out / RESULTS}: no finished trial of the planned settings to report")
+    rows = summarise(records)
+    ks_results = tests(rows)
+    paths = write_tables(out, rows, ks_results, _choice_summaries(out, warn), settings)
     paths += write_figures(out, rows)
     return paths
 
@@ -223,9 +284,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("dir", help="an experiment folder holding results.jsonl")
     args = parser.parse_args(argv)
     out = Path(args.dir)
-    if not (out / "results.jsonl").is_file():
+    if not (out / RESULTS).is_file():
         raise UsageError(f"{out}: no results.jsonl here (run scenarios.experiment --out {out} first)")
-    for path in build_report(out):
+    try:
+        paths = build_report(out)
+    except ReportError as err:
+        raise UsageError(str(err)) from None
+    for path in paths:
         print(path)
     return 0
 

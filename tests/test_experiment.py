@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from scenarios import experiment
+from scenarios import sweep as sweep_module
 from scenarios.experiment import TrialKey, plan, read_results, sweep
 from scenarios.trial import without_wall_fields
 
@@ -46,19 +46,19 @@ def test_rerunning_reuses_finished_trials_and_a_torn_last_line_is_rerun(tmp_path
 
 
 def test_a_crashing_trial_is_reported_and_the_rest_go_on(tmp_path, monkeypatch):
-    real = experiment.run_one
+    real = sweep_module.run_one
 
     def flaky(key):
         if key.seed == 1 and key.model == "A":
             raise RuntimeError("boom")
         return real(key)
 
-    monkeypatch.setattr(experiment, "run_one", flaky)
+    monkeypatch.setattr(sweep_module, "run_one", flaky)
     counts = sweep(tmp_path, workers=1, progress=False, **TINY)
     assert counts["ran"] == 3 and counts["crashed"] == 1
     errors = [json.loads(line) for line in (tmp_path / "errors.jsonl").read_text().splitlines()]
     assert errors[0]["error"] == "RuntimeError: boom" and errors[0]["key"]["seed"] == 1
-    monkeypatch.setattr(experiment, "run_one", real)
+    monkeypatch.setattr(sweep_module, "run_one", real)
     assert sweep(tmp_path, workers=1, progress=False, **TINY)["ran"] == 1  # the crashed one, retried
 
 

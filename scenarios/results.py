@@ -1,0 +1,184 @@
+"""results.jsonl: the record schema, checked reading and crash-safe appending.
+
+A sweep folder's ``results.jsonl`` holds one JSON object per finished trial. Reading it
+never trusts a line: each is checked against the record schema (`record_problem`), and a
+line that is torn (a kill mid-write), not JSON, or not a complete record is skipped and
+reported, never used. Two lines with the same fingerprint are one trial: the first is
+kept (`dedupe`). Appending writes each record with a single ``write`` on an ``O_APPEND``
+file followed by ``fsync``, so a crash, a kill or a full disk leaves every earlier line
+intact.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable
+
+MANIFEST = "manifest.json"
+RESULTS = "results.jsonl"
+ERRORS = "errors.jsonl"
+
+#: Models of the experiment: NA (ρ frozen) and A (ρ adapts).
+MODELS = {"NA": False, "A": True}
+
+
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _nonneg(v: Any) -> bool:
+    return _number(v) and v >= 0
+
+
+def _share_map(v: Any) -> bool:
+    return isinstance(v, dict) and bool(v) and all(isinstance(k, str) and _nonneg(x) for k, x in v.items())
+
+
+#: Field -> (what it must be, check). Every finished trial's record has at least these.
+SCHEMA = {
+    "fingerprint": ("a fingerprint string", lambda v: isinstance(v, str) and len(v) >= 8),
+    "condition": ("a condition name", lambda v: isinstance(v, str) and bool(v)),
+    "model": (f"one of {', '.join(MODELS)}", lambda v: v in MODELS),
+    "seed": ("an integer >= 0", lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= 0),
+    "selector": ("a selector name", lambda v: isinstance(v, str) and bool(v)),
+    "adaptive": ("true or false", lambda v: isinstance(v, bool)),
+    "duration_s": ("a number > 0", lambda v: _number(v) and v > 0),
+    "survived": ("true or false", lambda v: isinstance(v, bool)),
+    "survival_time_s": ("a number >= 0", _nonneg),
+    "ep_consumption_rate": ("a number >= 0", _nonneg),
+    "action_share": ("a mapping of action names to shares", _share_map),
+    "final": ("a mapping with a_E and a_Ep", lambda v: isinstance(v, dict) and _number(v.get("a_E"))
+              and _number(v.get("a_Ep"))),
+}
+
+
+def record_problem(record: Any) -> str | None:
+    """What is wrong with a results.jsonl record (None if it is a complete trial record)."""
+    if not isinstance(record, dict):
+        return "not a JSON object"
+    for key, (what, ok) in SCHEMA.items():
+        if key not in record:
+            return f"no {key!r}"
+        if not ok(record[key]):
+            return f"{key!r} is not {what}"
+    if record["adaptive"] != MODELS[record["model"]]:
+        return "'adaptive' contradicts 'model'"
+    return None
+
+
+@dataclass
+class Reading:
+    """The valid records of a results file, and the lines that were skipped (number, why)."""
+
+    records: list[dict] = field(default_factory=list)
+    skipped: list[tuple[int, str]] = field(default_factory=list)
+    torn_tail: bool = False  # the last line had no newline: a kill during a write
+
+    def warning(self, path: Path) -> str | None:
+        """One line naming the skipped lines, or None when every line was used."""
+        if not self.skipped:
+            return None
+        shown = ", ".join(f"line {n} ({why})" for n, why in self.skipped[:3])
+        more = f" and {len(self.skipped) - 3} more" if len(self.skipped) > 3 else ""
+        return f"warning: {path}: skipped {len(self.skipped)} unusable line(s): {shown}{more}"
+
+
+def read_records(path: Path) -> Reading:
+    """Every line of ``path`` checked against the schema; a missing file reads as empty."""
+    reading = Reading()
+    try:
+        data = Path(path).read_bytes()
+    except FileNotFoundError:
+        return reading
+    lines = data.split(b"\n")
+    if lines and lines[-1] == b"":
+        lines.pop()
+    elif lines:
+        reading.torn_tail = True
+    for number, line in enumerate(lines, 1):
+        if reading.torn_tail and number == len(lines):
+            reading.skipped.append((number, "torn by an interrupted write; its trial is rerun"))
+            break
+        if not line.strip():
+            continue
+        try:
+            record = json.loads(line)
+        except ValueError:
+            reading.skipped.append((number, "not JSON"))
+            continue
+        problem = record_problem(record)
+        if problem is not None:
+            reading.skipped.append((number, problem))
+        else:
+            reading.records.append(record)
+    return reading
+
+
+def dedupe(records: Iterable[dict]) -> list[dict]:
+    """One record per fingerprint (the first), in file order."""
+    seen: set[str] = set()
+    out = []
+    for r in records:
+        if r["fingerprint"] not in seen:
+            seen.add(r["fingerprint"])
+            out.append(r)
+    return out
+
+
+class JsonlAppender:
+    """Appends one JSON object per line, each with a single write on an O_APPEND file,
+    flushed to disk, so a crash or kill leaves every earlier line intact. A torn last line
+    (from a kill mid-write) is cut when the file is opened, so the next line starts clean."""
+
+    def __init__(self, path: Path):
+        self.path = Path(path)
+        self._repair()
+        self.fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+
+    def _repair(self) -> None:
+        if not self.path.exists():
+            return
+        data = self.path.read_bytes()
+        if data and not data.endswith(b"\n"):
+            with open(self.path, "r+b") as fh:
+                fh.truncate(data.rfind(b"\n") + 1)
+
+    def append(self, record: dict) -> None:
+        """Write one line; OSError (a full disk, a read-only folder) is the caller's to report."""
+        line = (json.dumps(record, sort_keys=True) + "\n").encode()
+        written = os.write(self.fd, line)
+        if written != len(line):  # a short write: the disk filled up mid-line
+            raise OSError(28, f"short write to {self.path} ({written} of {len(line)} bytes)")
+        os.fsync(self.fd)
+
+    def close(self) -> None:
+        if self.fd >= 0:
+            os.close(self.fd)
+            self.fd = -1
+
+    def __enter__(self) -> "JsonlAppender":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def read_manifest(out: Path) -> dict | None:
+    """The folder's manifest, or None if there is none; ValueError if it is unreadable."""
+    path = Path(out) / MANIFEST
+    if not path.exists():
+        return None
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as err:
+        raise ValueError(f"{path}: unreadable manifest ({err.__class__.__name__}); use --fresh to set the "
+                         "folder's files aside and start again") from None
+    if not isinstance(data, dict) or not isinstance(data.get("settings"), dict) \
+            or not isinstance(data.get("fingerprints"), list):
+        raise ValueError(f"{path}: not a sweep manifest (no settings/fingerprints); use --fresh to set the "
+                         "folder's files aside and start again")
+    return data

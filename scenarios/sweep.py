@@ -1,0 +1,282 @@
+"""The sweep: plan trials, guard their folder, run what is missing, keep every result.
+
+A sweep folder holds exactly one experiment:
+
+- ``manifest.json`` is written once, when the folder is first used: the settings of the
+  experiment (every condition's full settings, see `scenarios.fingerprint`; the seeds,
+  models, selector, duration, project version) and the fingerprint of every planned
+  trial. A later sweep into the folder with other settings is refused (`SettingsMismatch`,
+  naming the settings that differ) unless it asks to start afresh, which moves the old
+  files aside into ``old-<time>/``; nothing is ever deleted.
+- ``results.jsonl`` gets one line per finished trial, appended as it finishes
+  (`scenarios.results.JsonlAppender`). A trial is reused only when a valid record with its
+  exact fingerprint is there; unusable lines are skipped and named in one warning.
+- ``errors.jsonl`` gets the trials that raised; the others go on.
+- ``.lock`` keeps a second process out while a sweep runs (`scenarios.lock`).
+
+If a result cannot be written (a full disk, a folder made read-only), the sweep stops at
+once with `SweepWriteError`; every trial finished before is kept, and rerunning the same
+command resumes.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterator, Sequence
+
+from behaviours.params import BehaviourParams
+from robot.body import BodyParams
+from robot.scenario import Scenario, load_scenario
+
+from . import LAYOUTS
+from .files import write_text
+from .fingerprint import describe_diff, diff, digest, plain, trial_fingerprint
+from .lock import FolderLock
+from .parallel import default_workers, imap_unordered
+from .results import ERRORS, MANIFEST, MODELS, RESULTS, JsonlAppender, dedupe, read_manifest, read_records
+from .trial import TrialConfig, run_trial, selection_parameters
+from .version import __version__
+
+#: Files and folders of an experiment, moved aside together by a fresh start.
+EXPERIMENT_FILES = (MANIFEST, RESULTS, ERRORS, "runs.jsonl", "table1.md", "table1.csv", "survival.png",
+                    "consumption.png", "action_shares.png", "choice")
+
+
+class SettingsMismatch(ValueError):
+    """The folder holds another experiment (one line naming what differs)."""
+
+
+class SweepWriteError(RuntimeError):
+    """A finished trial's result could not be written; the sweep stopped, nothing is lost."""
+
+
+@dataclass(frozen=True)
+class TrialKey:
+    """One planned trial: what to run, and the fingerprint of everything that decides it."""
+
+    condition: str
+    seed: int
+    model: str  # "NA" or "A"
+    selector: str
+    duration_s: float
+    fingerprint: str = ""
+
+    @classmethod
+    def of(cls, record: dict) -> "TrialKey":
+        return cls(record["condition"], int(record["seed"]), record["model"], record["selector"],
+                   float(record["duration_s"]), record.get("fingerprint", ""))
+
+
+def scenario_content(scenario: Scenario) -> dict:
+    """The validated scenario as plain data, without its name and source path."""
+    data = plain(scenario)
+    data.pop("source", None)
+    data.pop("name", None)
+    return data
+
+
+def condition_settings(scenario: Scenario, selector: str, duration_s: float) -> dict:
+    """Everything shared by the trials of one condition that decides their outcome."""
+    return {
+        "scenario": scenario_content(scenario),
+        "selection": selection_parameters(scenario).to_dict(),
+        "behaviour": plain(BehaviourParams()),
+        "body": plain(BodyParams()),
+        "selector": selector,
+        "duration_s": float(duration_s),
+        "version": __version__,
+    }
+
+
+def condition_path(condition: str) -> Path:
+    """The layout file of a shipped condition name."""
+    return LAYOUTS / f"{condition}.yaml"
+
+
+def run_one(key: TrialKey) -> dict:
+    """One trial of the sweep, as the line written to results.jsonl."""
+    scenario = load_scenario(condition_path(key.condition))
+    result = run_trial(TrialConfig(scenario, seed=key.seed, adaptive=MODELS[key.model], selector=key.selector,
+                                   duration_s=key.duration_s))
+    return {"condition": key.condition, "model": key.model, "fingerprint": key.fingerprint,
+            "version": __version__, **result}
+
+
+def _guarded(key: TrialKey):
+    """Run a trial in a worker; a crash comes back as data, not as an exception."""
+    try:
+        return run_one(key)
+    except Exception as err:  # reported and written to errors.jsonl; the sweep goes on
+        return {"error": f"{err.__class__.__name__}: {err}", "traceback": traceback.format_exc(),
+                "key": key.__dict__}
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Every trial of an experiment and the settings that define it (the manifest's body)."""
+
+    settings: dict
+    keys: tuple[TrialKey, ...]
+
+    @property
+    def fingerprints(self) -> list[str]:
+        return [k.fingerprint for k in self.keys]
+
+
+def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str = "cbg",
+              duration: float = 1800.0) -> Plan:
+    """The trials of ``conditions`` x ``seeds`` x (NA, A), each with its fingerprint."""
+    per_condition = {c: condition_settings(load_scenario(condition_path(c)), selector, duration)
+                     for c in conditions}
+    keys = []
+    for c in conditions:
+        fp = digest(per_condition[c])
+        keys += [TrialKey(c, int(s), m, selector, float(duration), trial_fingerprint(fp, s, m))
+                 for s in seeds for m in MODELS]
+    settings = {"conditions": per_condition, "seeds": [int(s) for s in seeds], "models": list(MODELS),
+                "selector": selector, "duration_s": float(duration), "version": __version__}
+    return Plan(settings, tuple(keys))
+
+
+def plan(conditions: Sequence[str], environments: int, selector: str = "cbg", duration: float = 1800.0
+         ) -> list[TrialKey]:
+    """The planned trials for environment seeds 0 .. environments - 1."""
+    return list(make_plan(conditions, range(environments), selector, duration).keys)
+
+
+def write_manifest(out: Path, the_plan: Plan, command: Sequence[str] | None = None) -> Path:
+    data = {"settings": the_plan.settings, "fingerprints": the_plan.fingerprints,
+            "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "command": list(command or [])}
+    return write_text(Path(out) / MANIFEST, json.dumps(data, indent=1, sort_keys=True) + "\n")
+
+
+def set_aside(out: Path) -> Path | None:
+    """Move the folder's experiment files into ``old-<time>/``; return it (None if nothing)."""
+    out = Path(out)
+    present = [out / name for name in EXPERIMENT_FILES if (out / name).exists()]
+    if not present:
+        return None
+    aside = out / time.strftime("old-%Y%m%d-%H%M%S")
+    n = 1
+    while aside.exists():
+        n += 1
+        aside = out / time.strftime(f"old-%Y%m%d-%H%M%S-{n}")
+    aside.mkdir()
+    for p in present:
+        shutil.move(str(p), str(aside / p.name))
+    return aside
+
+
+def claim(out: Path, the_plan: Plan, fresh: bool = False, command: Sequence[str] | None = None) -> Path | None:
+    """Make ``out`` the folder of ``the_plan``: check or write its manifest.
+
+    Refuses (`SettingsMismatch`) a folder that holds another experiment, or results made
+    before manifests existed, unless ``fresh``, which sets its files aside first (returns
+    where they went)."""
+    out = Path(out)
+    aside = set_aside(out) if fresh else None
+    manifest = read_manifest(out)
+    how = "use another --out, or --fresh to move the old files aside and start afresh"
+    if manifest is None:
+        if (out / RESULTS).exists() and (out / RESULTS).stat().st_size:
+            raise SettingsMismatch(f"{out}: holds results but no {MANIFEST} (made before fingerprints); {how}, "
+                                   "or check and stamp them with python -m scenarios.migrate")
+        write_manifest(out, the_plan, command)
+        return aside
+    differences = diff(manifest["settings"], the_plan.settings)
+    if differences:
+        raise SettingsMismatch(f"{out}: holds another experiment, settings differ: {describe_diff(differences)}; "
+                               f"{how}")
+    return aside
+
+
+def _local(keys: list[TrialKey], workers: int) -> Iterator[tuple[TrialKey, dict]]:
+    for i, result in imap_unordered(_guarded, keys, workers):
+        yield keys[i], result
+
+
+def _dask(keys: list[TrialKey], address: str) -> Iterator[tuple[TrialKey, dict]]:
+    from distributed import Client, as_completed  # optional extra, checked by the CLI
+
+    client = Client(address, timeout=10)
+    try:
+        futures = {client.submit(_guarded, key, pure=False, key=f"trial-{key.fingerprint}"): key for key in keys}
+        try:
+            for fut in as_completed(futures):
+                yield futures[fut], fut.result()
+        finally:
+            client.cancel(list(futures))
+    finally:
+        client.close()
+
+
+def finished(out: Path, warn: Callable[[str], None] | None = None) -> list[dict]:
+    """The valid, de-duplicated records of ``out/results.jsonl`` (skipped lines warned about)."""
+    reading = read_records(Path(out) / RESULTS)
+    message = reading.warning(Path(out) / RESULTS)
+    if message and warn is not None:
+        warn(message)
+    return dedupe(reading.records)
+
+
+def run_sweep(out: Path, the_plan: Plan, workers: int | None = None, scheduler: str | None = None,
+              progress: bool = True, fresh: bool = False, wait: bool = False,
+              command: Sequence[str] | None = None) -> dict:
+    """Run every planned trial not yet in ``out``; return counts of what happened.
+
+    Raises `scenarios.lock.FolderBusy`, `SettingsMismatch` or `SweepWriteError`."""
+    from tqdm import tqdm
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    warn = (lambda m: print(m, file=sys.stderr))
+    with FolderLock(out, wait=wait):
+        aside = claim(out, the_plan, fresh, command)
+        planned = set(the_plan.fingerprints)
+        done = {r["fingerprint"] for r in finished(out, warn) if r["fingerprint"] in planned}
+        todo = [k for k in the_plan.keys if k.fingerprint not in done]
+        counts = {"planned": len(the_plan.keys), "reused": len(done), "ran": 0, "crashed": 0,
+                  "set_aside": str(aside) if aside else None}
+        started = time.time()
+        if todo:
+            workers = min(workers or default_workers(), len(todo))
+            stream = _dask(todo, scheduler) if scheduler else _local(todo, workers)
+            bar = tqdm(total=len(todo), unit="trial", disable=not progress, file=sys.stderr, dynamic_ncols=True,
+                       desc="trials")
+            try:
+                with JsonlAppender(out / RESULTS) as results, JsonlAppender(out / ERRORS) as errors:
+                    for key, result in stream:
+                        crashed = "error" in result
+                        try:
+                            (errors if crashed else results).append(result)
+                        except OSError as err:
+                            raise SweepWriteError(
+                                f"cannot write {out / (ERRORS if crashed else RESULTS)} "
+                                f"({err.strerror or err}); the {len(done) + counts['ran']} finished trials are "
+                                "kept: free the space or make the folder writable, then rerun the same command "
+                                "to resume") from None
+                        if crashed:
+                            counts["crashed"] += 1
+                            bar.write(f"trial {key.condition} seed {key.seed} {key.model} crashed: {result['error']}")
+                        else:
+                            counts["ran"] += 1
+                        bar.update(1)
+            finally:
+                bar.close()
+                stream.close()
+        counts["wall_s"] = time.time() - started
+    return counts
+
+
+def sweep(out: Path, conditions: Sequence[str], environments: int, selector: str = "cbg",
+          duration: float = 1800.0, workers: int | None = None, scheduler: str | None = None,
+          progress: bool = True, fresh: bool = False, wait: bool = False) -> dict:
+    """`run_sweep` for environment seeds 0 .. environments - 1."""
+    return run_sweep(out, make_plan(conditions, range(environments), selector, duration), workers, scheduler,
+                     progress, fresh, wait)
