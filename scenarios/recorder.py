@@ -1,15 +1,21 @@
-"""The recorder: every signal of every decision cycle, in preallocated arrays, saved as .npz.
+"""The recorder: every signal of every decision cycle, in arrays grown in chunks, saved as .npz.
 
 Arrays (one row per cycle): ``time_s``, ``pose`` (x, y, yaw), ``E``, ``Ep``,
 ``saliences`` (8), ``gpi`` (8; NaN for selectors without one), ``efficiencies`` (8),
 ``active`` (8, bool), ``command`` (v m/s, omega rad/s sent to the wheels), ``effect`` (index in ``actions`` of the action that took effect,
 -1 for none), ``a_E``, ``a_Ep``, ``rho`` (8). ``actions`` names the channels and
 ``meta`` is the JSON of the trial's parameters and seed.
+
+The arrays start at :data:`INITIAL_ROWS` rows (fewer when ``max_cycles`` is smaller) and
+double when full, never beyond ``max_cycles``: a trial that asks for an absurd duration
+(``Recorder(10**13)``) allocates only what it records. The saved recording is the same as
+with arrays preallocated for the whole duration.
 """
 
 from __future__ import annotations
 
 import json
+import operator
 from pathlib import Path
 
 import numpy as np
@@ -19,46 +25,98 @@ from selection import ACTIONS
 from .files import atomic_path
 
 N = len(ACTIONS)
+#: Rows allocated at first (6000 cycles = 10 min of 100 ms decision cycles, about 2.5 MB).
+INITIAL_ROWS = 6000
+#: name -> (columns or None for one value per row, dtype, fill value), in the saved order.
+FIELDS = {
+    "time_s": (None, np.float64, 0.0),
+    "pose": (3, np.float64, 0.0),
+    "E": (None, np.float64, 0.0),
+    "Ep": (None, np.float64, 0.0),
+    "saliences": (N, np.float64, 0.0),
+    "gpi": (N, np.float64, np.nan),
+    "efficiencies": (N, np.float64, 0.0),
+    "active": (N, np.bool_, False),
+    "effect": (None, np.int8, -1),
+    "command": (2, np.float64, 0.0),
+    "a_E": (None, np.float64, 0.0),
+    "a_Ep": (None, np.float64, 0.0),
+    "rho": (N, np.float64, 0.0),
+}
+
+
+def _column(name: str):
+    def read(self: "Recorder") -> np.ndarray:
+        return self._arrays[name]
+
+    return property(read, doc=f"The ``{name}`` buffer (rows beyond ``n`` unused: read ``[:recorder.n]``).")
 
 
 class Recorder:
+    """Every signal of up to ``max_cycles`` decision cycles.
+
+    ``record(...)`` appends one cycle; ``n`` is the number recorded; the attributes named in
+    :data:`FIELDS` (``recorder.effect`` etc.) are the current buffers, valid up to row ``n``;
+    ``arrays()`` gives the recorded rows; ``save(path, meta)`` writes them.
+    """
+
     def __init__(self, max_cycles: int):
+        try:
+            max_cycles = operator.index(max_cycles)
+        except TypeError:
+            raise ValueError(f"max_cycles must be an integer >= 0, got {max_cycles!r}") from None
+        if max_cycles < 0:
+            raise ValueError(f"max_cycles must be an integer >= 0, got {max_cycles!r}")
+        self.max_cycles = max_cycles
         self.n = 0
-        self.time_s = np.zeros(max_cycles)
-        self.pose = np.zeros((max_cycles, 3))
-        self.E = np.zeros(max_cycles)
-        self.Ep = np.zeros(max_cycles)
-        self.saliences = np.zeros((max_cycles, N))
-        self.gpi = np.full((max_cycles, N), np.nan)
-        self.efficiencies = np.zeros((max_cycles, N))
-        self.active = np.zeros((max_cycles, N), dtype=bool)
-        self.effect = np.full(max_cycles, -1, dtype=np.int8)
-        self.command = np.zeros((max_cycles, 2))
-        self.a_E = np.zeros(max_cycles)
-        self.a_Ep = np.zeros(max_cycles)
-        self.rho = np.zeros((max_cycles, N))
+        self._arrays = {name: self._allocate(name, min(max_cycles, INITIAL_ROWS)) for name in FIELDS}
+
+    @staticmethod
+    def _allocate(name: str, rows: int) -> np.ndarray:
+        columns, dtype, fill = FIELDS[name]
+        return np.full(rows if columns is None else (rows, columns), fill, dtype=dtype)
+
+    @property
+    def capacity(self) -> int:
+        """Rows allocated now (at most ``max_cycles``)."""
+        return len(self._arrays["time_s"])
+
+    def _grow(self) -> None:
+        """Double the buffers (at most to ``max_cycles``), keeping the recorded rows."""
+        rows = min(self.max_cycles, max(2 * self.capacity, 1))
+        if rows <= self.capacity:
+            raise IndexError(f"the recorder is full: it holds at most {self.max_cycles} cycles")
+        for name, old in self._arrays.items():
+            new = self._allocate(name, rows)
+            new[: self.n] = old[: self.n]
+            self._arrays[name] = new
 
     def record(self, time_s, pose, E, Ep, saliences, decision, effect, availability, rho, command) -> None:
+        """Append one decision cycle's signals (IndexError beyond ``max_cycles``)."""
         i = self.n
-        self.time_s[i] = time_s
-        self.pose[i] = pose
-        self.E[i], self.Ep[i] = E, Ep
-        self.saliences[i] = saliences
+        if i >= self.capacity:
+            self._grow()
+        a = self._arrays
+        a["time_s"][i] = time_s
+        a["pose"][i] = pose
+        a["E"][i], a["Ep"][i] = E, Ep
+        a["saliences"][i] = saliences
         if decision.gpi is not None:
-            self.gpi[i] = decision.gpi
-        self.efficiencies[i] = decision.efficiencies
-        self.active[i] = decision.active
-        self.effect[i] = effect
-        self.a_E[i], self.a_Ep[i] = availability
-        self.rho[i] = rho
-        self.command[i] = command
+            a["gpi"][i] = decision.gpi
+        a["efficiencies"][i] = decision.efficiencies
+        a["active"][i] = decision.active
+        a["effect"][i] = effect
+        a["a_E"][i], a["a_Ep"][i] = availability
+        a["rho"][i] = rho
+        a["command"][i] = command
         self.n = i + 1
 
     def arrays(self) -> dict[str, np.ndarray]:
+        """The recorded rows of every signal (views, in the saved order)."""
         n = self.n
         names = ("time_s", "pose", "E", "Ep", "saliences", "gpi", "efficiencies", "active", "effect",
                  "command", "a_E", "a_Ep", "rho")
-        return {k: getattr(self, k)[:n] for k in names}
+        return {k: self._arrays[k][:n] for k in names}
 
     def save(self, path: str | Path, meta: dict) -> Path:
         """Write the recording atomically (temporary file, then rename)."""
@@ -66,6 +124,11 @@ class Recorder:
             np.savez_compressed(fh, actions=np.array(ACTIONS), meta=np.array(json.dumps(meta, sort_keys=True)),
                                 **self.arrays())
         return Path(path)
+
+
+for _name in FIELDS:
+    setattr(Recorder, _name, _column(_name))
+del _name
 
 
 def load_recording(path: str | Path) -> dict:
