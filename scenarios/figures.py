@@ -54,7 +54,7 @@ def time_course(rec: Mapping, path: str | Path, title: str = "") -> Path:
     gpi = rec["gpi"]
     if np.isfinite(gpi).any():
         for k, name in enumerate(actions):
-            ax.plot(t, gpi[:, k], lw=0.8, color=ACTION_COLOURS[name], label=name)
+            ax.plot(t, gpi[:, k], lw=0.8, color=ACTION_COLOURS.get(name, "k"), label=name)
         ax.set_ylabel("GPi output")
         ax.legend(loc="upper right", ncol=4, fontsize=7)
     else:
@@ -62,7 +62,7 @@ def time_course(rec: Mapping, path: str | Path, title: str = "") -> Path:
 
     ax = axes[3]
     for k, name in enumerate(actions):
-        ax.plot(t, rec["rho"][:, k], lw=1.0, color=ACTION_COLOURS[name], label=name)
+        ax.plot(t, rec["rho"][:, k], lw=1.0, color=ACTION_COLOURS.get(name, "k"), label=name)
     ax.set_ylabel("rho")
     ax.set_xlabel("time (s)")
     ax.set_ylim(0, 1)
