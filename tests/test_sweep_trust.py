@@ -281,3 +281,31 @@ def test_the_calibration_fingerprint_ignores_only_its_own_outputs():
     assert calibrate.fingerprint(2, 30.0) == calibrate.fingerprint(2, 30.0)
     assert calibrate.fingerprint(2, 30.0) != calibrate.fingerprint(3, 30.0)
     assert calibrate.fingerprint(2, 30.0) != calibrate.fingerprint(2, 31.0)
+
+
+def _legacy(folder):
+    """Turn a sweep folder into one made before fingerprints (no manifest, no fingerprint)."""
+    (folder / "manifest.json").unlink()
+    lines = [json.loads(line) for line in (folder / "results.jsonl").read_text().splitlines()]
+    for r in lines:
+        r.pop("fingerprint"), r.pop("version")
+    return lines
+
+
+def test_migrate_stamps_a_legacy_folder_only_when_every_record_checks_out(tmp_path):
+    sweep(tmp_path, workers=1, progress=False, **TINY)
+    stamped = (tmp_path / "results.jsonl").read_text()
+    lines = _legacy(tmp_path)
+    bad = json.loads(json.dumps(lines))
+    bad[2]["parameters"]["selection"]["saliences"]["weights"]["Sleep"] = 0.6
+    (tmp_path / "results.jsonl").write_text("".join(json.dumps(r) + "\n" for r in bad))
+    res = cli("scenarios.migrate", tmp_path, "--conditions", "1E1Ep", "--environments", 2, "--duration", 10)
+    one_line_error(res, "line 3", "selection.saliences.weights.Sleep 0.6 -> 0.55")
+    assert not (tmp_path / "manifest.json").exists()
+    (tmp_path / "results.jsonl").write_text("".join(json.dumps(r) + "\n" for r in lines))
+    res = cli("scenarios.migrate", tmp_path, "--conditions", "1E1Ep", "--environments", 2, "--duration", 10)
+    assert res.returncode == 0, res.stderr
+    assert {r["fingerprint"] for r in read_records(tmp_path / "results.jsonl").records} == \
+        {json.loads(line)["fingerprint"] for line in stamped.splitlines()}
+    counts = sweep(tmp_path, workers=1, progress=False, **TINY)
+    assert counts["ran"] == 0 and counts["reused"] == 4
