@@ -31,7 +31,7 @@ from robot.body import Body, BodyParams
 from robot.clocks import Clocks
 from robot.errors import ScenarioError
 from robot.frames import FrameWriter
-from robot.scenario import Scenario
+from robot.scenario import MAX_DURATION_S, Scenario
 from selection import ACTIONS, AdaptiveMotivation, Decision, ParameterError, compute_saliences, load_parameters
 from selection import SELECTORS, make_selector
 from selection.basal_ganglia import BasalGangliaModel
@@ -66,6 +66,10 @@ class TrialConfig:
         unknown = [a for a in self.disabled if a not in ACTIONS]
         if unknown:
             raise ValueError(f"cannot disable {unknown[0]!r}; actions are {', '.join(ACTIONS)}")
+        d = self.duration_s
+        if d is not None and (isinstance(d, bool) or not isinstance(d, (int, float))
+                              or not 0.0 < d <= MAX_DURATION_S):  # also refuses NaN and inf
+            raise ValueError(f"duration_s must be a number in (0, {MAX_DURATION_S:g}] s, got {d!r}")
 
 
 def selection_parameters(scenario: Scenario):

@@ -16,8 +16,8 @@ SELECTORS = MappingProxyType({cls.name: cls for cls in (CBG, GPR, WTA, IfThenEls
 def make_selector(name: str, n_channels: int = 8, **params):
     """A new selector `name` (one of `SELECTORS`) with N channels and its own keyword parameters.
 
-    cbg/gpr take config=, params=, steps_per_decision=, jit=; wta takes threshold=; ite takes
-    params= or single thresholds. Unknown names or keywords raise ValueError.
+    cbg/gpr take config=, params=, dt= (the Euler step, default the params' 1 ms),
+    steps_per_decision=, jit=; wta takes threshold=; ite takes params= or single thresholds. Unknown names or keywords raise ValueError.
     """
     if name not in SELECTORS:
         raise ValueError(f"unknown selector {name!r}; allowed: {sorted(SELECTORS)}")

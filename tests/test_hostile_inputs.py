@@ -361,3 +361,13 @@ def test_the_recorder_stops_at_max_cycles_and_saves_what_it_recorded(tmp_path):
     assert Recorder(0).n == 0
     with pytest.raises(ValueError, match="max_cycles"):
         Recorder(-1)
+
+
+@pytest.mark.parametrize("duration", [float("inf"), float("nan"), 1e15, 0.0, -1.0])
+def test_a_trial_config_refuses_absurd_durations_given_in_code(duration):
+    from robot.scenario import load_scenario
+    from scenarios import LAYOUTS
+    from scenarios.trial import TrialConfig
+
+    with pytest.raises(ValueError, match="duration_s must be a number in"):
+        TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), duration_s=duration)

@@ -309,3 +309,22 @@ def test_migrate_stamps_a_legacy_folder_only_when_every_record_checks_out(tmp_pa
         {json.loads(line)["fingerprint"] for line in stamped.splitlines()}
     counts = sweep(tmp_path, workers=1, progress=False, **TINY)
     assert counts["ran"] == 0 and counts["reused"] == 4
+
+
+@pytest.mark.parametrize("module, args, words", [
+    ("scenarios.experiment", ["--duration", "inf", "--out", "{tmp}/x"], "--duration"),
+    ("scenarios.experiment", ["--duration", "1e15", "--out", "{tmp}/x"], "at most 86400"),
+    ("scenarios.experiment", ["--environments", "1000000", "--out", "{tmp}/x"], "--environments"),
+    ("scenarios.experiment", ["--conditions", "1E1Ep", "1E1Ep", "--out", "{tmp}/x"], "named twice"),
+    ("scenarios.experiment", ["--out", "{tmp}/file/x"], "a file, not a folder"),
+    ("scenarios.exposure", ["1E1Ep", "--duration", "nan"], "--duration"),
+    ("scenarios.exposure", ["1E1Ep", "--seeds", "0"], "--seeds"),
+    ("scenarios.calibrate", ["--duration", "-5"], "--duration"),
+    ("scenarios.calibrate", ["--workers", "0"], "--workers"),
+    ("scenarios.migrate", ["{tmp}", "--duration", "inf"], "--duration"),
+])
+def test_absurd_sweep_values_are_one_line_before_anything_runs(tmp_path, module, args, words):
+    (tmp_path / "file").write_text("")
+    res = cli(module, *[a.format(tmp=tmp_path) for a in args], timeout=60)
+    one_line_error(res, words)
+    assert not (tmp_path / "x").exists() and sorted(p.name for p in tmp_path.iterdir()) == ["file"]
