@@ -190,6 +190,10 @@ def claim(out: Path, the_plan: Plan, fresh: bool = False, command: Sequence[str]
         write_manifest(out, the_plan, command)
         return aside
     differences = diff(manifest["settings"], the_plan.settings)
+    top = {key for key, _, _ in differences if "." not in key}
+    # each condition's settings repeat the selector, duration and version: name them once
+    differences = [d for d in differences
+                   if not (d[0].startswith("conditions.") and d[0].rsplit(".", 1)[-1] in top)]
     if differences:
         raise SettingsMismatch(f"{out}: holds another experiment, settings differ: {describe_diff(differences)}; "
                                f"{how}")
