@@ -266,16 +266,28 @@ def _choice_summaries(out: Path, warn=None) -> list[dict]:
     return found
 
 
-def build_report(out: Path, warn=lambda m: print(m, file=sys.stderr)) -> list[Path]:
-    """Write table1.md/.csv and the figures of a sweep folder; ReportError if it has nothing to report."""
+def build_report(out: Path, warn=lambda m: print(m, file=sys.stderr), echo=print) -> list[Path]:
+    """Write table1.md/.csv, the figures and the claims scorecard (claims.md/.json) of a sweep folder.
+
+    ``echo`` receives the scorecard's PASS/FAIL table (None: silent). ReportError if the folder has
+    nothing to report.
+    """
+    from . import claims
+
     out = Path(out)
     settings, records = planned_records(out, warn)
     if not records:
         raise ReportError(f"{out / RESULTS}: no finished trial of the planned settings to report")
     rows = summarise(records)
     ks_results = tests(rows)
-    paths = write_tables(out, rows, ks_results, _choice_summaries(out, warn), settings)
+    choice = _choice_summaries(out, warn)
+    paths = write_tables(out, rows, ks_results, choice, settings)
     paths += write_figures(out, rows)
+    card = claims.scorecard(records, {c["exposure"]: c for c in choice}, settings)
+    paths += [write_text(out / "claims.json", claims.render_json(card)),
+              write_text(out / "claims.md", claims.render_markdown(card))]
+    if echo is not None:
+        echo(claims.summary_table(card))
     return paths
 
 
