@@ -8,6 +8,9 @@ beside ours; two-sample Kolmogorov-Smirnov D and p between NA and A for the surv
 times, the durations of the unsuccessful runs and C_Ep) and the figures
 ``survival.png``, ``consumption.png``, ``action_shares.png``. If ``choice/`` holds
 choice maps (``scenarios.experiment --choice``), their E shares are tabulated too.
+It also writes ``claims.md`` and ``claims.json``: the paper's claims (a)-(e) scored with
+criteria fixed before any exploration (`scenarios.claims`), each check's statistic,
+threshold and pass/fail, and the effect sizes beside the paper's.
 
 Only the trials of the folder's planned settings are counted: a record is used when its
 fingerprint is one of those in ``manifest.json`` (once, even if the file holds it twice);
