@@ -30,7 +30,7 @@ A random layout is resolved by :meth:`Scenario.layout` from a ``numpy.random.Gen
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -278,6 +278,28 @@ def _range_text(lo, hi, lo_open) -> str:
     if lo is not None:
         return f"{'>' if lo_open else '>='} {lo:g}"
     return ""
+
+
+def mirrored(scenario: Scenario) -> Scenario:
+    """``scenario`` reflected through the robot's x axis (y -> -y): the placed resources,
+    the obstacles (and their yaw), the robot's start position and yaw. A scenario with
+    random resources or a random robot pose is refused (`ScenarioError`): its reflection
+    is not defined by the file. Nothing else is checked or changed."""
+    if any(n for n in scenario.resources.random_counts.values()):
+        raise ScenarioError(scenario.source, "resources.random",
+                            "cannot mirror a scenario with random resources")
+    start = scenario.robot
+    if start.position is None or start.yaw_deg is None:
+        raise ScenarioError(scenario.source, "robot",
+                            "cannot mirror a scenario with a random robot position or yaw")
+    return replace(
+        scenario,
+        obstacles=tuple(replace(o, position=(o.position[0], -o.position[1]), yaw_deg=-o.yaw_deg)
+                        for o in scenario.obstacles),
+        resources=replace(scenario.resources,
+                          placed=tuple(replace(r, position=(r.position[0], -r.position[1]))
+                                       for r in scenario.resources.placed)),
+        robot=replace(start, position=(start.position[0], -start.position[1]), yaw_deg=-start.yaw_deg))
 
 
 TOP_KEYS = ("name", "arena", "obstacles", "resources", "robot", "duration_s", "metabolism", "selection",
