@@ -263,6 +263,15 @@ class _Reader:
                                 f"must be a list of two numbers [x, y] in metres (got {quote(value)})")
         return float(value[0]), float(value[1])
 
+    def items(self, name: str, what: str, noun: str, maximum: int) -> list:
+        """The list under ``name`` (empty if absent), of at most ``maximum`` entries of ``what``."""
+        value = self.data.get(name) or []
+        if not isinstance(value, list):
+            raise self.fail(name, f"must be a list of {what} (got {_kind(value)})")
+        if len(value) > maximum:
+            raise self.fail(name, f"at most {maximum} {noun} are allowed (got {len(value)})")
+        return value
+
     def mapping(self, name: str) -> Any:
         return self.data.get(name)
 
@@ -345,11 +354,7 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
     half = arena.half
 
     obstacles = []
-    raw_obstacles = top.mapping("obstacles") or []
-    if not isinstance(raw_obstacles, list):
-        raise top.fail("obstacles", f"must be a list of obstacles (got {_kind(raw_obstacles)})")
-    if len(raw_obstacles) > MAX_OBSTACLES:
-        raise top.fail("obstacles", f"at most {MAX_OBSTACLES} obstacles are allowed (got {len(raw_obstacles)})")
+    raw_obstacles = top.items("obstacles", "obstacles", "obstacles", MAX_OBSTACLES)
     for i, raw in enumerate(raw_obstacles):
         o = _Reader(source, raw, f"obstacles[{i}]", ("position", "size", "height", "yaw_deg"))
         pos = o.pair("position")
@@ -368,11 +373,7 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
     clearance = r.number("wall_clearance", 1.0, lo=size / 2.0)
     separation = r.number("min_separation", 1.0, lo=0.0, hi=arena.size)
     placed = []
-    raw_placed = r.mapping("placed") or []
-    if not isinstance(raw_placed, list):
-        raise r.fail("placed", f"must be a list of {{type, position}} (got {_kind(raw_placed)})")
-    if len(raw_placed) > MAX_RESOURCES:
-        raise r.fail("placed", f"at most {MAX_RESOURCES} resources are allowed (got {len(raw_placed)})")
+    raw_placed = r.items("placed", "{type, position}", "resources", MAX_RESOURCES)
     for i, raw in enumerate(raw_placed):
         p = _Reader(source, raw, f"resources.placed[{i}]", ("type", "position"))
         rtype = p.data.get("type")

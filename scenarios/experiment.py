@@ -39,8 +39,8 @@ from .cli import ArgumentParser, UsageError, check_duration, check_output, run
 from .exposure import rho_for
 from .lock import FolderBusy
 from .report import build_report
-from .results import JsonlAppender
-from .sweep import (MODELS, SettingsMismatch, SweepWriteError, TrialKey, make_plan, plan, read_records,
+from .results import JsonlAppender, read_records
+from .sweep import (MODELS, SettingsMismatch, SweepWriteError, TrialKey, make_plan, plan,
                     run_one, run_sweep, sweep)
 
 #: A sanity bound on --environments (the paper ran 50).

@@ -33,7 +33,7 @@ from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, run
 from .files import atomic_path, write_text
 from .fingerprint import digest
-from .results import MANIFEST, MODELS, RESULTS, dedupe, read_manifest, read_records
+from .results import MANIFEST, MODELS, RESULTS, read_folder, read_manifest
 from .trial import EFFECT_NAMES
 
 # Coninx et al., Table 1 and §3 (Sleep shares in the text; none given for 1E1Ep)
@@ -243,12 +243,8 @@ def planned_records(out: Path, warn=None) -> tuple[dict, list[dict]]:
     if manifest is None:
         raise ReportError(f"{out}: no {MANIFEST} (not a sweep folder, or made before fingerprints: see "
                           "python -m scenarios.migrate)")
-    reading = read_records(out / RESULTS)
-    message = reading.warning(out / RESULTS)
-    if message and warn is not None:
-        warn(message)
     planned = set(manifest["fingerprints"])
-    records = [r for r in dedupe(reading.records) if r["fingerprint"] in planned]
+    records = [r for r in read_folder(out, warn) if r["fingerprint"] in planned]
     return manifest["settings"], records
 
 

@@ -129,6 +129,17 @@ def dedupe(records: Iterable[dict]) -> list[dict]:
     return out
 
 
+def read_folder(out: Path, warn=None) -> list[dict]:
+    """The valid, de-duplicated records of ``out/results.jsonl``; skipped lines are named in
+    one warning passed to ``warn`` (if given)."""
+    path = Path(out) / RESULTS
+    reading = read_records(path)
+    message = reading.warning(path)
+    if message and warn is not None:
+        warn(message)
+    return dedupe(reading.records)
+
+
 class JsonlAppender:
     """Appends one JSON object per line, each with a single write on an O_APPEND file,
     flushed to disk, so a crash or kill leaves every earlier line intact. A torn last line

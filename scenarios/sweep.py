@@ -39,7 +39,7 @@ from .files import write_text
 from .fingerprint import describe_diff, diff, digest, plain, trial_fingerprint
 from .lock import FolderLock
 from .parallel import default_workers, imap_unordered
-from .results import ERRORS, MANIFEST, MODELS, RESULTS, JsonlAppender, dedupe, read_manifest, read_records
+from .results import ERRORS, MANIFEST, MODELS, RESULTS, JsonlAppender, read_folder, read_manifest
 from .trial import TrialConfig, run_trial, selection_parameters
 from .version import __version__
 
@@ -220,15 +220,6 @@ def _dask(keys: list[TrialKey], address: str) -> Iterator[tuple[TrialKey, dict]]
         client.close()
 
 
-def finished(out: Path, warn: Callable[[str], None] | None = None) -> list[dict]:
-    """The valid, de-duplicated records of ``out/results.jsonl`` (skipped lines warned about)."""
-    reading = read_records(Path(out) / RESULTS)
-    message = reading.warning(Path(out) / RESULTS)
-    if message and warn is not None:
-        warn(message)
-    return dedupe(reading.records)
-
-
 def run_sweep(out: Path, the_plan: Plan, workers: int | None = None, scheduler: str | None = None,
               progress: bool = True, fresh: bool = False, wait: bool = False,
               command: Sequence[str] | None = None) -> dict:
@@ -243,7 +234,7 @@ def run_sweep(out: Path, the_plan: Plan, workers: int | None = None, scheduler: 
     with FolderLock(out, wait=wait):
         aside = claim(out, the_plan, fresh, command)
         planned = set(the_plan.fingerprints)
-        done = {r["fingerprint"] for r in finished(out, warn) if r["fingerprint"] in planned}
+        done = {r["fingerprint"] for r in read_folder(out, warn) if r["fingerprint"] in planned}
         todo = [k for k in the_plan.keys if k.fingerprint not in done]
         counts = {"planned": len(the_plan.keys), "reused": len(done), "ran": 0, "crashed": 0,
                   "set_aside": str(aside) if aside else None}

@@ -100,8 +100,9 @@ class BasalGangliaModel(ABC):
         params: a parameter object (alternative to config). steps_per_decision: Euler steps
         run by `decide`. dt: the Euler step (s), replacing the parameters' ``dt`` (None:
         keep it); a decision integrates steps_per_decision · dt seconds, so a loop passes
-        its declared clocks here (`robot.clocks.Clocks`: cbg_dt, cbg_steps_per_decision). jit: False runs the uncompiled kernel (``kernel.py_func``); None or
-        True the compiled one (when numba is enabled, see `selection.jit`).
+        its declared clocks here (`robot.clocks.Clocks`: cbg_dt, cbg_steps_per_decision).
+        jit: False runs the uncompiled kernel (``kernel.py_func``); None or True the
+        compiled one (when numba is enabled, see `selection.jit`).
         activity_margin: a channel is active when GPi < rest · (1 − margin), i.e. when its
         efficiency exceeds the margin. The rest level is read after 1 s and the GPi keeps
         creeping down for a while after that (by 1e-10 to 1e-9 under zero saliences): with
