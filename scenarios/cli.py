@@ -22,6 +22,7 @@ from typing import Callable, NoReturn, Sequence
 from robot.errors import ScenarioError, quote
 from robot.scenario import MAX_DURATION_S
 
+from . import CONDITIONS
 from .files import OutputPathError, check_output_file, check_output_folder
 
 USAGE_ERROR = 2
@@ -62,6 +63,14 @@ def check_duration(value: float | None, flag: str, maximum: float = MAX_DURATION
     if value > maximum:
         raise UsageError(f"{flag}: must be at most {maximum:g} s (got {shorten(f'{value:g}')})")
     return float(value)
+
+
+def check_conditions(names: Sequence[str], flag: str = "") -> None:
+    """Refuse any name that is not one of the paper's conditions (`scenarios.CONDITIONS`)."""
+    for name in names:
+        if name not in CONDITIONS:
+            prefix = f"{flag}: " if flag else ""
+            raise UsageError(f"{prefix}unknown condition {shorten(repr(name))}; allowed: {', '.join(CONDITIONS)}")
 
 
 def check_output(path: str | None, flag: str, folder: bool = False) -> None:

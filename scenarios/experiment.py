@@ -35,7 +35,7 @@ from selection import SELECTORS
 
 from . import CONDITIONS
 from .choice_test import choice_grid
-from .cli import ArgumentParser, UsageError, check_duration, check_output, run
+from .cli import ArgumentParser, UsageError, check_conditions, check_duration, check_output, run
 from .exposure import rho_for
 from .lock import FolderBusy
 from .report import build_report
@@ -72,9 +72,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--wait", action="store_true", help="if another sweep holds the folder, wait for it")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
-    for c in args.conditions:
-        if c not in CONDITIONS:
-            raise UsageError(f"--conditions: unknown condition {c!r}; allowed: {', '.join(CONDITIONS)}")
+    check_conditions(args.conditions, "--conditions")
     if len(set(args.conditions)) != len(args.conditions):
         raise UsageError("--conditions: a condition is named twice")
     if not 1 <= args.environments <= MAX_ENVIRONMENTS:

@@ -36,7 +36,7 @@ from robot.scenario import load_scenario
 from selection import ACTIONS, load_parameters
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, check_duration, run
+from .cli import ArgumentParser, UsageError, check_conditions, check_duration, run
 from .cache import cache_dir, read_cached, write_cached
 from .fingerprint import digest
 from .parallel import run_all
@@ -104,8 +104,7 @@ def _problem(data: dict) -> str | None:
 def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
                  quiet: bool = False) -> dict:
     """The stored or cached exposure for ``condition``, computed (and cached) if need be."""
-    if condition not in CONDITIONS:
-        raise UsageError(f"--exposure: unknown condition {condition!r}; allowed: {', '.join(CONDITIONS)}")
+    check_conditions([condition], "--exposure")
     fp = fingerprint(condition, seeds, duration)
     cached = cache_dir() / f"rho-{condition}-{fp}.json"
     for path in (SHIPPED / f"{condition}.json", cached):
@@ -164,9 +163,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     conditions = list(CONDITIONS) if args.all else args.conditions
     if not conditions:
         raise UsageError(f"name a condition ({', '.join(CONDITIONS)}) or give --all")
-    for condition in conditions:
-        if condition not in CONDITIONS:
-            raise UsageError(f"unknown condition {condition!r}; allowed: {', '.join(CONDITIONS)}")
+    check_conditions(conditions)
     if not 1 <= args.seeds <= MAX_SEEDS:
         raise UsageError(f"--seeds: must be an integer in [1, {MAX_SEEDS}] (got {args.seeds})")
     check_duration(args.duration, "--duration")

@@ -26,7 +26,7 @@ from robot.body import BodyParams
 from robot.scenario import load_scenario
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, check_duration, run
+from .cli import ArgumentParser, UsageError, check_conditions, check_duration, run
 from .files import write_text
 from .fingerprint import describe_diff, diff
 from .results import MANIFEST, RESULTS, read_manifest
@@ -118,9 +118,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--selector", default="cbg")
     parser.add_argument("--duration", type=float, default=1800.0)
     args = parser.parse_args(argv)
-    for c in args.conditions:
-        if c not in CONDITIONS:
-            raise UsageError(f"--conditions: unknown condition {c!r}; allowed: {', '.join(CONDITIONS)}")
+    check_conditions(args.conditions, "--conditions")
     check_duration(args.duration, "--duration")
     out = Path(args.dir)
     if not (out / RESULTS).is_file():
