@@ -19,7 +19,7 @@ setup(
     packages=["robot", "urdf", "selection", "behaviours", "scenarios"],
     package_data={
         "urdf": ["*.urdf"],
-        "selection": ["*.yaml"],
+        "selection": ["*.yaml", "presets/*.yaml"],
         "scenarios": ["layouts/*.yaml", "rho/*.json"],
     },
     install_requires=[

@@ -36,7 +36,7 @@ from robot.scenario import load_scenario, mirrored
 from selection import ACTIONS, SELECTORS
 
 from . import LAYOUTS
-from .cli import ArgumentParser, UsageError, check_duration, check_output, run
+from .cli import ArgumentParser, UsageError, check_duration, check_output, check_parameters, run
 from . import CONDITIONS
 from .exposure import load_rho_file, rho_for
 from .cache import read_cached
@@ -60,7 +60,7 @@ def choice_arena(mirror: bool = False):
 
 
 def run_cell(E: float, Ep: float, rho: Sequence[float], seed: int = 0, selector: str = "cbg",
-             time_limit: float = 60.0, mirror: bool = False) -> dict:
+             time_limit: float = 60.0, mirror: bool = False, parameters: str | None = None) -> dict:
     """One cell: which resource the robot reaches first from (E, Ep) with frozen ``rho``, in
     the arena or (``mirror``) its mirror image. ``co_selected``: ApproachE and ApproachEp
     were both active in at least one cycle (read from a temporary recording)."""
@@ -68,7 +68,8 @@ def run_cell(E: float, Ep: float, rho: Sequence[float], seed: int = 0, selector:
     os.close(fd)
     try:
         result = run_trial(TrialConfig(choice_arena(mirror), seed=seed, selector=selector, duration_s=time_limit,
-                                       E=E, Ep=Ep, rho=list(rho), stop_on_resource=True, record=tmp))
+                                       E=E, Ep=Ep, rho=list(rho), stop_on_resource=True, record=tmp,
+                                       parameters=parameters))
         active = load_recording(tmp)["active"]
     finally:
         try:
@@ -78,17 +79,18 @@ def run_cell(E: float, Ep: float, rho: Sequence[float], seed: int = 0, selector:
     co_selected = bool(active.size and np.any(active[:, _APPROACH[0]] & active[:, _APPROACH[1]]))
     return {"chosen": result["chosen"], "time_s": result["time_s"], "co_selected": co_selected,
             "mirror": bool(mirror), "E": E, "Ep": Ep, "seed": seed,
-            "selector": selector, "rho": dict(zip(ACTIONS, map(float, rho))), "time_limit_s": time_limit,
+            "selector": selector, "parameter_set": parameters, "rho": dict(zip(ACTIONS, map(float, rho))),
+            "time_limit_s": time_limit,
             "cycles": result["cycles"], "wall_time_s": result["wall_time_s"],
             "layout": result["layout"]}
 
 
 def run_cell_both(E: float, Ep: float, rho: Sequence[float], seed: int = 0, selector: str = "cbg",
-                  time_limit: float = 60.0) -> dict:
+                  time_limit: float = 60.0, parameters: str | None = None) -> dict:
     """The cell in the arena, with ``mirror`` = {chosen, time_s, co_selected} of the mirror
     image and ``same_in_mirror`` (the same resource type chosen in both)."""
-    cell = run_cell(E, Ep, rho, seed, selector, time_limit)
-    other = run_cell(E, Ep, rho, seed, selector, time_limit, mirror=True)
+    cell = run_cell(E, Ep, rho, seed, selector, time_limit, parameters=parameters)
+    other = run_cell(E, Ep, rho, seed, selector, time_limit, mirror=True, parameters=parameters)
     return _merge(cell, other)
 
 
@@ -111,21 +113,23 @@ def grid_values(step: float) -> list[float]:
 
 
 def run_grid(rho: Sequence[float], step: float, seed: int, selector: str, time_limit: float,
-             workers: int | None = None) -> tuple[list[float], list[float], list[dict]]:
+             workers: int | None = None, parameters: str | None = None) -> tuple[list[float], list[float], list[dict]]:
     """Every cell in both images: each cell as `run_cell_both` gives it (without layout)."""
     Es = Eps = grid_values(step)
-    jobs = [(E, Ep, list(rho), seed, selector, time_limit, mirror)
+    jobs = [(E, Ep, list(rho), seed, selector, time_limit, mirror, parameters)
             for Ep in Eps for E in Es for mirror in (False, True)]
     runs = run_all(_cell, jobs, workers)
     return Es, Eps, [_merge(runs[i], runs[i + 1]) for i in range(0, len(runs), 2)]
 
 
-def grid_fingerprint(rho: Sequence[float], step: float, seed: int, selector: str, time_limit: float) -> str:
+def grid_fingerprint(rho: Sequence[float], step: float, seed: int, selector: str, time_limit: float,
+                     parameters: str | None = None) -> str:
     """Digest of everything that decides a choice map: the arena, every parameter (see
     `scenarios.sweep.condition_settings`), the frozen rho, the grid step, seed and time limit;
     ``"mirrored": True`` since every cell is run in both images, so a map made before that
     (one image only) is never reused as a mirrored one."""
-    return digest({"kind": "choice-grid", "arena": condition_settings(load_scenario(ARENA), selector, time_limit),
+    return digest({"kind": "choice-grid",
+                   "arena": condition_settings(load_scenario(ARENA), selector, time_limit, parameters),
                    "rho": [float(v) for v in rho], "step": float(step), "seed": int(seed), "mirrored": True})
 
 
@@ -135,21 +139,21 @@ def _files(out: Path, label: str) -> list[Path]:
 
 def choice_grid(out: Path, label: str, rho: Sequence[float], step: float = 0.1, seed: int = 0,
                 selector: str = "cbg", time_limit: float = 60.0, workers: int | None = None,
-                reuse: bool = True) -> dict:
+                reuse: bool = True, parameters: str | None = None) -> dict:
     """Run the grid for ``rho`` and write its map (PNG), data (CSV) and summary (JSON) into
     ``out`` as ``choice_<label>.*``; return the summary (shares of each choice, files).
 
     With ``reuse``, a map already in ``out`` whose fingerprint matches is returned as it is
     (``"reused": True``) instead of being run again."""
-    fp = grid_fingerprint(rho, step, seed, selector, time_limit)
+    fp = grid_fingerprint(rho, step, seed, selector, time_limit, parameters)
     csv_path, png, meta_path = _files(Path(out), label)
     if reuse and csv_path.exists() and png.exists():
         summary = read_cached(meta_path, fp)
         if summary is not None:
             return {**summary, "reused": True, "files": [str(p) for p in (csv_path, png, meta_path)]}
-    Es, Eps, cells = run_grid(rho, step, seed, selector, time_limit, workers)
+    Es, Eps, cells = run_grid(rho, step, seed, selector, time_limit, workers, parameters)
     meta = {"seed": seed, "selector": selector, "time_limit_s": time_limit, "rho": dict(zip(ACTIONS, rho)),
-            "step": step, "fingerprint": fp}
+            "step": step, "parameter_set": parameters, "fingerprint": fp}
     return write_grid(out, label, Es, Eps, cells, meta)
 
 
@@ -209,8 +213,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--step", type=float, default=0.1, help="grid step (default 0.1: 9 x 9 cells)")
     parser.add_argument("--out", default="results/choice", help="grid output folder")
     parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
+                        help="parameter set (a preset name or a YAML file); the exposure is that of this set")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
+    check_parameters(args.parameters)
 
     if args.grid:
         if args.E is not None or args.Ep is not None:
@@ -235,11 +242,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         rho, label = load_rho_file(args.rho), Path(args.rho).stem
     else:
         label = args.exposure or "rho0"
-        rho = rho_for(label)
+        rho = rho_for(label, args.parameters)
 
     if args.grid:
         summary = choice_grid(Path(args.out), label, rho, args.step, args.seed, args.selector, time_limit,
-                              args.workers)
+                              args.workers, parameters=args.parameters)
         if args.json:
             print(json.dumps(summary))
         else:
@@ -251,7 +258,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"  {f}")
         return 0
 
-    cell = run_cell_both(args.E, args.Ep, rho, args.seed, args.selector, time_limit)
+    cell = run_cell_both(args.E, args.Ep, rho, args.seed, args.selector, time_limit, args.parameters)
     cell.pop("layout", None)
     cell["exposure"] = label
     if args.json:

@@ -22,6 +22,9 @@ from typing import Callable, NoReturn, Sequence
 from robot.errors import ScenarioError, quote
 from robot.scenario import MAX_DURATION_S
 
+from selection import ParameterError, load_parameters
+from selection.parameters import resolve_parameter_set
+
 from . import CONDITIONS
 from .files import OutputPathError, check_output_file, check_output_folder
 
@@ -71,6 +74,44 @@ def check_conditions(names: Sequence[str], flag: str = "") -> None:
         if name not in CONDITIONS:
             prefix = f"{flag}: " if flag else ""
             raise UsageError(f"{prefix}unknown condition {shorten(repr(name))}; allowed: {', '.join(CONDITIONS)}")
+
+
+def check_parameters(value: str | None, flag: str = "--parameters") -> None:
+    """Refuse a parameter set (preset name or YAML file) that does not resolve or load."""
+    if value is None:
+        return
+    try:
+        load_parameters(resolve_parameter_set(value))
+    except ParameterError as err:
+        raise UsageError(f"{flag}: {err}") from None
+
+
+#: Most environment seeds one command may name.
+MAX_SEED_COUNT = 100_000
+
+
+def parse_seeds(values: Sequence[str], flag: str = "--seeds") -> list[int]:
+    """Seeds from ``["0-49"]``, ``["1000", "1003", "1010-1019"]`` or ``["3,5,7"]``: ranges
+    (inclusive) and lists, each seed once, in the order given; UsageError otherwise."""
+    seeds: list[int] = []
+    for value in values:
+        for part in str(value).split(","):
+            part = part.strip()
+            lo, sep, hi = part.partition("-")
+            try:
+                first, last = (int(lo), int(hi)) if sep else (int(part), int(part))
+            except ValueError:
+                raise UsageError(f"{flag}: {shorten(repr(part))} is not a seed (a number >= 0) or a range "
+                                 "FIRST-LAST") from None
+            if first < 0 or last < first:
+                raise UsageError(f"{flag}: {shorten(repr(part))} must be FIRST-LAST with 0 <= FIRST <= LAST")
+            if last - first + 1 + len(seeds) > MAX_SEED_COUNT:
+                raise UsageError(f"{flag}: at most {MAX_SEED_COUNT} seeds")
+            seeds.extend(range(first, last + 1))
+    unique = list(dict.fromkeys(seeds))
+    if not unique:
+        raise UsageError(f"{flag}: name at least one seed")
+    return unique
 
 
 def check_output(path: str | None, flag: str, folder: bool = False) -> None:

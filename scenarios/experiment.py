@@ -1,10 +1,10 @@
 """The survival experiment of Coninx et al. (Table 1), in parallel and resumable.
 
     python -m scenarios.experiment --conditions 1E1Ep 4E1Ep 1E4Ep --environments 50 \\
-        --out results/table1 [--workers N] [--duration 1800] [--selector cbg] \\
-        [--scheduler tcp://HOST:PORT] [--choice] [--no-report]
+        --out results/table1 [--seeds 1000-1019 ...] [--parameters PRESET|FILE] [--workers N] \\
+        [--duration 1800] [--selector cbg] [--scheduler tcp://HOST:PORT] [--choice] [--no-report]
 
-Every environment seed 0 .. N-1 of every condition runs twice on the same layout, with
+Every environment seed 0 .. N-1 (or those of ``--seeds``) of every condition runs twice on the same layout, with
 model NA (rho frozen) and model A (rho adapts). One process per trial (``--workers``,
 default: every core), or the workers of a Dask distributed cluster (``--scheduler``,
 needs ``pip install .[distributed]``). A progress bar shows the time left.
@@ -35,7 +35,8 @@ from selection import SELECTORS
 
 from . import CONDITIONS
 from .choice_test import choice_grid
-from .cli import ArgumentParser, UsageError, check_conditions, check_duration, check_output, run
+from .cli import (ArgumentParser, UsageError, check_conditions, check_duration, check_output, check_parameters,
+                  parse_seeds, run)
 from .exposure import rho_for
 from .lock import FolderBusy
 from .report import build_report
@@ -58,7 +59,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.experiment", description=__doc__.splitlines()[0])
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), metavar="CONDITION",
                         help=f"any of {', '.join(CONDITIONS)}")
-    parser.add_argument("--environments", type=int, default=50, help="environment seeds 0 .. N-1")
+    parser.add_argument("--environments", type=int, default=None, help="environment seeds 0 .. N-1 (default 50)")
+    parser.add_argument("--seeds", nargs="+", default=None, metavar="SEEDS",
+                        help="environment seeds instead: ranges and lists, e.g. 1000-1019 or 3,5,7")
+    parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
+                        help="parameter set under the layouts' own overrides (a preset name or a YAML file)")
     parser.add_argument("--out", required=True, help="output folder (results.jsonl, table1.*, figures)")
     parser.add_argument("--workers", type=int, default=None,
                         help="processes (default: every core; never more than the trials to run)")
@@ -75,8 +80,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     check_conditions(args.conditions, "--conditions")
     if len(set(args.conditions)) != len(args.conditions):
         raise UsageError("--conditions: a condition is named twice")
-    if not 1 <= args.environments <= MAX_ENVIRONMENTS:
-        raise UsageError(f"--environments: must be an integer in [1, {MAX_ENVIRONMENTS}] (got {args.environments})")
+    if args.seeds is not None and args.environments is not None:
+        raise UsageError("--seeds and --environments both name the seeds: give one")
+    if args.seeds is not None:
+        seeds = parse_seeds(args.seeds)
+    else:
+        environments = 50 if args.environments is None else args.environments
+        if not 1 <= environments <= MAX_ENVIRONMENTS:
+            raise UsageError(f"--environments: must be an integer in [1, {MAX_ENVIRONMENTS}] (got {environments})")
+        seeds = list(range(environments))
+    check_parameters(args.parameters)
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers: must be an integer >= 1 (got {args.workers})")
     check_duration(args.duration, "--duration")
@@ -89,7 +102,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise UsageError("--scheduler needs Dask's distributed scheduler: pip install '.[distributed]'") from None
     out = Path(args.out)
     check_output(args.out, "--out", folder=True)
-    the_plan = make_plan(args.conditions, range(args.environments), args.selector, args.duration)
+    the_plan = make_plan(args.conditions, seeds, args.selector, args.duration, args.parameters)
     command = list(sys.argv[1:] if argv is None else argv)
 
     started = time.time()
@@ -110,7 +123,8 @@ def main(argv: Sequence[str] | None = None) -> int:
           f"{counts['crashed']} crashed (see {out / 'errors.jsonl'}); {counts['wall_s']:.0f} s")
     if args.choice:
         for label in ("rho0", *CONDITIONS):
-            s = choice_grid(out / "choice", label, rho_for(label), selector=args.selector, workers=args.workers)
+            s = choice_grid(out / "choice", label, rho_for(label, args.parameters), selector=args.selector,
+                            workers=args.workers, parameters=args.parameters)
             reused = " (reused: same fingerprint)" if s.get("reused") else ""
             print(f"choice after {label}: E chosen in {s['share_E']:.0%} of cells, Ep in {s['share_Ep']:.0%}{reused}")
     wall = time.time() - started

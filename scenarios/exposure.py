@@ -34,9 +34,11 @@ import numpy as np
 
 from robot.scenario import load_scenario
 from selection import ACTIONS, load_parameters
+from selection.motivation import rho_bounds
+from selection.parameters import resolve_parameter_set
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, check_conditions, check_duration, run
+from .cli import ArgumentParser, UsageError, check_conditions, check_duration, check_parameters, run
 from .cache import cache_dir, read_cached, write_cached
 from .fingerprint import digest
 from .parallel import run_all
@@ -53,19 +55,24 @@ def seeds_of(n: int) -> list[int]:
     return [SEED_BASE + k for k in range(n)]
 
 
-def settings(condition: str, seeds: int, duration: float) -> dict:
+def settings(condition: str, seeds: int, duration: float, parameters: str | None = None) -> dict:
     """Everything that decides an exposure's rho (its fingerprint is the digest of this)."""
     return {"kind": "exposure", "model": "A", "seeds": seeds_of(seeds),
-            "condition": condition_settings(load_scenario(condition_path(condition)), "cbg", duration)}
+            "condition": condition_settings(load_scenario(condition_path(condition)), "cbg", duration, parameters)}
 
 
-def fingerprint(condition: str, seeds: int, duration: float) -> str:
-    return digest(settings(condition, seeds, duration))
+def fingerprint(condition: str, seeds: int, duration: float, parameters: str | None = None) -> str:
+    return digest(settings(condition, seeds, duration, parameters))
+
+
+def motivation_of(parameters: str | None = None):
+    """The motivation parameters of a parameter set (None: the packaged defaults)."""
+    return load_parameters(None if parameters is None else resolve_parameter_set(parameters)).motivation
 
 
 def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
-            workers: int | None = None) -> dict:
-    keys = [k for k in make_plan([condition], seeds_of(seeds), "cbg", duration).keys if k.model == "A"]
+            workers: int | None = None, parameters: str | None = None) -> dict:
+    keys = [k for k in make_plan([condition], seeds_of(seeds), "cbg", duration, parameters).keys if k.model == "A"]
     results = run_all(run_one, keys, workers)
     rho = np.mean([[r["final"]["rho"][a] for a in ACTIONS] for r in results], axis=0)
     return {
@@ -76,54 +83,57 @@ def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAUL
         "seeds": seeds_of(seeds),
         "duration_s": duration,
         "survived": int(sum(r["survived"] for r in results)),
-        "fingerprint": fingerprint(condition, seeds, duration),
+        "parameter_set": parameters,
+        "fingerprint": fingerprint(condition, seeds, duration, parameters),
     }
 
 
-def rho_problem(rho) -> str | None:
+def rho_problem(rho, motivation=None) -> str | None:
     """What is wrong with a stored rho mapping (None if usable): every channel, a number in
-    (0, 1), within [rho_min, rho_max] for the channels that adapt and equal to rho0 for the
-    others, as the current motivation parameters say."""
-    m = load_parameters().motivation
+    (0, 1), within its group's bounds for the channels that adapt and equal to rho0 for the
+    others, as the motivation parameters (default: the packaged ones) say."""
+    m = load_parameters().motivation if motivation is None else motivation
     if not isinstance(rho, dict) or set(rho) != set(ACTIONS):
         return f"rho must map exactly the channels {', '.join(ACTIONS)}"
-    for a, rho0 in zip(ACTIONS, m.rho0):
+    for a, (lo, hi) in zip(ACTIONS, rho_bounds(m)):
         v = rho[a]
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             return f"rho.{a} is not a number"
-        lo, hi = min(m.rho_min, rho0), max(m.rho_max, rho0)
         if not (0.0 < v < 1.0 and lo - 1e-12 <= v <= hi + 1e-12):
             return f"rho.{a} = {v:.4g} lies outside the configured bounds [{lo:g}, {hi:g}]"
     return None
 
 
-def _problem(data: dict) -> str | None:
-    return rho_problem(data.get("rho"))
+def _problem(data: dict, motivation=None) -> str | None:
+    return rho_problem(data.get("rho"), motivation)
 
 
 def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
-                 quiet: bool = False) -> dict:
-    """The stored or cached exposure for ``condition``, computed (and cached) if need be."""
+                 quiet: bool = False, parameters: str | None = None) -> dict:
+    """The stored or cached exposure for ``condition`` under the parameter set
+    ``parameters``, computed (and cached) if need be."""
     check_conditions([condition], "--exposure")
-    fp = fingerprint(condition, seeds, duration)
+    fp = fingerprint(condition, seeds, duration, parameters)
     cached = cache_dir() / f"rho-{condition}-{fp}.json"
+    motivation = motivation_of(parameters)
     for path in (SHIPPED / f"{condition}.json", cached):
-        data = read_cached(path, fp, _problem)
+        data = read_cached(path, fp, lambda d: _problem(d, motivation))
         if data is not None:
             return data
     if not quiet:
         print(f"exposure to {condition}: running model A in {seeds} environments of {duration:g} s "
               f"(once; cached in {cache_dir()})", file=sys.stderr)
-    data = compute(condition, seeds, duration)
+    data = compute(condition, seeds, duration, parameters=parameters)
     write_cached(cached, data)  # a read-only home still gets its answer
     return data
 
 
-def rho_for(label: str) -> list[float]:
-    """rho in channel order: "rho0" (the initial rho, no exposure) or a condition's exposure."""
+def rho_for(label: str, parameters: str | None = None) -> list[float]:
+    """rho in channel order: "rho0" (the initial rho, no exposure) or a condition's exposure,
+    under the parameter set ``parameters``."""
     if label == "rho0":
-        return list(load_parameters().motivation.rho0)
-    return [exposure_rho(label)["rho"][a] for a in ACTIONS]
+        return list(motivation_of(parameters).rho0)
+    return [exposure_rho(label, parameters=parameters)["rho"][a] for a in ACTIONS]
 
 
 def load_rho_file(path: str | Path) -> list[float]:
@@ -159,6 +169,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--ship", action="store_true", help=f"write into {SHIPPED} (the packaged files)")
     parser.add_argument("--seeds", type=int, default=DEFAULT_SEEDS)
     parser.add_argument("--duration", type=float, default=DEFAULT_DURATION)
+    parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
+                        help="parameter set under the layouts' own overrides (a preset name or a YAML file)")
     args = parser.parse_args(argv)
     conditions = list(CONDITIONS) if args.all else args.conditions
     if not conditions:
@@ -167,8 +179,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not 1 <= args.seeds <= MAX_SEEDS:
         raise UsageError(f"--seeds: must be an integer in [1, {MAX_SEEDS}] (got {args.seeds})")
     check_duration(args.duration, "--duration")
+    check_parameters(args.parameters)
+    if args.ship and args.parameters is not None:
+        raise UsageError("--ship writes the packaged exposures, which are those of the packaged parameters: "
+                         "drop --parameters or --ship")
     for condition in conditions:
-        data = compute(condition, args.seeds, args.duration)
+        data = compute(condition, args.seeds, args.duration, parameters=args.parameters)
         path = SHIPPED / f"{condition}.json" if args.ship else \
             cache_dir() / f"rho-{condition}-{data['fingerprint']}.json"
         if not write_cached(path, data):

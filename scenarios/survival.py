@@ -23,7 +23,8 @@ from typing import Sequence
 from robot.scenario import load_scenario
 from selection import ACTIONS, SELECTORS
 
-from .cli import ArgumentParser, OutputError, UsageError, check_duration, check_output, run, shorten
+from .cli import (ArgumentParser, OutputError, UsageError, check_duration, check_output, check_parameters, run,
+                  shorten)
 from .trial import RecordWriteError, TrialConfig, run_trial, validate_scenario
 
 
@@ -41,8 +42,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--figure", default=None, help="time-course PNG (needs no --record)")
     parser.add_argument("--disable", action="append", default=[], metavar="ACTION",
                         help=f"force a channel off (repeatable): {', '.join(ACTIONS)}")
+    parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
+                        help="parameter set under the scenario's own overrides (a preset name or a YAML file)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
+    check_parameters(args.parameters)
     if args.seed < 0:
         raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
     check_duration(args.duration, "--duration")
@@ -64,7 +68,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             record = Path(scratch) / "trial.npz"
         cfg = TrialConfig(scenario, seed=args.seed, adaptive=args.adaptive, selector=args.selector,
                           duration_s=args.duration, disabled=tuple(args.disable), record=record,
-                          frames=args.frames, frame_every=args.frame_every)
+                          frames=args.frames, frame_every=args.frame_every, parameters=args.parameters)
         failures = []  # files that could not be written once the result was computed
         recording = None
         try:

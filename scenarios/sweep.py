@@ -66,11 +66,12 @@ class TrialKey:
     selector: str
     duration_s: float
     fingerprint: str = ""
+    parameters: str | None = None  # the parameter set (preset name or YAML file), if any
 
     @classmethod
     def of(cls, record: dict) -> "TrialKey":
         return cls(record["condition"], int(record["seed"]), record["model"], record["selector"],
-                   float(record["duration_s"]), record.get("fingerprint", ""))
+                   float(record["duration_s"]), record.get("fingerprint", ""), record.get("parameter_set"))
 
 
 def scenario_content(scenario: Scenario) -> dict:
@@ -81,11 +82,12 @@ def scenario_content(scenario: Scenario) -> dict:
     return data
 
 
-def condition_settings(scenario: Scenario, selector: str, duration_s: float) -> dict:
-    """Everything shared by the trials of one condition that decides their outcome."""
+def condition_settings(scenario: Scenario, selector: str, duration_s: float, parameters: str | None = None) -> dict:
+    """Everything shared by the trials of one condition that decides their outcome (the
+    parameter set enters through the selection parameters it gives, not by its name)."""
     return {
         "scenario": scenario_content(scenario),
-        "selection": selection_parameters(scenario).to_dict(),
+        "selection": selection_parameters(scenario, parameters).to_dict(),
         "behaviour": plain(BehaviourParams()),
         "body": plain(BodyParams()),
         "selector": selector,
@@ -103,7 +105,7 @@ def run_one(key: TrialKey) -> dict:
     """One trial of the sweep, as the line written to results.jsonl."""
     scenario = load_scenario(condition_path(key.condition))
     result = run_trial(TrialConfig(scenario, seed=key.seed, adaptive=MODELS[key.model], selector=key.selector,
-                                   duration_s=key.duration_s))
+                                   duration_s=key.duration_s, parameters=key.parameters))
     return {"condition": key.condition, "model": key.model, "fingerprint": key.fingerprint,
             "version": __version__, **result}
 
@@ -130,17 +132,20 @@ class Plan:
 
 
 def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str = "cbg",
-              duration: float = 1800.0) -> Plan:
-    """The trials of ``conditions`` x ``seeds`` x (NA, A), each with its fingerprint."""
-    per_condition = {c: condition_settings(load_scenario(condition_path(c)), selector, duration)
+              duration: float = 1800.0, parameters: str | None = None) -> Plan:
+    """The trials of ``conditions`` x ``seeds`` x (NA, A), each with its fingerprint, under
+    the parameter set ``parameters`` (a preset name or YAML file; None: the packaged defaults)."""
+    per_condition = {c: condition_settings(load_scenario(condition_path(c)), selector, duration, parameters)
                      for c in conditions}
     keys = []
     for c in conditions:
         fp = digest(per_condition[c])
-        keys += [TrialKey(c, int(s), m, selector, float(duration), trial_fingerprint(fp, s, m))
+        keys += [TrialKey(c, int(s), m, selector, float(duration), trial_fingerprint(fp, s, m), parameters)
                  for s in seeds for m in MODELS]
     settings = {"conditions": per_condition, "seeds": [int(s) for s in seeds], "models": list(MODELS),
                 "selector": selector, "duration_s": float(duration), "version": __version__}
+    if parameters is not None:
+        settings["parameter_set"] = str(parameters)
     return Plan(settings, tuple(keys))
 
 

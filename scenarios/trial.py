@@ -31,9 +31,11 @@ from robot.body import Body, BodyParams
 from robot.clocks import Clocks
 from robot.errors import ScenarioError
 from robot.frames import FrameWriter
+from robot.metabolism import Activity
 from robot.scenario import MAX_DURATION_S, Scenario
 from selection import ACTIONS, AdaptiveMotivation, Decision, ParameterError, compute_saliences, load_parameters
 from selection import SELECTORS, make_selector
+from selection.parameters import resolve_parameter_set
 from selection.basal_ganglia import BasalGangliaModel
 
 from .arbitration import NONE, arbitrate
@@ -50,6 +52,7 @@ class TrialConfig:
     seed: int = 0
     adaptive: bool = False
     selector: str | None = None  # default: the scenario's ``selector:``, else "cbg"
+    parameters: str | None = None  # a parameter set (preset name or YAML file) under the scenario's overrides
     duration_s: float | None = None  # default: the scenario's
     E: float | None = None  # start state; default: the scenario's
     Ep: float | None = None
@@ -72,10 +75,16 @@ class TrialConfig:
             raise ValueError(f"duration_s must be a number in (0, {MAX_DURATION_S:g}] s, got {d!r}")
 
 
-def selection_parameters(scenario: Scenario):
-    """The selection parameters with the scenario's ``selection:`` overrides applied."""
+def selection_parameters(scenario: Scenario, parameters: str | None = None):
+    """The selection parameters: the packaged defaults, then the parameter set ``parameters``
+    (a preset name or a YAML file; `selection.resolve_parameter_set`), then the scenario's
+    ``selection:`` overrides. A bad parameter set raises ParameterError (naming it), a bad
+    override ScenarioError (naming the scenario file)."""
+    path = None if parameters is None else resolve_parameter_set(parameters)
+    if path is not None:
+        load_parameters(path)  # a bad parameter set is its own fault, not the scenario's
     try:
-        return load_parameters(overrides=scenario.selection or None)
+        return load_parameters(path, overrides=scenario.selection or None)
     except ParameterError as err:
         raise ScenarioError(scenario.source, "selection", str(err).removeprefix("overrides: ")) from None
 
@@ -130,7 +139,7 @@ class RecordWriteError(OSError):
 def run_trial(cfg: TrialConfig) -> dict[str, Any]:
     wall_start = time.perf_counter()
     scenario = cfg.scenario
-    params = selection_parameters(scenario)
+    params = selection_parameters(scenario, cfg.parameters)
     selector_used = selector_name(cfg)
     rng = streams(cfg.seed)
     layout = scenario.layout(rng.layout)
@@ -169,7 +178,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
             if any_off:
                 decision = Decision(decision.gpi, np.where(off, 0.0, decision.efficiencies),
                                     decision.active & ~off)
-            outcome = arbitrate(decision, percept, repertoire)
+            outcome = arbitrate(decision, percept, repertoire, params.arbitration)
             robot.set_velocity(outcome.command.v, outcome.command.omega)
             pose = body.senses.last_pose  # no physics step since perceive(): still the pose now
             if frames is not None and cycle % cfg.frame_every == 0:
@@ -178,7 +187,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
                             outcome.effect, motivation.availability, rho, (outcome.command.v, outcome.command.omega))
             world.step()
             metabolism.step(dt, outcome.activity)
-            motivation.observe(percept, dt)
+            motivation.observe(percept, dt, awake=outcome.activity is not Activity.SLEEP)
             if not metabolism.alive:
                 break
         final_pose = robot.pose()
@@ -196,6 +205,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
         "seed": cfg.seed,
         "adaptive": cfg.adaptive,
         "selector": selector_used,
+        "parameter_set": cfg.parameters,
         "duration_s": duration,
         "survived": not died and not cfg.stop_on_resource,
         "survival_time_s": survival,
@@ -204,6 +214,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
         "action_share": {name: float(v) for name, v in zip(EFFECT_NAMES, share)},
         "cycles": recorder.n,
         "period_counts": [list(c) for c in motivation.period_counts],  # sightings (E, Ep) per period
+        "period_awake_s": [round(t, 6) for t in motivation.period_awake_s],  # time not asleep per period
         "final": {"E": metabolism.E, "Ep": metabolism.Ep, "a_E": a_E, "a_Ep": a_Ep,
                   "rho": dict(zip(ACTIONS, map(float, motivation.rho))), "pose": list(final_pose)},
         "layout": {"resources": [{"type": r.type, "position": list(r.position)} for r in layout.resources],

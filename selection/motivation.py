@@ -6,18 +6,29 @@ then used as a measure of the availability of each resource a_Ep and a_E." The �
 appetitive actions decreases linearly with the availability of their resource, ρ_Sleep
 grows linearly with both, and ρ of ReloadE, ReloadEp and AvoidObstacle stays fixed.
 
-Our choices (all in parameters.yaml, section ``motivation``):
+Our choices (all in parameters.yaml, section ``motivation``; the paper prints none of them):
 
 - what is counted (``count``): ``appearances`` (default) adds max(n_t − n_(t−1), 0) each
   decision cycle, n_t being the number of blobs of that colour in this frame, i.e. the
   rising edges of the blob count (n before the first observation is 0); ``frames`` adds 1
   for each cycle in which the colour is seen;
+- per what (``normalise``): ``period``, the count of the period as it is; ``waking_time``,
+  the count scaled to a whole period of waking time, count · period / (time not asleep in
+  the period), so that a robot that sleeps does not read its own sleep as scarcity (a
+  period slept through is left out of the average);
 - a_X is the mean count over the last ``window_periods`` completed periods (fewer at the
-  start); before the first period completes a_X equals the reference a_ref_X;
-- the laws, with r_X = a_X / a_ref_X − 1 the relative change of availability:
+  start); before the first period completes a_X equals the reference a_ref_X. With
+  ``start_at_reference`` the window starts full of a_ref_X instead, so that the first
+  periods move a_X by 1/window each, as later ones do;
+- the laws, with x_X = a_X / a_ref_X the availability relative to the reference and
+  φ(x) the law's form (``law``):
 
-      ρ_WanderX = ρ_ApproachX = clip(ρ0 − k_appetitive · r_X, ρ_min, ρ_max)
-      ρ_Sleep = clip(ρ0_Sleep + k_sleep · (r_E + r_Ep), ρ_min, ρ_max)
+      linear      φ(x) = x − 1                 [the paper's word: "linearly"]
+      log         φ(x) = ln(max(x, 1e-3))      (equal steps for equal ratios)
+      saturating  φ(x) = tanh(x − 1)           (linear near the reference, bounded by ±1)
+
+      ρ_WanderX = ρ_ApproachX = clip(ρ0 − k_appetitive · φ(x_X), rho_min, rho_max)
+      ρ_Sleep = clip(ρ0_Sleep + k_sleep · (φ(x_E) + φ(x_Ep)), rho_min_sleep, rho_max_sleep)
 
   and ρ is recomputed whenever a period completes.
 
@@ -41,12 +52,18 @@ from .params_io import ParameterError, SectionParams, bounded_number, finite_num
 
 #: Allowed values of `MotivationParams.count`.
 COUNT_MODES = ("appearances", "frames")
+#: Allowed values of `MotivationParams.normalise`.
+NORMALISE_MODES = ("period", "waking_time")
+#: Allowed values of `MotivationParams.law`, each φ(x) of x = a / a_ref (module docstring).
+LAWS = ("linear", "log", "saturating")
+#: The log law's floor of a / a_ref (no sighting at all would be ln 0).
+LOG_FLOOR = 1e-3
 #: The channels whose ρ the adaptation moves, per resource.
 APPETITIVE = {"E": (Action.WanderE, Action.ApproachE), "Ep": (Action.WanderEp, Action.ApproachEp)}
 #: The channels whose ρ never moves (seed §2.2).
 FIXED = (Action.ReloadE, Action.ReloadEp, Action.AvoidObstacle)
 RESOURCES = ("E", "Ep")
-STATE_VERSION = 1
+STATE_VERSION = 2
 #: Shortest `period_s`: one decision cycle (the default ``robot.clocks.Clocks().decision_dt``,
 #: 0.1 s; a test keeps the two equal). A shorter period would close several periods per
 #: `observe` call (and a tiny one would loop almost without end).
@@ -64,11 +81,13 @@ A_REF_RANGE = (1e-6, 1e6)
 class MotivationParams(SectionParams):
     """The ``motivation`` section of parameters.yaml (see the module docstring).
 
-    Checked on construction: rho0 holds one finite number per channel within
-    [rho_min, rho_max], with 0 < rho_min < rho_max < 1; period_s in [`MIN_PERIOD_S`,
+    Checked on construction: rho0 holds one finite number per channel in (0, 1), the
+    appetitive ones within [rho_min, rho_max] and Sleep's within [rho_min_sleep,
+    rho_max_sleep], each range with 0 < min < max < 1; period_s in [`MIN_PERIOD_S`,
     `MAX_PERIOD_S`]; window_periods an integer in [1, `MAX_WINDOW_PERIODS`]; count one of
-    `COUNT_MODES`; a_ref_E and a_ref_Ep in `A_REF_RANGE`; k_appetitive and k_sleep finite
-    and >= 0.
+    `COUNT_MODES`, normalise one of `NORMALISE_MODES`, law one of `LAWS`,
+    start_at_reference a bool; a_ref_E and a_ref_Ep in `A_REF_RANGE`; k_appetitive and
+    k_sleep finite and >= 0.
     """
 
     section = "motivation"
@@ -78,15 +97,21 @@ class MotivationParams(SectionParams):
     period_s: float
     window_periods: int
     count: str
+    normalise: str
+    start_at_reference: bool
     a_ref_E: float
     a_ref_Ep: float
+    law: str
     k_appetitive: float
     k_sleep: float
     rho_min: float
     rho_max: float
+    rho_min_sleep: float
+    rho_max_sleep: float
 
     def __post_init__(self) -> None:
-        for key in ("period_s", "a_ref_E", "a_ref_Ep", "k_appetitive", "k_sleep", "rho_min", "rho_max"):
+        for key in ("period_s", "a_ref_E", "a_ref_Ep", "k_appetitive", "k_sleep", "rho_min", "rho_max",
+                    "rho_min_sleep", "rho_max_sleep"):
             finite_number(self.section, key, getattr(self, key))
         if not isinstance(self.rho0, (tuple, list)) or len(self.rho0) != N_ACTIONS:
             shown = len(self.rho0) if isinstance(self.rho0, (tuple, list)) else quote(self.rho0)
@@ -102,38 +127,87 @@ class MotivationParams(SectionParams):
                                  f"got {quote(self.window_periods)}")
         if not isinstance(self.count, str) or self.count not in COUNT_MODES:
             raise ParameterError(f"motivation.count must be one of {list(COUNT_MODES)}, got {quote(self.count)}")
+        for key, allowed in (("normalise", NORMALISE_MODES), ("law", LAWS)):
+            value = getattr(self, key)
+            if not isinstance(value, str) or value not in allowed:
+                raise ParameterError(f"motivation.{key} must be one of {list(allowed)}, got {quote(value)}")
+        if not isinstance(self.start_at_reference, bool):
+            raise ParameterError(f"motivation.start_at_reference must be true or false, got {quote(self.start_at_reference)}")
         if self.a_ref_E <= 0 or self.a_ref_Ep <= 0:
             raise ParameterError(f"motivation.a_ref_E and a_ref_Ep must be > 0, got {self.a_ref_E!r}, {self.a_ref_Ep!r}")
         for key in ("a_ref_E", "a_ref_Ep"):
             bounded_number(self.section, key, getattr(self, key), *A_REF_RANGE)
         if self.k_appetitive < 0 or self.k_sleep < 0:
             raise ParameterError("motivation.k_appetitive and k_sleep must be >= 0 (the seed fixes the directions)")
-        if not 0.0 < self.rho_min < self.rho_max < 1.0:
-            raise ParameterError(
-                f"motivation needs 0 < rho_min < rho_max < 1, got rho_min={self.rho_min!r}, rho_max={self.rho_max!r}"
-            )
-        outside = [name for name, v in zip(ACTIONS, rho0) if not self.rho_min <= v <= self.rho_max]
+        for lo, hi in (("rho_min", "rho_max"), ("rho_min_sleep", "rho_max_sleep")):
+            if not 0.0 < getattr(self, lo) < getattr(self, hi) < 1.0:
+                raise ParameterError(f"motivation needs 0 < {lo} < {hi} < 1, got {lo}={getattr(self, lo)!r}, "
+                                     f"{hi}={getattr(self, hi)!r}")
+        outside = [name for name, v in zip(ACTIONS, rho0) if not 0.0 < v < 1.0]
+        if outside:
+            raise ParameterError(f"motivation.rho0 of {outside} must lie in the open interval (0, 1)")
+        appetitive = [ACTIONS[c] for group in APPETITIVE.values() for c in group]
+        outside = [name for name, v in zip(ACTIONS, rho0) if name in appetitive and not self.rho_min <= v <= self.rho_max]
         if outside:
             raise ParameterError(
                 f"motivation.rho0 of {outside} lies outside [rho_min, rho_max] = [{self.rho_min}, {self.rho_max}]"
             )
+        sleep = rho0[Action.Sleep]
+        if not self.rho_min_sleep <= sleep <= self.rho_max_sleep:
+            raise ParameterError(f"motivation.rho0 of Sleep ({sleep}) lies outside [rho_min_sleep, rho_max_sleep] = "
+                                 f"[{self.rho_min_sleep}, {self.rho_max_sleep}]")
 
     def reference(self, resource: str) -> float:
         """a_ref_E or a_ref_Ep."""
         return self.a_ref_E if resource == "E" else self.a_ref_Ep
 
 
+def law_form(law: str, x: float) -> float:
+    """φ(x) of the ρ laws for x = a / a_ref (module docstring)."""
+    if law == "linear":
+        return x - 1.0
+    if law == "log":
+        return math.log(max(x, LOG_FLOOR))
+    if law == "saturating":
+        return math.tanh(x - 1.0)
+    raise ValueError(f"unknown law {law!r}; allowed: {', '.join(LAWS)}")
+
+
+def rho_bounds(params: MotivationParams) -> list[tuple[float, float]]:
+    """The range each channel's ρ can take under the laws: its group's bounds for the
+    channels that adapt, (ρ0, ρ0) for the fixed ones."""
+    appetitive = {c for group in APPETITIVE.values() for c in group}
+    out = []
+    for channel, rho0 in enumerate(params.rho0):
+        if channel in appetitive:
+            out.append((params.rho_min, params.rho_max))
+        elif channel == Action.Sleep:
+            out.append((params.rho_min_sleep, params.rho_max_sleep))
+        else:
+            out.append((rho0, rho0))
+    return out
+
+
 def rho_laws(params: MotivationParams, a_E: float, a_Ep: float) -> np.ndarray:
-    """ρ of the eight channels for the availabilities (a_E, a_Ep): the linear laws above."""
+    """ρ of the eight channels for the availabilities (a_E, a_Ep): the laws above."""
     rho = np.array(params.rho0, dtype=np.float64)
-    relative = {"E": a_E / params.a_ref_E - 1.0, "Ep": a_Ep / params.a_ref_Ep - 1.0}
+    phi = {"E": law_form(params.law, a_E / params.a_ref_E), "Ep": law_form(params.law, a_Ep / params.a_ref_Ep)}
     for resource, channels in APPETITIVE.items():
         for channel in channels:
-            rho[channel] = params.rho0[channel] - params.k_appetitive * relative[resource]
-    rho[Action.Sleep] = params.rho0[Action.Sleep] + params.k_sleep * (relative["E"] + relative["Ep"])
-    moving = [c for c in range(N_ACTIONS) if c not in FIXED]
-    rho[moving] = np.clip(rho[moving], params.rho_min, params.rho_max)
+            value = params.rho0[channel] - params.k_appetitive * phi[resource]
+            rho[channel] = min(max(value, params.rho_min), params.rho_max)
+    sleep = params.rho0[Action.Sleep] + params.k_sleep * (phi["E"] + phi["Ep"])
+    rho[Action.Sleep] = min(max(sleep, params.rho_min_sleep), params.rho_max_sleep)
     return rho
+
+
+def period_availabilities(params: MotivationParams, counts, awake_s) -> list[tuple[float, float]]:
+    """What each completed period adds to the moving average, (n_E, n_Ep) per period, as
+    ``params.normalise`` says: the counts themselves, or scaled to a period of waking time
+    (periods slept through left out). The calibration averages these into a_ref."""
+    if params.normalise == "period":
+        return [(float(e), float(ep)) for e, ep in counts]
+    return [(e * params.period_s / a, ep * params.period_s / a) for (e, ep), a in zip(counts, awake_s) if a > 1e-9]
 
 
 class AdaptiveMotivation:
@@ -158,14 +232,22 @@ class AdaptiveMotivation:
         self._elapsed = 0.0
         self._periods = 0
         self._counts = {r: 0 for r in RESOURCES}
+        self._awake_s = 0.0
         self._previous_blobs = {r: 0 for r in RESOURCES}
-        self._history = {r: deque(maxlen=self.params.window_periods) for r in RESOURCES}
+        k = self.params.window_periods
+        self._history = {r: deque([self.params.reference(r)] * k if self.params.start_at_reference else [], maxlen=k)
+                         for r in RESOURCES}
         #: every completed period's sighting counts, (n_E, n_Ep), for calibration and reports
         self.period_counts: list[tuple[int, int]] = []
+        #: every completed period's time not asleep (s), for ``normalise: waking_time``
+        self.period_awake_s: list[float] = []
 
     # -- observation -------------------------------------------------------------------------
-    def observe(self, percept: Percept, dt: float = 0.1) -> None:
-        """Count this cycle's sightings; close the period when `period_s` has elapsed."""
+    def observe(self, percept: Percept, dt: float = 0.1, awake: bool = True) -> None:
+        """Count this cycle's sightings; close the period when `period_s` has elapsed.
+
+        `awake` is False for a cycle in which Sleep took effect (used by ``normalise:
+        waking_time``)."""
         if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a finite number of seconds > 0, got {dt!r}")
         blobs = {"E": percept.n_e, "Ep": percept.n_ep}
@@ -179,6 +261,8 @@ class AdaptiveMotivation:
                 self._counts[r] += int(bool(seen[r]))
             self._previous_blobs[r] = int(blobs[r])
         self._elapsed += dt
+        if awake:
+            self._awake_s += dt
         period = self.params.period_s
         while self._elapsed >= period * (1.0 - 1e-9):
             self._elapsed = max(self._elapsed - period, 0.0)
@@ -186,9 +270,15 @@ class AdaptiveMotivation:
 
     def _close_period(self) -> None:
         self.period_counts.append(tuple(self._counts[r] for r in RESOURCES))
+        awake = min(self._awake_s, self.params.period_s)
+        self.period_awake_s.append(awake)
         for r in RESOURCES:
-            self._history[r].append(self._counts[r])
+            if self.params.normalise == "period":
+                self._history[r].append(self._counts[r])
+            elif awake > 1e-9:  # waking_time: per period of waking time; a period slept through is left out
+                self._history[r].append(self._counts[r] * self.params.period_s / awake)
             self._counts[r] = 0
+        self._awake_s = 0.0
         self._periods += 1
         if self.adaptive:
             self._rho = rho_laws(self.params, *self.availability)
@@ -230,6 +320,7 @@ class AdaptiveMotivation:
             "elapsed_s": self._elapsed,
             "periods_completed": self._periods,
             "counts": dict(self._counts),
+            "awake_s": self._awake_s,
             "previous_blobs": dict(self._previous_blobs),
             "history": {r: list(self._history[r]) for r in RESOURCES},
         }
@@ -241,7 +332,7 @@ class AdaptiveMotivation:
             raise ValueError(f"motivation state must have exactly the keys {sorted(expected)}")
         if state["version"] != STATE_VERSION:
             raise ValueError(f"motivation state version {state['version']!r} is not {STATE_VERSION}")
-        history = {r: [int(c) for c in state["history"][r]] for r in RESOURCES}
+        history = {r: [float(c) for c in state["history"][r]] for r in RESOURCES}
         if any(len(h) > self.params.window_periods for h in history.values()):
             raise ValueError(f"motivation state history is longer than window_periods={self.params.window_periods}")
         self.set_rho(state["rho"], freeze=False)
@@ -249,5 +340,6 @@ class AdaptiveMotivation:
         self._elapsed = float(state["elapsed_s"])
         self._periods = int(state["periods_completed"])
         self._counts = {r: int(state["counts"][r]) for r in RESOURCES}
+        self._awake_s = float(state["awake_s"])
         self._previous_blobs = {r: int(state["previous_blobs"][r]) for r in RESOURCES}
         self._history = {r: deque(history[r], maxlen=self.params.window_periods) for r in RESOURCES}

@@ -1,4 +1,9 @@
-"""`load_parameters`: the saliences and motivation parameters, from parameters.yaml plus overrides."""
+"""`load_parameters`: the saliences, motivation and arbitration parameters, from parameters.yaml,
+an optional parameter set (a named preset or a YAML file) and overrides.
+
+Presets are partial parameter files in ``selection/presets/``, named by their file stem
+(``resolve_parameter_set("v0.2-table1")``); each says in its header what it is for.
+"""
 
 from __future__ import annotations
 
@@ -6,11 +11,31 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, Optional
 
+from .arbitration_params import ArbitrationParams
 from .motivation import MotivationParams
 from .params_io import DEFAULT_PARAMETER_FILE, ParameterError, kind, quote, read_yaml
 from .saliences import SalienceParams
 
-SECTIONS = {"saliences": SalienceParams, "motivation": MotivationParams}
+SECTIONS = {"saliences": SalienceParams, "motivation": MotivationParams, "arbitration": ArbitrationParams}
+#: The folder of the named parameter sets.
+PRESETS = Path(__file__).with_name("presets")
+
+
+def preset_names() -> list[str]:
+    """The names of the shipped presets (file stems in `PRESETS`)."""
+    return sorted(p.stem for p in PRESETS.glob("*.yaml"))
+
+
+def resolve_parameter_set(value: str | Path) -> Path:
+    """The file of a parameter set: a shipped preset's name, or the path of a YAML file."""
+    text = str(value)
+    if text in preset_names():
+        return PRESETS / f"{text}.yaml"
+    path = Path(text)
+    if path.suffix in (".yaml", ".yml") and path.is_file():
+        return path
+    raise ParameterError(f"parameters {quote(text, 80)}: neither a preset ({', '.join(preset_names())}) "
+                         "nor an existing .yaml file")
 
 
 @dataclass(frozen=True)
@@ -19,6 +44,7 @@ class SelectionParameters:
 
     saliences: SalienceParams
     motivation: MotivationParams
+    arbitration: ArbitrationParams
 
     def to_dict(self) -> dict:
         return {name: getattr(self, name).to_dict() for name in SECTIONS}

@@ -1,7 +1,9 @@
-# Parameters of the saliences and of the adaptive motivation: the one file for them.
+# Parameters of the saliences, the adaptive motivation and the arbitration: the one file for them.
 #
 # Loaded by selection.load_parameters() (yaml.safe_load) into frozen dataclasses,
-# SalienceParams and MotivationParams. A scenario overrides single keys, e.g.
+# SalienceParams, MotivationParams and ArbitrationParams. A named parameter set
+# (selection/presets/NAME.yaml, or any YAML file; `--parameters` on every command) is
+# layered on top of this file, and a scenario's `selection:` overrides on top of both. A scenario overrides single keys, e.g.
 #   load_parameters(overrides={"saliences": {"weights": {"Sleep": 0.6}}})
 # and an unknown key raises an error naming the allowed ones. Per-channel values are
 # mappings by action name (selection.ACTIONS); a partial mapping overrides only those channels.
@@ -37,9 +39,14 @@ saliences:
   #   ApproachE     seeE Ep (1 - E) (1 - onE)           [2008]
   #   ReloadE       onE Ep (1 - E)                      [2008]
   #   AvoidObstacle (max(d - SFL, 0) + max(d - SFR, 0)) / (2 d)      [2008 form, scaled to [0, 1]]
-  #   Sleep         max(E Ep - theta, 0) / (1 - theta)              [2008 form, scaled to [0, 1]]
+  #   Sleep         thresholded: max(E Ep - theta, 0) / (1 - theta)  [2008 form, scaled to [0, 1]]
+  #                 product:     E Ep                                [option; the seed's text]
   avoid_distance_m: 1.5    # d [2008]: front readings closer than this raise AvoidObstacle
-  sleep_threshold: 0.5     # theta [2008]: Sleep needs E * Ep above this
+  # Sleep's input [2008: thresholded at theta]. The seed: "Sleep is then in competition with
+  # WanderE or ApproachE, whose rho is also high", which needs a Sleep input that is not zero
+  # where those drives are active; `product` is that reading.
+  sleep_input: thresholded # thresholded | product
+  sleep_threshold: 0.5     # theta [2008]: with `thresholded`, Sleep needs E * Ep above this
   # What the frontal cortex receives as its salience input [ours; not stated anywhere]:
   #   raw  = w_i g(s_i, rho_i)            (default; the persistence loop closes only through the BG)
   #   full = w_i g(s_i, rho_i) + c_i FC_i (FC also gets its own feedback: much stronger hysteresis)
@@ -70,16 +77,34 @@ motivation:
   window_periods: 8        # [ours] K, the moving-average length (8 x 25 s = 200 s)
   count: appearances       # [ours] appearances: rising edges of the per-frame blob count,
                            #   sum of max(n_t - n_(t-1), 0); frames: decision cycles with the colour seen
+                           #   [seed: "the number of times each type of resource appears in its field of view"]
+  normalise: period        # [ours] period: the count of each period; waking_time: scaled to a whole
+                           #   period awake, count * period / (time not asleep), so sleep is not read
+                           #   as scarcity (a period slept through is left out)
+  start_at_reference: false  # [ours] true: the moving average starts as window_periods x a_ref;
+                           #   false: the mean of the periods completed so far (a_ref before the first)
   # Reference availabilities, sightings per period in (1 E, 1 Ep) with rho0.
   # Measured, not chosen: `python -m scenarios.calibrate --seeds 20 --write` (model NA in
   # 1E1Ep, seeds 100000-100019, 30 min, 1315 periods; sd about 0.6 per period) wrote them.
   a_ref_E: 0.4905
   a_ref_Ep: 0.4806
-  # Linear rho laws [seed: linear; slopes and bounds ours]:
-  #   rho_WanderX, rho_ApproachX = clip(rho0 - k_appetitive (a_X / a_ref_X - 1), rho_min, rho_max)
-  #   rho_Sleep = clip(rho0 + k_sleep ((a_E / a_ref_E - 1) + (a_Ep / a_ref_Ep - 1)), rho_min, rho_max)
+  # The rho laws [seed: "linearly decrease with the availability of their related resource",
+  # "rho_Sleep linearly grows with both a_Ep and a_E"; form options, slopes and bounds ours],
+  # with x_X = a_X / a_ref_X and phi the law's form:
+  #   linear: phi(x) = x - 1;  log: phi(x) = ln(max(x, 0.001));  saturating: phi(x) = tanh(x - 1)
+  #   rho_WanderX, rho_ApproachX = clip(rho0 - k_appetitive phi(x_X), rho_min, rho_max)
+  #   rho_Sleep = clip(rho0 + k_sleep (phi(x_E) + phi(x_Ep)), rho_min_sleep, rho_max_sleep)
   #   rho_ReloadE, rho_ReloadEp, rho_AvoidObstacle stay at rho0
+  law: linear              # linear | log | saturating
   k_appetitive: 0.1
   k_sleep: 0.1
-  rho_min: 0.1
+  rho_min: 0.1             # bounds of the appetitive group (WanderX, ApproachX)
   rho_max: 0.9
+  rho_min_sleep: 0.1       # bounds of Sleep
+  rho_max_sleep: 0.9
+
+arbitration:
+  # [ours; selection/arbitration_params.py] 2008 §5.1: movement commands "blended by efficiency".
+  blend: sum               # sum | mean | most_disinhibited (goal-directed winner alone, avoidance added)
+  idle: stand_still        # stand_still | wander: what the robot does when no channel is selected
+  idle_wander_factor: 0.5  # with idle: wander, the share of the wander command it moves at

@@ -12,7 +12,8 @@ The per-channel inputs s_i in [0, 1] (channel order `selection.ACTIONS`):
 - ApproachE     seeE · Ep · (1 − E) · (1 − onE)      [2008]
 - ApproachEp    seeEp · (1 − Ep) · (1 − onEp)        [2008]
 - AvoidObstacle (max(d − SFL, 0) + max(d − SFR, 0)) / (2d), d = avoid_distance_m   [2008 form]
-- Sleep         max(E · Ep − θ, 0) / (1 − θ), θ = sleep_threshold                  [2008 form]
+- Sleep         ``sleep_input: thresholded``: max(E · Ep − θ, 0) / (1 − θ), θ = sleep_threshold  [2008 form]
+                ``sleep_input: product``: E · Ep                                               [option]
 - WanderEp      (1 − Ep) · (1 − seeEp)               [ours]
 - WanderE       Ep · (1 − E) · (1 − seeE)            [ours]
 
@@ -42,6 +43,8 @@ from .transfer import g_exponent, g_unchecked
 
 #: Allowed values of `SalienceParams.fc_input`.
 FC_INPUT_MODES = ("raw", "full")
+#: Allowed values of `SalienceParams.sleep_input`: 2008's thresholded E·Ep, or E·Ep itself.
+SLEEP_INPUTS = ("thresholded", "product")
 
 
 @dataclass(frozen=True)
@@ -49,7 +52,8 @@ class SalienceParams(SectionParams):
     """The ``saliences`` section of parameters.yaml (see that file for every value's source).
 
     weights: w_i per channel; persistence: c_i per channel; avoid_distance_m: d of the
-    AvoidObstacle input (m); sleep_threshold: θ of the Sleep input; fc_input: "raw" or "full".
+    AvoidObstacle input (m); sleep_threshold: θ of the Sleep input; sleep_input: "thresholded"
+    (2008: zero below E·Ep = θ) or "product" (E·Ep, θ unused); fc_input: "raw" or "full".
 
     Checked on construction: weights and persistence hold one finite number >= 0 per
     channel (a negative weight would invert a drive, a negative c_i turn persistence into
@@ -63,6 +67,7 @@ class SalienceParams(SectionParams):
     persistence: tuple
     avoid_distance_m: float
     sleep_threshold: float
+    sleep_input: str
     fc_input: str
 
     def __post_init__(self) -> None:
@@ -86,6 +91,8 @@ class SalienceParams(SectionParams):
             raise ParameterError(f"saliences.avoid_distance_m must be > 0, got {quote(self.avoid_distance_m)}")
         if not 0.0 <= self.sleep_threshold < 1.0:
             raise ParameterError(f"saliences.sleep_threshold must be in [0, 1), got {quote(self.sleep_threshold)}")
+        if not isinstance(self.sleep_input, str) or self.sleep_input not in SLEEP_INPUTS:
+            raise ParameterError(f"saliences.sleep_input must be one of {list(SLEEP_INPUTS)}, got {quote(self.sleep_input)}")
         if not isinstance(self.fc_input, str) or self.fc_input not in FC_INPUT_MODES:
             raise ParameterError(f"saliences.fc_input must be one of {list(FC_INPUT_MODES)}, got {quote(self.fc_input)}")
 
@@ -111,6 +118,7 @@ def salience_inputs(percept: Percept, params: SalienceParams) -> np.ndarray:
     on_e, on_ep = float(percept.on_e), float(percept.on_ep)
     d = params.avoid_distance_m
     theta = params.sleep_threshold
+    sleep = E * Ep if params.sleep_input == "product" else max(E * Ep - theta, 0.0) / (1.0 - theta)
     # One entry per channel, in `ACTIONS` order (WanderEp ... Sleep).
     return np.array(
         (
@@ -121,7 +129,7 @@ def salience_inputs(percept: Percept, params: SalienceParams) -> np.ndarray:
             see_e * Ep * (1.0 - E) * (1.0 - on_e),                         # ApproachE
             on_e * Ep * (1.0 - E),                                         # ReloadE
             (max(d - percept.sfl, 0.0) + max(d - percept.sfr, 0.0)) / (2.0 * d),  # AvoidObstacle
-            max(E * Ep - theta, 0.0) / (1.0 - theta),                      # Sleep
+            sleep,                                                         # Sleep
         )
     )
 

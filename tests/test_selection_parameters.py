@@ -4,14 +4,16 @@ import pytest
 import yaml
 
 from selection import ACTIONS, MotivationParams, ParameterError, SalienceParams, load_parameters
+from selection.arbitration_params import ArbitrationParams
 from selection.params_io import DEFAULT_PARAMETER_FILE
 
 
 def test_packaged_file_gives_every_key_of_both_sections():
     raw = yaml.safe_load(DEFAULT_PARAMETER_FILE.read_text())
-    assert set(raw) == {"saliences", "motivation"}
+    assert set(raw) == {"saliences", "motivation", "arbitration"}
     assert set(raw["saliences"]) == set(SalienceParams.allowed_keys())
     assert set(raw["motivation"]) == set(MotivationParams.allowed_keys())
+    assert set(raw["arbitration"]) == set(ArbitrationParams.allowed_keys())
     params = load_parameters()
     assert params.saliences == SalienceParams.default()
     assert dict(zip(ACTIONS, params.saliences.weights))["ReloadE"] == 0.95
@@ -50,7 +52,7 @@ def test_to_dict_round_trips():
 @pytest.mark.parametrize(
     "overrides, message",
     [
-        ({"salience": {}}, r"unknown section 'salience'; allowed: \['saliences', 'motivation'\]"),
+        ({"salience": {}}, r"unknown section 'salience'; allowed: \['saliences', 'motivation', 'arbitration'\]"),
         ({"saliences": {"weight": {}}}, r"unknown key 'weight' in saliences; allowed: \['weights'"),
         ({"saliences": {"weights": {"Nap": 0.5}}}, r"unknown action 'Nap' in saliences.weights; allowed: \['WanderEp'"),
         ({"saliences": {"weights": [0.5] * 7}}, "needs 8 values"),

@@ -145,6 +145,8 @@ def test_a_folder_with_results_but_no_manifest_is_refused(tmp_path):
     assert (tmp_path / "results.jsonl").read_text() == '{"seed": 0}\n'
 
 
+@pytest.mark.skipif(not (REPO / "results" / "table1" / "manifest.json").exists(),
+                    reason="results/table1 is being regenerated with the issue-9 default (issue 9, item 5)")
 def test_the_committed_table1_is_fully_reused_and_any_change_reuses_none():
     folder = REPO / "results" / "table1"
     the_plan = make_plan(["1E1Ep", "4E1Ep", "1E4Ep"], range(50), "cbg", 1800.0)
@@ -228,7 +230,7 @@ def test_a_torn_trailing_line_is_named_and_rerun(tmp_path):
 def test_record_schema_names_the_problem():
     assert record_problem({"condition": "1E1Ep"}) == "no 'fingerprint'"
     assert record_problem("x") == "not a JSON object"
-    good = read_records(REPO / "results" / "table1" / "results.jsonl").records[0]
+    good = read_records(REPO / "results" / "table1-v0.2" / "results.jsonl").records[0]
     assert record_problem(good) is None
     assert record_problem({**good, "survival_time_s": float("nan")}) == "'survival_time_s' is not a number >= 0"
     assert record_problem({**good, "adaptive": not good["adaptive"]}) == "'adaptive' contradicts 'model'"

@@ -1,0 +1,47 @@
+"""The ``arbitration`` section of parameters.yaml: how the active set becomes one wheel command.
+
+The arbitration itself (`scenarios.arbitration`) follows Girard et al. 2008, §5.1: Sleep acts
+only alone, a Reload only when nothing moves, movement commands are combined. Two things it
+leaves open are options here [ours: the papers do not say]:
+
+- ``blend``, how the commands of the active movement channels are combined:
+  ``sum``, Σ e_i·c_i (each command weighted by its efficiency e_i, Eq. 17);
+  ``mean``, the efficiency-weighted mean Σ e_i·c_i / Σ e_i (a lone, barely selected
+  channel moves at full speed);
+  ``most_disinhibited``, the command of the goal-directed channel (WanderX, ApproachX) with
+  the lowest GPi alone, weighted by its efficiency, with AvoidObstacle still added as
+  e_avoid·c_avoid (two co-selected approaches no longer cancel into a straight line
+  between two resources).
+- ``idle``, what the robot does when no channel at all is selected: ``stand_still``
+  (default) or ``wander`` at ``idle_wander_factor`` × the wander command, as 2008's
+  Wander, whose salience was a constant 0.38, kept the robot moving.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .params_io import ParameterError, SectionParams, bounded_number, quote
+
+#: Allowed values of `ArbitrationParams.blend`.
+BLENDS = ("sum", "mean", "most_disinhibited")
+#: Allowed values of `ArbitrationParams.idle`.
+IDLE_MODES = ("stand_still", "wander")
+
+
+@dataclass(frozen=True)
+class ArbitrationParams(SectionParams):
+    """blend: one of `BLENDS`; idle: one of `IDLE_MODES`; idle_wander_factor in [0, 1]."""
+
+    section = "arbitration"
+
+    blend: str
+    idle: str
+    idle_wander_factor: float
+
+    def __post_init__(self) -> None:
+        for key, allowed in (("blend", BLENDS), ("idle", IDLE_MODES)):
+            value = getattr(self, key)
+            if not isinstance(value, str) or value not in allowed:
+                raise ParameterError(f"arbitration.{key} must be one of {list(allowed)}, got {quote(value)}")
+        bounded_number(self.section, "idle_wander_factor", self.idle_wander_factor, 0.0, 1.0)
