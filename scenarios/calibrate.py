@@ -10,9 +10,11 @@ reference availabilities a_ref_E and a_ref_Ep that the rho laws compare against
 ``--write`` the two numbers are written into ``selection/parameters.yaml`` in place.
 
 A measurement is cached under the fingerprint of everything that decides it (the 1E1Ep
-scenario, the selection parameters except the references it measures, which model NA
-never reads, the behaviour and body parameters, seeds, duration, project version): the
-same command reuses it, any change of those recomputes it.
+scenario, the selection parameters except the references it measures and the rho laws'
+keys, which model NA never reads (`NOT_READ`), the behaviour and body parameters, seeds,
+duration, project version): the same command reuses it, any change of those recomputes it.
+``--parameters`` calibrates the reference robot of another parameter set (and ``--write``
+writes into that file).
 """
 
 from __future__ import annotations
@@ -45,10 +47,17 @@ MAX_SEEDS = 1000
 REFERENCE = "1E1Ep"
 
 
+#: Motivation keys a calibration never reads: its own outputs (a_ref_E, a_ref_Ep), and what
+#: only turns availabilities into rho, which model NA never does (rho stays at rho0). The
+#: period, what is counted and how it is normalised do decide the measurement.
+NOT_READ = ("a_ref_E", "a_ref_Ep", "law", "k_appetitive", "k_sleep", "rho_min", "rho_max", "rho_min_sleep",
+            "rho_max_sleep", "window_periods", "start_at_reference")
+
+
 def fingerprint(seeds: int, duration: float, parameters: str | None = None) -> str:
-    """Digest of what decides a calibration (a_ref_E and a_ref_Ep, its outputs, left out)."""
+    """Digest of what decides a calibration (the motivation keys of `NOT_READ` left out)."""
     cond = condition_settings(load_scenario(condition_path(REFERENCE)), "cbg", duration, parameters)
-    for key in ("a_ref_E", "a_ref_Ep"):
+    for key in NOT_READ:
         cond["selection"]["motivation"].pop(key)
     return digest({"kind": "calibration", "model": "NA", "condition": cond,
                    "seeds": [SEED_OFFSET + k for k in range(seeds)]})

@@ -285,6 +285,19 @@ def test_the_calibration_fingerprint_ignores_only_its_own_outputs():
     assert calibrate.fingerprint(2, 30.0) != calibrate.fingerprint(2, 31.0)
 
 
+@pytest.mark.parametrize("key, value, read", [
+    ("a_ref_E", 0.7, False), ("k_appetitive", 0.3, False), ("rho_max_sleep", 0.8, False), ("law", "log", False),
+    ("window_periods", 3, False), ("start_at_reference", True, False),
+    ("period_s", 20.0, True), ("count", "frames", True), ("normalise", "waking_time", True),
+])
+def test_the_calibration_fingerprint_follows_what_model_na_reads(tmp_path, key, value, read):
+    from scenarios import calibrate
+
+    changed = tmp_path / "p.yaml"
+    changed.write_text(json.dumps({"motivation": {key: value}}))
+    assert (calibrate.fingerprint(2, 30.0, str(changed)) != calibrate.fingerprint(2, 30.0)) == read
+
+
 def _legacy(folder):
     """Turn a sweep folder into one made before fingerprints (no manifest, no fingerprint)."""
     (folder / "manifest.json").unlink()
