@@ -33,7 +33,8 @@ setup(
         "tqdm>=4.60",
     ],
     extras_require={
-        "test": ["pytest>=7.4", "hypothesis>=6.80", "dask[distributed]>=2024.1"],
+        "test": ["pytest>=7.4", "hypothesis>=6.80", "dask[distributed]>=2024.1", "SALib>=1.4"],
         "distributed": ["dask[distributed]>=2024.1"],
+        "sensitivity": ["SALib>=1.4"],  # python -m scenarios.sensitivity (Morris screening)
     },
 )
