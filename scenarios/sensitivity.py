@@ -244,6 +244,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
+    try:
+        import SALib  # noqa: F401  (an optional extra)
+    except ImportError:
+        raise UsageError("the Morris screening needs SALib: pip install '.[sensitivity]'") from None
     seeds = parse_seeds(args.seeds)
     if min(seeds) < 1000:
         raise UsageError("--seeds: the sensitivity study runs on exploration seeds only (1000 and up)")
