@@ -16,7 +16,9 @@
 The action that took effect is recorded once per cycle: Sleep or ReloadX as above, or the
 movement action of highest efficiency, or ``NONE`` (-1). Efficiencies tie when several
 channels are fully disinhibited (e = 1); the tie goes to the lower GPi (the more
-disinhibited channel), never to the channel order.
+disinhibited channel), and where the GPi ties too (both at 0, which the CBG reaches for two
+strong inputs) to the higher salience: never to the channel order. The
+``most_disinhibited`` blend picks its command by the same rule.
 """
 
 from __future__ import annotations
@@ -47,24 +49,28 @@ class Outcome:
     activity: Activity  # what the metabolism sees
 
 
-def most_disinhibited(channels: np.ndarray, decision: Decision) -> np.ndarray:
+def most_disinhibited(channels: np.ndarray, decision: Decision, saliences: np.ndarray | None = None) -> np.ndarray:
     """The channels among ``channels`` (indices) of highest efficiency, ties split by the
-    lowest GPi; more than one only if both tie exactly."""
+    lowest GPi, then by the highest salience; more than one only if all three tie exactly."""
     e = decision.efficiencies[channels]
     best = channels[e == e.max()]
     if best.size > 1 and decision.gpi is not None:
         gpi = decision.gpi[best]
         best = best[gpi == gpi.min()]
+    if best.size > 1 and saliences is not None:
+        s = saliences[best]
+        best = best[s == s.max()]
     return best
 
 
-def _blend(moving: np.ndarray, decision: Decision, percept: Percept, repertoire: Repertoire, rule: str) -> Command:
+def _blend(moving: np.ndarray, decision: Decision, percept: Percept, repertoire: Repertoire, rule: str,
+           saliences: np.ndarray | None) -> Command:
     e = decision.efficiencies
     if rule == "most_disinhibited":
         goal = moving[moving != _AVOID]
         parts = list(moving[moving == _AVOID])
         if goal.size:
-            winners = most_disinhibited(goal, decision)
+            winners = most_disinhibited(goal, decision, saliences)
             parts += list(winners)
             weights = {int(i): float(e[i]) / (winners.size if i in winners else 1) for i in parts}
         else:
@@ -81,13 +87,14 @@ def _blend(moving: np.ndarray, decision: Decision, percept: Percept, repertoire:
 
 
 def arbitrate(decision: Decision, percept: Percept, repertoire: Repertoire,
-              params: ArbitrationParams | None = None) -> Outcome:
+              params: ArbitrationParams | None = None, saliences: np.ndarray | None = None) -> Outcome:
+    """The outcome of one cycle; ``saliences`` (the selector's input) settles exact ties."""
     p = ArbitrationParams.default() if params is None else params
     active = decision.active
     moving = _MOVEMENT[active[_MOVEMENT]]
     if moving.size:
-        command = _blend(moving, decision, percept, repertoire, p.blend)
-        return Outcome(command, int(most_disinhibited(moving, decision)[0]), Activity.AWAKE)
+        command = _blend(moving, decision, percept, repertoire, p.blend, saliences)
+        return Outcome(command, int(most_disinhibited(moving, decision, saliences)[0]), Activity.AWAKE)
     if active[_RELOAD_E] or active[_RELOAD_EP]:
         e = decision.efficiencies
         use_e = active[_RELOAD_E] and (not active[_RELOAD_EP] or e[_RELOAD_E] >= e[_RELOAD_EP])

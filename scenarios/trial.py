@@ -178,7 +178,7 @@ def run_trial(cfg: TrialConfig) -> dict[str, Any]:
             if any_off:
                 decision = Decision(decision.gpi, np.where(off, 0.0, decision.efficiencies),
                                     decision.active & ~off)
-            outcome = arbitrate(decision, percept, repertoire, params.arbitration)
+            outcome = arbitrate(decision, percept, repertoire, params.arbitration, full)
             robot.set_velocity(outcome.command.v, outcome.command.omega)
             pose = body.senses.last_pose  # no physics step since perceive(): still the pose now
             if frames is not None and cycle % cfg.frame_every == 0:

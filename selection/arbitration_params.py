@@ -8,8 +8,9 @@ leaves open are options here [ours: the papers do not say]:
   ``sum``, Σ e_i·c_i (each command weighted by its efficiency e_i, Eq. 17);
   ``mean``, the efficiency-weighted mean Σ e_i·c_i / Σ e_i (a lone, barely selected
   channel moves at full speed);
-  ``most_disinhibited``, the command of the goal-directed channel (WanderX, ApproachX) with
-  the lowest GPi alone, weighted by its efficiency, with AvoidObstacle still added as
+  ``most_disinhibited``, the command of the goal-directed channel (WanderX, ApproachX) of
+  highest efficiency alone (ties: the lowest GPi, then the highest salience, since two strong
+  inputs both drive the CBG's GPi to 0), weighted by its efficiency, with AvoidObstacle still added as
   e_avoid·c_avoid (two co-selected approaches no longer cancel into a straight line
   between two resources).
 - ``idle``, what the robot does when no channel at all is selected: ``stand_still``

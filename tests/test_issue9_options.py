@@ -356,3 +356,18 @@ def test_a_mirrored_choice_arena_gives_the_mirrored_trajectory(tmp_path, E, Ep):
     np.testing.assert_allclose(mirrored[:, 0], shipped[:, 0], atol=0.02)
     np.testing.assert_allclose(mirrored[:, 1], -shipped[:, 1], atol=0.02)
     np.testing.assert_allclose(mirrored[:, 2], -shipped[:, 2], atol=0.02)
+
+
+def test_when_efficiency_and_gpi_both_tie_the_higher_salience_wins_not_the_channel_order(rep):
+    """Two strong inputs drive both approaches' GPi to 0 (measured in the choice arena at
+    E = 0.1, Ep = 0.7): the salience settles the command and the recorded effect."""
+    tied = _decision(gpi={"ApproachE": 0.0, "ApproachEp": 0.0}, ApproachE=1.0, ApproachEp=1.0)
+    for high, low in (("ApproachE", "ApproachEp"), ("ApproachEp", "ApproachE")):
+        saliences = np.zeros(len(ACTIONS))
+        saliences[IDX[high]], saliences[IDX[low]] = 0.91, 0.62
+        out = arbitrate(tied, TWO_SIDES, rep, _blend("most_disinhibited"), saliences)
+        assert out.command == rep.command(high, TWO_SIDES) and out.effect == IDX[high]
+        assert arbitrate(tied, TWO_SIDES, rep, _blend("sum"), saliences).effect == IDX[high]
+    # without saliences an exact tie is blended half and half: the straight line between the two
+    both = arbitrate(tied, TWO_SIDES, rep, _blend("most_disinhibited"))
+    assert both.command.omega == pytest.approx(0.0, abs=1e-12)
