@@ -304,9 +304,18 @@ def test_the_v02_preset_reproduces_a_committed_table1_v02_trial_exactly():
     stored = next(r for r in read_records(REPO / "results/table1-v0.2/results.jsonl").records
                   if (r["condition"], r["seed"], r["model"]) == ("1E1Ep", 0, "NA"))
     again = run_one(TrialKey("1E1Ep", 0, "NA", "cbg", 1800.0, "", "v0.2-table1"))
-    for key in ("survival_time_s", "ep_consumed", "cycles", "period_counts", "action_share", "layout"):
-        assert again[key] == stored[key], key
+    for key in ("survival_time_s", "ep_consumed", "cycles", "period_counts", "layout"):
+        assert again[key] == stored[key], key  # the same trajectory, to the bit
     assert again["parameter_set"] == "v0.2-table1"
+    # Only the record of co-selected movements changed (v0.3 gives an efficiency tie to the
+    # lower GPi, then the higher salience, where v0.2 took the lower channel index): time moves
+    # between co-selected movement channels, nothing else changes.
+    new, old = again["action_share"], stored["action_share"]
+    moving = ("WanderEp", "ApproachEp", "WanderE", "ApproachE", "AvoidObstacle")
+    for still in ("ReloadEp", "ReloadE", "Sleep", "none"):
+        assert new[still] == old[still], still
+    assert sum(new[a] for a in moving) == pytest.approx(sum(old[a] for a in moving), abs=1e-12)
+    assert max(abs(new[a] - old[a]) for a in moving) < 0.01
 
 
 OPTIONS = {"saliences": {"sleep_input": "product"},
