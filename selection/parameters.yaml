@@ -45,7 +45,7 @@ saliences:
   # Sleep's input [2008: thresholded at theta]. The seed: "Sleep is then in competition with
   # WanderE or ApproachE, whose rho is also high", which needs a Sleep input that is not zero
   # where those drives are active; `product` is that reading.
-  sleep_input: thresholded # thresholded | product
+  sleep_input: product     # thresholded | product   [chosen on exploration seeds: results/exploration]
   sleep_threshold: 0.5     # theta [2008]: with `thresholded`, Sleep needs E * Ep above this
   # What the frontal cortex receives as its salience input [ours; not stated anywhere]:
   #   raw  = w_i g(s_i, rho_i)            (default; the persistence loop closes only through the BG)
@@ -60,7 +60,7 @@ motivation:
   # one of 0.6 or more. The products of the s_i forms are small when a need is partly met
   # (ReloadE at E = 0.85, Ep = 0.5: s = 0.075), so with rho = 0.5 the robot idles, leaves
   # reloads half done and starves (0 of 20 seeds survive 30 min of 1E1Ep:
-  # scenarios/layouts/1E1Ep_linear_rho.yaml); with the values below 17 of 20 survive
+  # scenarios/layouts/1E1Ep_linear_rho.yaml); with the values below 17 of 20 survived (v0.2; 15 of 20 with the issue-9 default)
   # (scenarios.calibrate). 2008 reached the same steepness with tanh(8x) sigmoids.
   rho0:
     WanderEp: 0.85         # fixed points of the adaptation: the rho laws move these...
@@ -70,7 +70,9 @@ motivation:
     ApproachE: 0.8
     ReloadE: 0.9
     AvoidObstacle: 0.75    # steep, as 2008's tanh(8x) wrapping: avoid as soon as a wall is within d
-    Sleep: 0.5             # linear: rises with resource abundance under adaptation
+    Sleep: 0.3             # with the product input [derived, not fitted: the rho at which the reference
+                           #   robot starts sleeping at the E*Ep where 2008's thresholded form at 0.5 does;
+                           #   0.5 with sleep_input: thresholded (preset v0.2-table1)]
   # Availability a_X: resource sightings counted over each period, averaged over the last
   # window_periods completed periods [seed: 25 s periods, "a moving average of the last counts"].
   period_s: 25.0           # [seed]
@@ -85,9 +87,10 @@ motivation:
                            #   false: the mean of the periods completed so far (a_ref before the first)
   # Reference availabilities, sightings per period in (1 E, 1 Ep) with rho0.
   # Measured, not chosen: `python -m scenarios.calibrate --seeds 20 --write` (model NA in
-  # 1E1Ep, seeds 100000-100019, 30 min, 1315 periods; sd about 0.6 per period) wrote them.
-  a_ref_E: 0.4905
-  a_ref_Ep: 0.4806
+  # 1E1Ep, seeds 100000-100019, 30 min, 1311 periods; sd about 0.6 per period; 15 of the 20 survived)
+  # wrote them, for the default below (v0.2-table1: 0.4905, 0.4806).
+  a_ref_E: 0.4836
+  a_ref_Ep: 0.4836
   # The rho laws [seed: "linearly decrease with the availability of their related resource",
   # "rho_Sleep linearly grows with both a_Ep and a_E"; form options, slopes and bounds ours],
   # with x_X = a_X / a_ref_X and phi the law's form:
@@ -95,7 +98,9 @@ motivation:
   #   rho_WanderX, rho_ApproachX = clip(rho0 - k_appetitive phi(x_X), rho_min, rho_max)
   #   rho_Sleep = clip(rho0 + k_sleep (phi(x_E) + phi(x_Ep)), rho_min_sleep, rho_max_sleep)
   #   rho_ReloadE, rho_ReloadEp, rho_AvoidObstacle stay at rho0
-  law: linear              # linear | log | saturating
+  law: log                 # linear | log | saturating   [chosen on exploration seeds: results/exploration:
+                           #   with the linear reading (the paper's word) model A starved in 4E1Ep (10 -> 5 of
+                           #   10 survivors), with log it did not (10 -> 8); see README, "How the default was chosen"]
   k_appetitive: 0.1
   k_sleep: 0.1
   rho_min: 0.1             # bounds of the appetitive group (WanderX, ApproachX)
@@ -105,6 +110,7 @@ motivation:
 
 arbitration:
   # [ours; selection/arbitration_params.py] 2008 §5.1: movement commands "blended by efficiency".
-  blend: sum               # sum | mean | most_disinhibited (goal-directed winner alone, avoidance added)
+  blend: most_disinhibited # sum | mean | most_disinhibited (goal-directed winner alone, avoidance added)
+                           #   [chosen on exploration seeds: results/exploration; sum in v0.2]
   idle: stand_still        # stand_still | wander: what the robot does when no channel is selected
   idle_wander_factor: 0.5  # with idle: wander, the share of the wander command it moves at
