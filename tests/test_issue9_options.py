@@ -102,7 +102,7 @@ def test_bounds_are_per_group():
 @pytest.mark.parametrize("keys, message", [
     ({"law": "quadratic"}, r"motivation.law must be one of \['linear', 'log', 'saturating'\]"),
     ({"rho_min_sleep": 0.7, "rho_max_sleep": 0.6}, "0 < rho_min_sleep < rho_max_sleep < 1"),
-    ({"rho_min_sleep": 0.6}, r"rho0 of Sleep \(0.5\) lies outside \[rho_min_sleep, rho_max_sleep\]"),
+    ({"rho_min_sleep": 0.6}, r"rho0 of Sleep \(0.3\) lies outside \[rho_min_sleep, rho_max_sleep\]"),
     ({"normalise": "hour"}, r"motivation.normalise must be one of \['period', 'waking_time'\]"),
     ({"start_at_reference": "yes"}, "motivation.start_at_reference must be true or false"),
 ])

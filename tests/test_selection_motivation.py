@@ -92,7 +92,7 @@ def test_more_resources_raise_rho_sleep():
 
 
 def test_the_laws_are_linear_with_the_documented_form():
-    p = _params(k_appetitive=0.1, k_sleep=0.05)
+    p = _params(k_appetitive=0.1, k_sleep=0.05, law="linear")  # the other forms: test_issue9_options
     rho = rho_laws(p, 4.5, 1.5)  # r_E = +0.5, r_Ep = -0.5
     assert rho[Action.WanderE] == pytest.approx(p.rho0[Action.WanderE] - 0.05)
     assert rho[Action.ApproachEp] == pytest.approx(p.rho0[Action.ApproachEp] + 0.05)

@@ -46,7 +46,7 @@ def test_wall_ahead_makes_avoid_obstacle_win():
 
 
 def test_the_salience_inputs_follow_the_documented_forms():
-    p = SalienceParams.default()
+    p = SalienceParams.default().override(sleep_input="thresholded")  # the 2008 form; "product" in test_issue9_options
     s = salience_inputs(Percept(E=0.4, Ep=0.5, see_e=True, see_ep=False, on_e=False, sfl=1.2, sfr=3.0), p)
     expected = {
         Action.WanderEp: 0.5, Action.ApproachEp: 0.0, Action.ReloadEp: 0.0,
