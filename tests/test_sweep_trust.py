@@ -145,8 +145,6 @@ def test_a_folder_with_results_but_no_manifest_is_refused(tmp_path):
     assert (tmp_path / "results.jsonl").read_text() == '{"seed": 0}\n'
 
 
-@pytest.mark.skipif(not (REPO / "results" / "table1" / "manifest.json").exists(),
-                    reason="results/table1 is being regenerated with the issue-9 default (issue 9, item 5)")
 def test_the_committed_table1_is_fully_reused_and_any_change_reuses_none():
     folder = REPO / "results" / "table1"
     the_plan = make_plan(["1E1Ep", "4E1Ep", "1E4Ep"], range(50), "cbg", 1800.0)
