@@ -70,6 +70,7 @@ OUTCOMES = {
     "idle_A_4E1Ep": "share of time nothing is selected, model A, 4E1Ep",
     "survival_change_1E1Ep": "survivors A − NA (share of environments), 1E1Ep",
     "sleep_change_gap": "Sleep change (A − NA) in 1E4Ep minus that in 4E1Ep",
+    "c_ep_fall_1E4Ep": "relative fall of C_Ep, (NA − A) / NA, 1E4Ep (claim (d) wants none)",
 }
 CLAIM_IDS = ("a", "b", "c", "d")
 
@@ -130,6 +131,8 @@ def outcomes(row: dict) -> dict:
         out["idle_A_4E1Ep"] = a4["idle"]
     if na1 and a1:
         out["survival_change_1E1Ep"] = (a1["survived"] - na1["survived"]) / max(1, a1["n"])
+    if na14 and a14 and na14["c_ep"] > 0:
+        out["c_ep_fall_1E4Ep"] = (na14["c_ep"] - a14["c_ep"]) / na14["c_ep"]
     if na4 and a4 and na14 and a14:
         out["sleep_change_gap"] = abs(a14["sleep"] - na14["sleep"]) - abs(a4["sleep"] - na4["sleep"])
     return out

@@ -57,6 +57,7 @@ def test_outcomes_of_a_row():
     assert out["survival_change_4E1Ep"] == pytest.approx(-0.1)
     assert out["survival_change_1E1Ep"] == pytest.approx(-0.1)
     assert out["sleep_change_gap"] == pytest.approx(0.02 - 0.15)
+    assert out["c_ep_fall_1E4Ep"] == pytest.approx(0.0)
     assert sens.outcomes({})["sleep_ratio_4E1Ep"] is None
 
 
