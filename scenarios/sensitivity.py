@@ -35,6 +35,7 @@ from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, parse_seeds, run
 from .files import write_text
 from .lock import FolderBusy
+from .results import JsonlAppender
 from .study import read_plan, render_summary, run_variant, variant_parameters
 from .sweep import SettingsMismatch, SweepWriteError
 
@@ -170,7 +171,8 @@ def render(base_row: dict | None, oat_rows: list[dict], morris: dict | None, met
              f"Around the base `{meta['base']}`; exploration seeds {meta['seeds'][0]}..{meta['seeds'][-1]} "
              f"({len(meta['seeds'])} environments per condition and model), 30-min trials, a_ref re-measured "
              f"for every point ({meta['calibrate_seeds']} calibration seeds); {meta['points']} points, "
-             f"{meta['trials']} trials, wall time {meta['wall_s'] / 60:.0f} min on this machine.", "",
+             f"{meta['trials']} trials; wall time {meta['wall_s'] / 60:.0f} min on this machine over "
+             f"{meta.get('invocations', 1)} invocation(s) (runs.jsonl).", "",
              "Claims (a)–(d) as `scenarios/claims.py` scores them; with so few environments per point a "
              "verdict is noisy (a Fisher or KS test on 4 vs 4 runs has little power, so 'not different' passes "
              "easily and 'different, p < 0.001' cannot pass at all): read the outcomes' trends, not single "
@@ -287,8 +289,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     wall = time.time() - started
     morris = analyse_morris(points, rows, args.levels) if args.only != "oat" else None
     trials = len(variants) * len(seeds) * 2 * len(CONDITIONS)
+    ran = sum(r.get("trials_run") or 0 for r in rows.values())
+    with JsonlAppender(out / "runs.jsonl") as log:  # one line per invocation: what ran, how long it took
+        log.append({"argv": list(sys.argv[1:] if argv is None else argv), "trials_run": ran, "wall_s": wall,
+                    "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+    runs = [json.loads(x) for x in (out / "runs.jsonl").read_text().splitlines() if x.strip()]
     meta = {"base": args.base, "seeds": seeds, "calibrate_seeds": args.calibrate_seeds, "points": len(variants),
-            "trials": trials, "wall_s": wall, "trajectories": args.trajectories, "levels": args.levels}
+            "trials": trials, "wall_s": sum(r["wall_s"] for r in runs), "trials_run": sum(r["trials_run"] for r in runs),
+            "invocations": len(runs), "trajectories": args.trajectories, "levels": args.levels}
     oat_rows = [r for n, r in rows.items() if n.startswith("oat-")]
     write_text(out / "sensitivity.json", json.dumps({"meta": meta, "rows": rows, "morris": morris}, indent=1,
                                                     default=str) + "\n")
