@@ -1,0 +1,30 @@
+# Variant 'oat-blend-sum' of the study in results/sensitivity: the base parameters.yaml with the changes
+#   {"arbitration": {"blend": "sum"}}
+# a_ref_E, a_ref_Ep measured by scenarios.calibrate on this variant's reference robot (3 seeds from 100000, 1800 s)
+saliences:
+  weights: {WanderEp: 0.38, ApproachEp: 0.75, ReloadEp: 0.75, WanderE: 0.38, ApproachE: 0.75, ReloadE: 0.95, AvoidObstacle: 0.95,
+    Sleep: 0.55}
+  persistence: {WanderEp: 0.0, ApproachEp: 0.2, ReloadEp: 0.2, WanderE: 0.0, ApproachE: 0.2, ReloadE: 0.6, AvoidObstacle: 0.2,
+    Sleep: 0.0}
+  avoid_distance_m: 1.5
+  sleep_threshold: 0.5
+  sleep_input: product
+  fc_input: raw
+motivation:
+  rho0: {WanderEp: 0.85, ApproachEp: 0.8, ReloadEp: 0.9, WanderE: 0.85, ApproachE: 0.8, ReloadE: 0.9, AvoidObstacle: 0.75,
+    Sleep: 0.3}
+  period_s: 25.0
+  window_periods: 8
+  count: appearances
+  normalise: period
+  start_at_reference: false
+  a_ref_E: 0.4524
+  a_ref_Ep: 0.3929
+  law: log
+  k_appetitive: 0.1
+  k_sleep: 0.1
+  rho_min: 0.1
+  rho_max: 0.9
+  rho_min_sleep: 0.1
+  rho_max_sleep: 0.9
+arbitration: {blend: sum, idle: stand_still, idle_wander_factor: 0.5}
