@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import copy
 import json
+from contextlib import contextmanager
 import sys
 import time
 from pathlib import Path
@@ -48,7 +49,7 @@ from selection.parameters import resolve_parameter_set
 from . import CONDITIONS, calibrate
 from .choice_test import choice_grid
 from .claims import groups, mean_share
-from .cli import ArgumentParser, UsageError, check_conditions, check_duration, parse_seeds, run
+from .cli import ArgumentParser, OutputError, UsageError, check_conditions, check_duration, parse_seeds, run
 from .exposure import rho_for
 from .files import write_text
 from .lock import FolderBusy
@@ -57,6 +58,18 @@ from .sweep import SettingsMismatch, SweepWriteError, make_plan, run_sweep
 
 PLAN_KEYS = ("base", "conditions", "seeds", "duration_s", "calibrate_seeds", "choice", "variants", "note")
 CHOICE_LABELS = ("rho0", *CONDITIONS)
+
+
+@contextmanager
+def sweep_errors():
+    """For the CLIs that run sweeps: a busy or foreign folder is a usage error (exit 2), a
+    result that cannot be written an output error (exit 1; every finished trial is kept)."""
+    try:
+        yield
+    except (FolderBusy, SettingsMismatch) as err:
+        raise UsageError(str(err)) from None
+    except SweepWriteError as err:
+        raise OutputError(str(err)) from None
 
 
 def deep_merge(base: Mapping, changes: Mapping) -> dict:
@@ -246,7 +259,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
     rows = []
-    try:
+    with sweep_errors():
         for name in plan["variants"]:
             if name in names:
                 rows.append(run_variant(out, name, plan, args.workers, not args.quiet,
@@ -255,11 +268,6 @@ def main(argv: Sequence[str] | None = None) -> int:
                 card = json.loads((out / name / "claims.json").read_text())
                 records = planned_records(out / name)[1]
                 rows.append(summarise_variant(name, plan["variants"][name], card, records, None, {}))
-    except (FolderBusy, SettingsMismatch) as err:
-        raise UsageError(str(err)) from None
-    except SweepWriteError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 1
     wall = time.time() - started
     write_text(out / "summary.json", json.dumps({"plan": {**plan, "base": str(plan["base"])}, "rows": rows,
                                                  "wall_s": wall}, indent=1, default=str) + "\n")
