@@ -174,9 +174,13 @@ def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress:
             choice.append(choice_grid(folder / "choice", label, rho_for(label, str(params_path)), workers=workers,
                                       parameters=str(params_path)))
     build_report(folder, echo=lambda *_: None)
+    return summarise_folder(folder, name, changes, calibration, counts)
+
+
+def summarise_folder(folder: Path, name: str, changes: Mapping, calibration=None, counts=None) -> dict:
+    """`summarise_variant` of a variant folder's scorecard and planned records."""
     card = json.loads((folder / "claims.json").read_text())
-    records = planned_records(folder)[1]
-    return summarise_variant(name, changes, card, records, calibration, counts)
+    return summarise_variant(name, changes, card, planned_records(folder)[1], calibration, counts or {})
 
 
 def summarise_variant(name: str, changes: Mapping, card: dict, records: Sequence[dict], calibration, counts) -> dict:
@@ -265,9 +269,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 rows.append(run_variant(out, name, plan, args.workers, not args.quiet,
                                         log=lambda m: print(m, file=sys.stderr)))
             elif (out / name / "claims.json").exists():  # summarised from what an earlier run left
-                card = json.loads((out / name / "claims.json").read_text())
-                records = planned_records(out / name)[1]
-                rows.append(summarise_variant(name, plan["variants"][name], card, records, None, {}))
+                rows.append(summarise_folder(out / name, name, plan["variants"][name]))
     wall = time.time() - started
     write_text(out / "summary.json", json.dumps({"plan": {**plan, "base": str(plan["base"])}, "rows": rows,
                                                  "wall_s": wall}, indent=1, default=str) + "\n")
