@@ -81,11 +81,11 @@ def selection_parameters(scenario: Scenario, parameters: str | None = None):
     ``selection:`` overrides. A bad parameter set raises ParameterError (naming it), a bad
     override ScenarioError (naming the scenario file)."""
     path = None if parameters is None else resolve_parameter_set(parameters)
-    if path is not None:
-        load_parameters(path)  # a bad parameter set is its own fault, not the scenario's
     try:
         return load_parameters(path, overrides=scenario.selection or None)
     except ParameterError as err:
+        if not str(err).startswith("overrides: "):
+            raise  # a bad parameter set is its own fault (the message names its file), not the scenario's
         raise ScenarioError(scenario.source, "selection", str(err).removeprefix("overrides: ")) from None
 
 
