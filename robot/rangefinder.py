@@ -13,6 +13,7 @@ which together cover the robot's width ahead of it.
 
 from __future__ import annotations
 
+import math
 
 import numpy as np
 from .bullet import pb
@@ -23,7 +24,7 @@ class RangeRing:
     def __init__(self, client: int, params: RangeParams | None = None):
         self.client = client
         self.params = p = params or RangeParams()
-        self._angles = p.angles
+        self._angle_list = p.angles.tolist()
         quarter = p.n_rays // 8  # rays per side within 45 degrees of the heading
         self.left_front = tuple(range(quarter))
         self.right_front = tuple(range(p.n_rays - quarter, p.n_rays))
@@ -32,9 +33,10 @@ class RangeRing:
     def read(self, x: float, y: float, yaw: float) -> np.ndarray:
         """Distances (m) of the ``n_rays`` rays from (x, y) with heading ``yaw``."""
         p = self.params
-        a = yaw + self._angles
-        self._ends[:, 0] = x + p.max_range * np.cos(a)
-        self._ends[:, 1] = y + p.max_range * np.sin(a)
+        # Scalar math.cos/sin, not NumPy's: its SIMD dispatch would make the rays CPU-dependent.
+        r, cos, sin = p.max_range, math.cos, math.sin
+        self._ends[:, 0] = [x + r * cos(yaw + a) for a in self._angle_list]
+        self._ends[:, 1] = [y + r * sin(yaw + a) for a in self._angle_list]
         start = (x, y, p.height)
         hits = pb.rayTestBatch([start] * p.n_rays, self._ends.tolist(), physicsClientId=self.client)
         fractions = np.fromiter((h[2] if h[0] >= 0 else 1.0 for h in hits), float, p.n_rays)

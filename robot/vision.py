@@ -89,8 +89,8 @@ class BlobDetector:
         self.bands = bands or DEFAULT_BANDS
         focal = (width / 2.0) / math.tan(math.radians(hfov_deg) / 2.0)
         # Angle of every column *edge* (width + 1 of them), left edge of column 0 first.
-        edges = np.arange(width + 1, dtype=float)
-        self._edge_angle = np.arctan((width / 2.0 - edges) / focal)
+        # math.atan, not np.arctan: NumPy's SIMD dispatch would make the angles CPU-dependent.
+        self._edge_angle = np.array([math.atan((width / 2.0 - k) / focal) for k in range(width + 1)])
         self._on_width = math.radians(p.on_width_deg)
 
     def masks(self, rgb: np.ndarray) -> dict[str, np.ndarray]:

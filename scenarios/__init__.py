@@ -1,6 +1,11 @@
 """Scenario files (``layouts/``) and the runnable entry points of the simulator."""
 
-from pathlib import Path
+from .portable import relaunch_portable, started_as_module_of
+
+if started_as_module_of(__name__):  # python -m scenarios.NAME: the same bits on every machine
+    relaunch_portable()
+
+from pathlib import Path  # noqa: E402
 from typing import Iterable
 
 LAYOUTS = Path(__file__).resolve().parent / "layouts"

@@ -5,4 +5,4 @@ fix in the loop, the physics, the senses): every stored trial and cached result 
 the older code then stops matching and is recomputed instead of being reused.
 """
 
-__version__ = "0.3.0"
+__version__ = "0.4.0"

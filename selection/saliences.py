@@ -26,7 +26,7 @@ from .actions import ACTIONS
 from .channels import DEFAULT_CHANNELS, ChannelTable
 from .inputs import compile_inputs
 from .params_io import SectionParams
-from .transfer import g_exponent, g_unchecked
+from .transfer import g_exponent, g_unchecked, tanh_each
 
 #: Allowed values of `SalienceParams.fc_input`.
 FC_INPUT_MODES = ("raw", "full")
@@ -106,7 +106,7 @@ def shaped(s: np.ndarray, exponent: np.ndarray, shaping) -> np.ndarray:
     if g_idx.size:
         out[g_idx] = g_unchecked(s[g_idx], exponent[g_idx])
     if f_idx.size:
-        out[f_idx] = np.tanh(slopes * s[f_idx])
+        out[f_idx] = tanh_each(slopes * s[f_idx])
     return out
 
 

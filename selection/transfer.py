@@ -11,6 +11,12 @@ overstressed), ρ < 0.5 below it (understressed); g(0, ρ) = 0 and g(1, ρ) = 1 
 f is the steep sigmoid with which Girard et al. 2008 (Appendix B) wrapped some s_i, as
 survival-task.md reports it: f(x) = tanh(2 · 4x) = tanh(8x), i.e. f(x) = tanh(gain · x)
 with gain 8. It is kept for comparison with the 2008 saliences; the default saliences use g.
+
+Every transcendental here is a scalar `math` call, never a NumPy ufunc: NumPy dispatches
+``tan``, ``power`` and ``tanh`` to CPU-specific SIMD kernels (SVML on AVX-512, its own FMA3
+``tanh``) whose last bits differ from machine to machine, and a trial is chaotic enough for
+one bit to part two trajectories. `math` calls the C library, whose choice of variant the
+simulator's processes fix (`scenarios.portable`).
 """
 
 from __future__ import annotations
@@ -30,23 +36,34 @@ def f(x, gain: float = F_GAIN_2008):
     values = np.asarray(x, dtype=np.float64)
     if np.isnan(values).any():
         raise ValueError(f"f: x must not be NaN, got {x!r}")
-    result = np.tanh(gain * values)
+    result = tanh_each(gain * values)
     return float(result) if result.ndim == 0 else result
 
 
+def tanh_each(values: np.ndarray) -> np.ndarray:
+    """tanh of every element (float64), by `math.tanh` (see the module's note on NumPy's ufuncs)."""
+    values = np.asarray(values, dtype=np.float64)
+    return np.array(list(map(math.tanh, values.ravel().tolist())), np.float64).reshape(values.shape)
+
+
+_HALF_PI = math.pi / 2.0
+
+
 def g_exponent(rho):
-    """tan(ρπ/2), the exponent of g; no domain check (see `g`)."""
-    return np.tan(np.multiply(rho, np.pi / 2.0))
-
-
-#: 1.0 as a 0-d float64 array: NumPy subtracts a vector from it faster than from a Python
-#: float, with the same float64 arithmetic (so the same bits).
-_ONE = np.ones(())
+    """tan(ρπ/2), the exponent of g, element by element (float64 array out, even for a scalar in);
+    no domain check (see `g`)."""
+    rho = np.asarray(rho, dtype=np.float64)
+    tan = math.tan
+    return np.array([tan(r * _HALF_PI) for r in rho.ravel().tolist()], np.float64).reshape(rho.shape)
 
 
 def g_unchecked(s, exponent):
-    """1 − (1 − s)^exponent, for callers that already hold valid s and tan(ρπ/2)."""
-    return _ONE - np.power(_ONE - s, exponent)
+    """1 − (1 − s)^exponent element by element (float64, broadcasting s against the exponent),
+    for callers that already hold valid s and tan(ρπ/2)."""
+    s, exponent = np.broadcast_arrays(np.asarray(s, dtype=np.float64), np.asarray(exponent, dtype=np.float64))
+    pow_ = math.pow
+    return np.array([1.0 - pow_(1.0 - si, e) for si, e in zip(s.ravel().tolist(), exponent.ravel().tolist())],
+                    np.float64).reshape(s.shape)
 
 
 def g(s, rho):

@@ -1,14 +1,14 @@
-"""Golden trials: what the refactors of issue 10 must reproduce bit for bit.
+"""Golden trials: what every refactor, and every machine, must reproduce bit for bit.
 
-Each case runs ``python -m scenarios.survival`` (in process, through its ``main``: the
-command-line contract that every refactor keeps) with ``--record`` and reduces the recording
-to one SHA-256 per signal, plus the trial's JSON summary without wall-clock fields. The
-digests were written by the code before the refactor (``python -m tests.golden --write``);
-`tests/test_golden.py` recomputes them. A refactor that changes a single bit of a single
-signal of a single cycle fails there, naming the case and the signal.
-
-Two committed table-1 trials (whole 30-min runs) are rerun as well and compared with their
-lines in ``results/table1/results.jsonl``.
+Each case runs ``scenarios.survival`` (through its ``main``: the command-line contract that
+every refactor keeps) with ``--record`` and reduces the recording to one SHA-256 per signal,
+plus the trial's JSON summary without wall-clock fields, and keeps the first `HEAD_CYCLES`
+cycles of the main signals for a tolerance check. ``python -m tests.golden --write`` writes
+them (tests/data/golden.json, golden_head.npz) with the versions of the packages that made
+them; ``--digests`` prints them. Both run as a portable process (`scenarios.portable`): the
+digests are the same on every x86-64 machine with those versions. `tests/test_golden.py`
+recomputes them in a subprocess; `tests/test_portable.py` recomputes them with the CPU
+dispatch of NumPy, glibc, numba and OpenCV switched off.
 """
 
 from __future__ import annotations
@@ -25,6 +25,11 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = Path(__file__).with_name("data") / "golden.json"
+HEAD = GOLDEN.with_name("golden_head.npz")
+#: Cycles of each case kept as numbers for the tolerance check (20 s of trial).
+HEAD_CYCLES = 200
+#: The signals kept for it.
+HEAD_SIGNALS = ("pose", "E", "Ep", "saliences", "command")
 LAYOUTS = ROOT / "scenarios" / "layouts"
 
 #: name -> arguments of ``scenarios.survival`` (short trials that still cross several
@@ -53,8 +58,9 @@ def _digest(array: np.ndarray) -> str:
     return hashlib.sha256(str(a.dtype).encode() + str(a.shape).encode() + a.tobytes()).hexdigest()
 
 
-def run_case(args: list[str]) -> dict:
-    """The summary (no wall fields) and the per-signal digests of one survival run."""
+def run_case(args: list[str], head: dict | None = None) -> dict:
+    """The summary (no wall fields) and the per-signal digests of one survival run; with
+    ``head``, its first `HEAD_CYCLES` cycles of `HEAD_SIGNALS` are put there too."""
     from scenarios.recorder import load_recording
     from scenarios.survival import main
 
@@ -68,7 +74,32 @@ def run_case(args: list[str]) -> dict:
         summary = comparable(json.loads(out.getvalue()))
         rec = load_recording(record)
     signals = {k: _digest(v) for k, v in rec.items() if isinstance(v, np.ndarray) and k not in ("actions", "meta")}
+    if head is not None:
+        head.update({k: rec[k][:HEAD_CYCLES] for k in HEAD_SIGNALS})
     return {"summary": summary, "signals": signals}
+
+
+def versions() -> dict:
+    """What the bits depend on, less the numerics mode (which `--digests` forces portable)."""
+    from scenarios.portable import environment
+
+    env = environment()
+    return {"python": env["python"], "packages": env["packages"]}
+
+
+def read_golden() -> dict:
+    """{"versions": ..., "cases": {name: {"summary", "signals"}}} as written by ``--write``."""
+    return json.loads(GOLDEN.read_text())
+
+
+def read_head(path: Path = HEAD) -> dict[str, dict[str, np.ndarray]]:
+    """{case: {signal: first HEAD_CYCLES rows}} as written by ``--write`` (or ``--digests PATH``)."""
+    with np.load(path, allow_pickle=False) as data:
+        out: dict[str, dict[str, np.ndarray]] = {}
+        for key in data.files:
+            case, signal = key.split("/")
+            out.setdefault(case, {})[signal] = data[key]
+    return out
 
 
 def committed_record(condition: str, seed: int, model: str) -> dict:
@@ -97,14 +128,80 @@ def comparable(record: dict) -> dict:
     return out
 
 
+#: NumPy's ufuncs whose float64 results depend on its SIMD dispatch (SVML kernels on AVX-512,
+#: its own AVX2/FMA3 ones): none may be on a trial's path (scalar `math` calls instead).
+DISPATCHED_UFUNCS = ("sin", "cos", "tan", "arcsin", "arccos", "arctan", "arctan2", "sinh", "cosh", "tanh",
+                     "arcsinh", "arccosh", "arctanh", "exp", "exp2", "expm1", "log", "log2", "log10", "log1p",
+                     "power", "float_power", "cbrt", "hypot", "logaddexp", "logaddexp2")
+#: Set in the environment of ``--digests`` to make each of them raise when called.
+POISON = "GOLDEN_POISON_NUMPY"
+
+
+def poison_numpy() -> None:
+    """Replace `DISPATCHED_UFUNCS` in the numpy module by functions that raise, naming the call
+    (after numba has read the real ones into its registry of ufuncs, and the simulator is imported)."""
+    from numba.core.registry import cpu_target
+
+    import scenarios.survival  # noqa: F401
+
+    cpu_target.target_context.refresh()
+
+    def poisoned(name):
+        def call(*args, **kwargs):
+            raise RuntimeError(f"numpy.{name} on a trial's path: its float64 result depends on the CPU's "
+                               f"SIMD dispatch (use math's function per element)")
+        return call
+
+    for name in DISPATCHED_UFUNCS:
+        setattr(np, name, poisoned(name))
+
+
+def digests_in_subprocesses(envs: dict[str, dict], heads: Path | None = None) -> dict[str, dict]:
+    """``python -m tests.golden --digests`` in fresh interpreters (the way a user runs a command),
+    one per entry of ``envs`` (name -> variables added to this process's environment), all at
+    once; with ``heads``, each run's first cycles go to ``heads / NAME.npz``."""
+    import os
+    import subprocess
+
+    procs = {}
+    for name, env in envs.items():
+        cmd = [sys.executable, "-m", "tests.golden", "--digests", *([str(heads / f"{name}.npz")] if heads else [])]
+        procs[name] = (cmd, subprocess.Popen(cmd, cwd=ROOT, env={**os.environ, **env}, stdout=subprocess.PIPE,
+                                             stderr=subprocess.PIPE, text=True))
+    out = {}
+    for name, (cmd, proc) in procs.items():
+        stdout, stderr = proc.communicate(timeout=1200)
+        if proc.returncode:
+            raise RuntimeError(f"{name}: {' '.join(cmd)} exited with {proc.returncode}: {stderr[-2000:]}")
+        out[name] = json.loads(stdout)
+    return out
+
+
 def main(argv: list[str]) -> int:
-    if argv != ["--write"]:
-        print("usage: python -m tests.golden --write   (rewrites tests/data/golden.json from the current code)",
-              file=sys.stderr)
+    from scenarios.portable import relaunch_portable
+
+    if not (argv == ["--write"] or argv[:1] == ["--digests"] and len(argv) <= 2):
+        print("usage: python -m tests.golden --write | --digests [HEAD.npz]   (rewrite tests/data/golden.json "
+              "and golden_head.npz from the current code | print every case's digests as JSON, and write "
+              "the first cycles to HEAD.npz)", file=sys.stderr)
         return 2
-    golden = {name: run_case(args) for name, args in CASES.items()}
+    relaunch_portable()
+    import os
+
+    if os.environ.get(POISON):
+        poison_numpy()
+    heads: dict[str, dict] = {name: {} for name in CASES}
+    cases = {name: run_case(args, heads[name]) for name, args in CASES.items()}
+    golden = {"versions": versions(), "cases": cases}
+    flat = {f"{case}/{k}": v for case, signals in heads.items() for k, v in signals.items()}
+    if argv[0] == "--digests":
+        if len(argv) == 2:
+            np.savez_compressed(argv[1], **flat)
+        print(json.dumps(golden, sort_keys=True))
+        return 0
     GOLDEN.write_text(json.dumps(golden, indent=1, sort_keys=True) + "\n")
-    print(f"wrote {GOLDEN} ({len(golden)} cases)")
+    np.savez_compressed(HEAD, **flat)
+    print(f"wrote {GOLDEN} and {HEAD.name} ({len(cases)} cases)")
     return 0
 
 

@@ -1,17 +1,25 @@
-"""Refactors reproduce the trials bit for bit (tests/golden.py says how the digests were made)."""
+"""Refactors, and other machines, reproduce the trials bit for bit (tests/golden.py says how).
+
+The cases run in a fresh interpreter, as a user's command would: a portable process
+(`scenarios.portable`), whose bits do not depend on the CPU. With other package versions
+than the golden file's, the bit-for-bit cases say so in one line and
+`test_the_first_cycles_agree_within_a_tolerance` is what holds.
+"""
 
 from __future__ import annotations
 
-import json
-
+import numpy as np
 import pytest
 
 from tests import golden
 
-GOLDEN = json.loads(golden.GOLDEN.read_text())
+GOLDEN = golden.read_golden()
 #: Fields a record may have gained since the golden digests were written (each an addition that
-#: changes no earlier field): the selection statistics of issue 11.
-ADDED_FIELDS = {"selection_stats"}
+#: changes no earlier field). None today: the digests were rewritten for the portable numerics.
+ADDED_FIELDS: set[str] = set()
+#: Largest difference in the first cycles allowed with other package versions (m, rad, energy,
+#: salience, m/s): far below anything a figure shows, far above a last-bit difference's growth in 20 s.
+TOLERANCE = 1e-6
 
 
 def _same_with_additions(got: dict, want: dict) -> None:
@@ -20,34 +28,50 @@ def _same_with_additions(got: dict, want: dict) -> None:
     assert {k: got[k] for k in want} == want
 
 
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    heads = tmp_path_factory.mktemp("golden")
+    got = golden.digests_in_subprocesses({"normal": {}}, heads=heads)["normal"]
+    return got, golden.read_head(heads / "normal.npz")
+
+
 def test_every_case_has_a_golden_digest():
-    assert sorted(GOLDEN) == sorted(golden.CASES)
+    assert sorted(GOLDEN["cases"]) == sorted(golden.CASES)
+    assert sorted(golden.read_head()) == sorted(golden.CASES)
+
+
+def _versions_differ(got: dict) -> str | None:
+    want = GOLDEN["versions"]
+    if got["versions"] == want:
+        return None
+    changed = {k: (want["packages"].get(k), v) for k, v in got["versions"]["packages"].items()
+               if want["packages"].get(k) != v}
+    if got["versions"]["python"] != want["python"]:
+        changed["python"] = (want["python"], got["versions"]["python"])
+    return ", ".join(f"{k} {a} (golden) vs {b}" for k, (a, b) in changed.items())
 
 
 @pytest.mark.parametrize("name", sorted(golden.CASES))
-def test_a_golden_trial_is_reproduced_bit_for_bit(name):
-    got = golden.run_case(golden.CASES[name])
-    want = GOLDEN[name]
-    changed = [k for k in want["signals"] if got["signals"].get(k) != want["signals"][k]]
+def test_a_golden_trial_is_reproduced_bit_for_bit(run, name):
+    got, _ = run
+    differ = _versions_differ(got)
+    if differ:
+        pytest.skip(f"bit-for-bit digests hold for the golden file's versions only: {differ} "
+                    f"(pip install -c constraints.txt); the tolerance check runs instead")
+    case, want = got["cases"][name], GOLDEN["cases"][name]
+    changed = [k for k in want["signals"] if case["signals"].get(k) != want["signals"][k]]
     assert not changed, f"{name}: signals changed: {changed}"
-    assert sorted(got["signals"]) == sorted(want["signals"])
-    _same_with_additions(got["summary"], want["summary"])
+    assert sorted(case["signals"]) == sorted(want["signals"])
+    _same_with_additions(case["summary"], want["summary"])
 
 
-@pytest.mark.parametrize("condition,seed,model", golden.COMMITTED)
-def test_a_committed_table1_trial_is_reproduced(condition, seed, model):
-    got = golden.comparable(golden.rerun_committed(condition, seed, model))
-    want = golden.comparable(golden.committed_record(condition, seed, model))
-    _same_with_additions(got, want)
-
-
-def test_the_committed_table1_fingerprints_still_match_the_plan():
-    """A refactor that changes what a condition's settings hold (a renamed parameter, a new field) would
-    orphan every committed results folder: the sweep refuses to resume or report a mismatched folder."""
-    import json as _json
-
-    from scenarios.sweep import make_plan
-
-    manifest = _json.loads((golden.ROOT / "results" / "table1" / "manifest.json").read_text())
-    plan = make_plan(["1E1Ep", "4E1Ep", "1E4Ep"], range(50))
-    assert plan.fingerprints == manifest["fingerprints"]
+@pytest.mark.parametrize("name", sorted(golden.CASES))
+def test_the_first_cycles_agree_within_a_tolerance(run, name):
+    """What holds with any versions: the first 20 s of every case, signal by signal."""
+    _, head = run
+    want = golden.read_head()[name]
+    for signal in golden.HEAD_SIGNALS:
+        a, b = head[name][signal], want[signal]
+        assert a.shape == b.shape, (name, signal)
+        worst = float(np.max(np.abs(a - b))) if a.size else 0.0
+        assert worst <= TOLERANCE, f"{name}: {signal} differs by {worst:.3g} within the first {len(a)} cycles"
