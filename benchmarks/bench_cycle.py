@@ -55,6 +55,7 @@ from robot.senses import Senses  # noqa: E402
 from robot.vision import BlobDetector  # noqa: E402
 from robot.world import World  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
+from scenarios.portable import relaunch_portable  # noqa: E402
 from scenarios.trial import TrialConfig, run_trial  # noqa: E402
 
 SPARSE = {"name": "sparse-30m", "arena": {"size": 30.0}, "resources": {"random": {"E": 1, "Ep": 1}},
@@ -172,6 +173,7 @@ def main() -> int:
     modes.add_argument("--compare", action="store_true", help="every case with the frustum skip on and off")
     parser.add_argument("--cpu", action="store_true", help="this process's CPU time instead of wall time")
     args = parser.parse_args()
+    relaunch_portable()  # measure what `python -m scenarios.NAME` runs (ADAPTIVE_MOTIVATION_NATIVE=1: native)
     global CLOCK
     if args.cpu:
         CLOCK = time.process_time

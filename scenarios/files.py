@@ -24,6 +24,24 @@ _UMASK = os.umask(0o022)
 os.umask(_UMASK)
 
 
+#: The folder holding the project's packages (a checkout, or site-packages): file names inside
+#: it go into results relative to it, the same on every machine.
+REPOSITORY = Path(__file__).resolve().parents[1]
+
+
+def repository_name(path: str | Path | None) -> str | None:
+    """``path`` as results name it: relative to `REPOSITORY` when inside it (``scenarios/layouts/
+    1E1Ep.yaml`` in a checkout and in an installed package alike), else relative to the working
+    folder when inside that, else as given. POSIX separators."""
+    if path is None:
+        return None
+    resolved = Path(path).resolve()
+    for base in (REPOSITORY, Path.cwd().resolve()):
+        if resolved.is_relative_to(base):
+            return resolved.relative_to(base).as_posix()
+    return Path(path).as_posix()
+
+
 def _shorten(value, limit: int = 200) -> str:
     return quote(value, limit, plain=True)
 

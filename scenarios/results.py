@@ -76,12 +76,17 @@ class TrialResult:
     wall_rtf: float
     #: how the selector selected (`scenarios.metrics.selection_stats`); None in records made before
     selection_stats: Mapping[str, Any] | None = None
+    #: the process's numerics (`scenarios.portable.numerics`: "portable", "native" or "other") and the
+    #: trace of the trial's path (`scenarios.trace`); None in records made before version 0.4.0
+    numerics: str | None = None
+    trace: Mapping[str, Any] | None = None
 
     def to_record(self) -> dict[str, Any]:
         """The JSON-able mapping written to results.jsonl and printed by ``--json``."""
         out = {f.name: getattr(self, f.name) for f in fields(self)}
-        if out["selection_stats"] is None:  # a record made before the statistics keeps its form
-            del out["selection_stats"]
+        for name in ("selection_stats", "numerics", "trace"):  # a record made before them keeps its form
+            if out[name] is None:
+                del out[name]
         return out
 
     @classmethod

@@ -33,7 +33,7 @@ import yaml
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, parse_seeds, run
-from .files import write_text
+from .files import repository_name, write_text
 from .results import JsonlAppender
 from .protocols.study import read_plan, render_summary, run_variant, variant_parameters
 
@@ -286,7 +286,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         log.append({"argv": list(sys.argv[1:] if argv is None else argv), "trials_run": ran, "wall_s": wall,
                     "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
     runs = [json.loads(x) for x in (out / "runs.jsonl").read_text().splitlines() if x.strip()]
-    meta = {"base": args.base, "seeds": seeds, "calibrate_seeds": args.calibrate_seeds, "points": len(variants),
+    meta = {"base": repository_name(args.base), "seeds": seeds, "calibrate_seeds": args.calibrate_seeds, "points": len(variants),
             "trials": trials, "wall_s": sum(r["wall_s"] for r in runs), "trials_run": sum(r["trials_run"] for r in runs),
             "invocations": len(runs), "trajectories": args.trajectories, "levels": args.levels}
     oat_rows = [r for n, r in rows.items() if n.startswith("oat-")]

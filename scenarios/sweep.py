@@ -41,6 +41,7 @@ from .files import write_text
 from .fingerprint import describe_diff, diff, digest, plain, trial_fingerprint
 from .lock import FolderLock
 from .parallel import default_workers, imap_unordered
+from .portable import environment
 from .results import ERRORS, MANIFEST, MODELS, RESULTS, JsonlAppender, TrialRecord, read_folder, read_manifest
 from .agent import scenario_channels, selection_parameters
 from .trial import TrialConfig, run_trial
@@ -183,7 +184,8 @@ def plan(conditions: Sequence[str], environments: int, selector: str = "cbg", du
 
 def write_manifest(out: Path, the_plan: Plan, command: Sequence[str] | None = None) -> Path:
     data = {"settings": the_plan.settings, "fingerprints": the_plan.fingerprints,
-            "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "command": list(command or [])}
+            "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "command": list(command or []),
+            "environment": environment()}  # the numerics and package versions that made it
     return write_text(Path(out) / MANIFEST, json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 

@@ -37,10 +37,13 @@ from selection.plugins import is_plugin, plugin_identity
 
 from .agent import BODY_RESOURCES, Agent, check_disabled, scenario_channels, selection_parameters, selector_of, selector_overrides
 from .arbitration import NONE, Outcome
+from .files import repository_name
 from .metrics import selection_stats
+from .portable import numerics
 from .recorder import Recorder
 from .results import TrialResult, effect_names, without_wall_fields
 from .seeding import streams
+from .trace import trace_of
 
 class Stop:
     """A condition that ends a trial. `before` sees each cycle's percept before the agent
@@ -296,7 +299,7 @@ def _result(cfg: TrialConfig, parts: TrialParts, final_pose, wall: float) -> Tri
                             params.channels.of_kind("consumptive"), dt)
     return TrialResult(
         scenario=cfg.scenario.name,
-        scenario_file=cfg.scenario.source,
+        scenario_file=repository_name(cfg.scenario.source),
         seed=cfg.seed,
         adaptive=cfg.adaptive,
         selector=selector,
@@ -318,6 +321,8 @@ def _result(cfg: TrialConfig, parts: TrialParts, final_pose, wall: float) -> Tri
         disabled=list(cfg.disabled),
         parameters=parameters,
         selection_stats=stats,
+        numerics=numerics(),
+        trace=trace_of(recorder.arrays()),
         wall_time_s=wall,
         wall_rtf=(n * dt) / wall if wall > 0 else float("inf"),
     )

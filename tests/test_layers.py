@@ -17,15 +17,16 @@ PACKAGE = ROOT / "scenarios"
 #: Bottom to top; a module may import from its own layer and from the layers before it.
 LAYERS = {
     "base": ("__init__", "errors", "checks", "cli", "files", "fingerprint", "lock", "cache", "seeding", "parallel",
-             "version", "published", "colours"),
-    "results and analysis": ("results", "recorder", "metrics", "claims", "figures", "compare", "report", "video"),
+             "version", "published", "colours", "portable"),
+    "results and analysis": ("results", "recorder", "metrics", "claims", "figures", "compare", "report", "video",
+                             "trace"),
     "mind": ("arbitration", "agent"),
     "trial": ("trial", "gym_env"),
     "sweep": ("sweep",),
     "procedures": ("protocols.__init__", "protocols.conditions", "protocols.calibration", "protocols.exposure",
                    "protocols.choice", "protocols.study"),
     "command line": ("flags", "survival", "choice_test", "experiment", "exposure", "calibrate", "study",
-                     "sensitivity", "render", "migrate"),
+                     "sensitivity", "render", "migrate", "verify"),
 }
 RANK = {module: rank for rank, modules in enumerate(LAYERS.values()) for module in modules}
 #: Modules with a ``main`` below the command-line layer: their ``main`` (only) may raise UsageError.

@@ -1,0 +1,132 @@
+"""Check a committed results folder on the machine at hand: rerun some of its trials, compare.
+
+    python -m scenarios.verify results/table1 --sample 12
+    python -m scenarios.verify results/table1 --trials 4E1Ep:0:A 1E4Ep:1:NA
+
+Reruns a random sample of the folder's trials (``--sample N``, drawn with ``--pick-seed``,
+printed so that the same draw can be repeated; or the trials named by ``--trials``) with the
+code and packages installed here, as a portable process (`scenarios.portable`), and prints
+how many records are reproduced exactly (every field but the wall-clock ones). For a trial
+that is not, it names the fields that differ and, from the two traces (`scenarios.trace`),
+the first window of cycles and the signals where the runs part.
+
+Exit status: 0 when every rerun trial is identical, 1 when one is not, 2 for bad input or
+a folder made by another version of the code (rerunning it would test other code: check out
+that version, whose number the folder's records carry).
+"""
+
+from __future__ import annotations
+
+import random
+import sys
+from typing import Sequence
+
+from .cli import ArgumentParser, UsageError, run
+from .parallel import imap_unordered
+from .portable import environment
+from .results import MODELS, read_folder, read_manifest, without_wall_fields
+from .sweep import TrialKey, run_one
+from .trace import first_difference
+from .version import __version__
+
+
+def comparable(record: dict) -> dict:
+    """What two runs of one trial must agree on: everything but the wall-clock fields."""
+    return without_wall_fields(record)
+
+
+def _trial_name(record: dict) -> str:
+    return f"{record['condition']}:{record['seed']}:{record['model']}"
+
+
+def _parse_trial(text: str) -> tuple[str, int, str]:
+    parts = text.rsplit(":", 2)
+    if len(parts) != 3 or not parts[1].isdigit() or parts[2] not in MODELS:
+        raise UsageError(f"--trials: {text!r} is not CONDITION:SEED:MODEL (MODEL one of {', '.join(MODELS)})")
+    return parts[0], int(parts[1]), parts[2]
+
+
+def pick(records: list[dict], sample: int | None, trials: Sequence[str] | None, pick_seed: int) -> list[dict]:
+    """The records to rerun: the named trials, or a sample drawn with ``pick_seed``."""
+    if trials:
+        by_name = {(r["condition"], r["seed"], r["model"]): r for r in records}
+        chosen = []
+        for text in trials:
+            key = _parse_trial(text)
+            if key not in by_name:
+                raise UsageError(f"--trials: no trial {text} in the folder")
+            chosen.append(by_name[key])
+        return chosen
+    n = min(sample or 12, len(records))
+    return random.Random(pick_seed).sample(sorted(records, key=_trial_name), n)
+
+
+def describe(got: dict, want: dict) -> str:
+    """One line: which fields differ and, from the traces, where the runs part."""
+    fields = sorted(k for k in set(got) | set(want) if got.get(k) != want.get(k) and k != "trace")
+    where = ""
+    if want.get("trace") and got.get("trace"):
+        diff = first_difference(got["trace"], want["trace"])
+        where = f"; {diff}" if diff else "; the traces agree"
+    elif not want.get("trace"):
+        where = "; the committed record has no trace (made before version 0.4.0)"
+    return f"fields {', '.join(fields)}{where}"
+
+
+def _rerun(record: dict) -> dict:
+    return run_one(TrialKey.of(record))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = ArgumentParser(prog="python -m scenarios.verify", description=__doc__.splitlines()[0])
+    parser.add_argument("folder", help="a results folder of the experiment runner (manifest.json, results.jsonl)")
+    which = parser.add_mutually_exclusive_group()
+    which.add_argument("--sample", type=int, default=None, help="trials drawn at random (default 12)")
+    which.add_argument("--trials", nargs="+", metavar="COND:SEED:MODEL", help="these trials")
+    parser.add_argument("--pick-seed", type=int, default=0, help="seed of the random draw (default 0)")
+    parser.add_argument("--workers", type=int, default=None, help="processes (default: every core)")
+    args = parser.parse_args(argv)
+    if args.sample is not None and not 1 <= args.sample <= 10_000:
+        raise UsageError(f"--sample: must be an integer in [1, 10000] (got {args.sample})")
+    if args.workers is not None and args.workers < 0:
+        raise UsageError(f"--workers: must be an integer >= 0 (0: every core) (got {args.workers})")
+    try:
+        manifest = read_manifest(args.folder)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    if manifest is None:
+        raise UsageError(f"{args.folder}: no manifest.json: not a results folder of the experiment runner")
+    records = read_folder(args.folder, warn=lambda m: print(f"warning: {m}", file=sys.stderr))
+    if not records:
+        raise UsageError(f"{args.folder}: no finished trial in results.jsonl")
+    versions = sorted({r.get("version", "?") for r in records})
+    if versions != [__version__]:
+        raise UsageError(f"{args.folder} was made by version {', '.join(versions)}, this code is {__version__}: "
+                         "rerunning it would test other code (check out that version to verify it)")
+    chosen = pick(records, args.sample, args.trials, args.pick_seed)
+    env = environment()
+    made = manifest.get("environment", {})
+    print(f"{args.folder}: {len(records)} trials, version {__version__}; rerunning {len(chosen)}"
+          + ("" if args.trials else f" (drawn with --pick-seed {args.pick_seed})")
+          + f" here: numerics {env['numerics']}, packages "
+          + ", ".join(f"{k} {v}" for k, v in env["packages"].items()))
+    if made and made.get("packages") != env["packages"]:
+        print("note: the folder was made with other packages: "
+              + ", ".join(f"{k} {v}" for k, v in made.get("packages", {}).items() if env["packages"].get(k) != v))
+    same = 0
+    for i, got in imap_unordered(_rerun, chosen, args.workers or None):
+        want = chosen[i]
+        if isinstance(got, BaseException):
+            print(f"{_trial_name(want)}: the rerun failed: {got.__class__.__name__}: {got}")
+            continue
+        if comparable(got) == comparable(want):
+            same += 1
+            print(f"{_trial_name(want)}: identical")
+        else:
+            print(f"{_trial_name(want)}: DIFFERS: {describe(comparable(got), comparable(want))}")
+    print(f"{same} of {len(chosen)} identical")
+    return 0 if same == len(chosen) else 1
+
+
+if __name__ == "__main__":
+    run(main)
