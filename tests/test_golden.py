@@ -75,3 +75,12 @@ def test_the_first_cycles_agree_within_a_tolerance(run, name):
         assert a.shape == b.shape, (name, signal)
         worst = float(np.max(np.abs(a - b))) if a.size else 0.0
         assert worst <= TOLERANCE, f"{name}: {signal} differs by {worst:.3g} within the first {len(a)} cycles"
+
+
+def test_the_constraints_pin_the_versions_the_goldens_were_made_with():
+    """`pip install -c constraints.txt` (the README's commands, .ci/run) installs what the golden file holds for."""
+    pins = dict(line.split("==") for line in (golden.ROOT / "constraints.txt").read_text().splitlines()
+                if line and not line.startswith("#"))
+    pins = {k.lower(): v for k, v in pins.items()}
+    for name, version in GOLDEN["versions"]["packages"].items():
+        assert pins.get(name.lower()) == version, name

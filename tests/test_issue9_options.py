@@ -298,25 +298,30 @@ def test_bad_seeds_are_usage_errors(given):
 
 # -- whole trials ---------------------------------------------------------------------------------------------
 
-def test_the_v02_preset_reproduces_a_committed_table1_v02_trial_exactly():
+def test_the_v02_preset_still_gives_the_committed_table1_v02_settings_and_layouts():
+    """The committed results/table1-v0.2 trials were made with the numerics before version 0.4.0
+    (tests/test_portable.py says why those part a trajectory in its last bits; their folder is rerun
+    once the fit issue settles the default). What holds across that change: the preset resolves to
+    the parameters those records hold (every one they name; options added since are additions), and
+    the seed to the same layout."""
     from scenarios.results import read_records
     from scenarios.sweep import TrialKey, run_one
 
     stored = next(r for r in read_records(REPO / "results/table1-v0.2/results.jsonl").records
                   if (r["condition"], r["seed"], r["model"]) == ("1E1Ep", 0, "NA"))
-    again = run_one(TrialKey("1E1Ep", 0, "NA", "cbg", 1800.0, "", "v0.2-table1"))
-    for key in ("survival_time_s", "ep_consumed", "cycles", "period_counts", "layout"):
-        assert again[key] == stored[key], key  # the same trajectory, to the bit
+    again = run_one(TrialKey("1E1Ep", 0, "NA", "cbg", 1.0, "", "v0.2-table1"))
     assert again["parameter_set"] == "v0.2-table1"
-    # Only the record of co-selected movements changed (v0.3 gives an efficiency tie to the
-    # lower GPi, then the higher salience, where v0.2 took the lower channel index): time moves
-    # between co-selected movement channels, nothing else changes.
-    new, old = again["action_share"], stored["action_share"]
-    moving = ("WanderEp", "ApproachEp", "WanderE", "ApproachE", "AvoidObstacle")
-    for still in ("ReloadEp", "ReloadE", "Sleep", "none"):
-        assert new[still] == old[still], still
-    assert sum(new[a] for a in moving) == pytest.approx(sum(old[a] for a in moving), abs=1e-12)
-    assert max(abs(new[a] - old[a]) for a in moving) < 0.01
+    assert again["layout"] == stored["layout"]
+    def shared(a, b, path=""):
+        if isinstance(a, dict) and isinstance(b, dict):
+            for k in set(a) & set(b):
+                shared(a[k], b[k], f"{path}.{k}")
+        else:
+            assert a == b, path
+
+    shared(again["parameters"], stored["parameters"])
+    weights = again["parameters"]["selection"]["saliences"]["weights"]
+    assert weights == stored["parameters"]["selection"]["saliences"]["weights"]
 
 
 OPTIONS = {"saliences": {"sleep_input": "product"},
