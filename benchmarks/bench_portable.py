@@ -1,7 +1,7 @@
 """What the portable numerics cost: the decision cycle of this checkout, portable and native,
 beside another checkout's (the code before the change), measured in one run.
 
-    python benchmarks/bench_portable.py --baseline PATH [--seconds 120] [--rounds 3]
+    python benchmarks/bench_portable.py --baseline PATH [--seconds 120] [--rounds 3] [--cpu]
 
 PATH is a checkout of the code to compare with (e.g. ``git worktree add /tmp/before 810ba30``).
 Each round runs ``benchmarks/bench_cycle.py --json --repeat 1`` once per variant, in fresh
@@ -27,10 +27,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def one(checkout: Path, seconds: float, native: bool) -> dict[str, float]:
+def one(checkout: Path, seconds: float, native: bool, cpu: bool) -> dict[str, float]:
     env = {**os.environ, **({"ADAPTIVE_MOTIVATION_NATIVE": "1"} if native else {})}
     out = subprocess.run([sys.executable, str(checkout / "benchmarks" / "bench_cycle.py"), "--json", "--repeat", "1",
-                          "--seconds", str(seconds)], cwd=checkout, env=env, capture_output=True, text=True, check=True)
+                          "--seconds", str(seconds), *(["--cpu"] if cpu else [])], cwd=checkout, env=env,
+                         capture_output=True, text=True, check=True)
     table = json.loads(out.stdout)["ms_per_cycle"]["skip_on"]
     return {case: row["cycle"] for case, row in table.items()}
 
@@ -40,15 +41,17 @@ def main() -> int:
     parser.add_argument("--baseline", type=Path, required=True, help="a checkout of the code before")
     parser.add_argument("--seconds", type=float, default=120.0, help="simulated s per trial case")
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--cpu", action="store_true", help="CPU time of the trial's process (less disturbed by "
+                                                            "other work on the machine) instead of wall time")
     args = parser.parse_args()
     variants = {"before": (args.baseline.resolve(), False), "portable": (ROOT, False), "native": (ROOT, True)}
     runs: dict[str, list[dict[str, float]]] = {v: [] for v in variants}
     for _ in range(args.rounds):
         for name, (checkout, native) in variants.items():
-            runs[name].append(one(checkout, args.seconds, native))
+            runs[name].append(one(checkout, args.seconds, native, args.cpu))
     cases = list(runs["before"][0])
     med = {v: {c: statistics.median(r[c] for r in rs) for c in cases} for v, rs in runs.items()}
-    print(f"ms per decision cycle (wall), median of {args.rounds} interleaved rounds, "
+    print(f"ms per decision cycle ({'CPU' if args.cpu else 'wall'} time), median of {args.rounds} interleaved rounds, "
           f"{args.seconds:g} simulated s per case")
     print("| case | before | portable | native | portable / before | native / before |")
     print("|---|---|---|---|---|---|")

@@ -93,9 +93,11 @@ def _f(x, fmt: str) -> str:
     return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else fmt.format(x)
 
 
-def render_markdown(rows: Sequence[dict], title: str = "Selectors compared") -> str:
-    """compare.md: the main table, the action shares, and how to read them."""
-    lines = [f"# {title}", "",
+def render_markdown(rows: Sequence[dict], title: str = "Selectors compared", version: str | None = None) -> str:
+    """compare.md: which code made it, the main table, the action shares, and how to read them."""
+    made = ([f"Made by project version {version} (manifest.json); `python -m scenarios.verify FOLDER` reruns a "
+             "sample of its trials with that version's code.", ""] if version else [])
+    lines = [f"# {title}", "", *made,
              "Every selector ran on the same environments (seeds). T: survival time (s); C_Ep: Ep consumed per "
              "second alive; switches: changes of the action that took effect per minute; dithering: consumptive "
              "bouts shorter than 0.5 s per trial (of all consumptive bouts); e_w: the winner's mean selection "
@@ -190,7 +192,8 @@ def write_comparison(out: Path, records: Sequence[Mapping], settings: Mapping, p
     out = Path(out)
     conditions = in_paper_order(settings.get("conditions", {}))  # a manifest sorts its keys
     rows = compare_rows(records, conditions, settings.get("selectors", ()))
-    paths = [write_text(out / f"{prefix}.md", render_markdown(rows, title)), write_csv(out / f"{prefix}.csv", rows),
+    paths = [write_text(out / f"{prefix}.md", render_markdown(rows, title, settings.get("version"))),
+             write_csv(out / f"{prefix}.csv", rows),
              survival_figure(out / f"{prefix}_survival.png", records, rows)]
     recordings = sorted((out / TIMECOURSE).glob("*.npz")) if (out / TIMECOURSE).is_dir() else []
     if recordings:  # one recorded trial per selector (scenarios.survival --record), drawn side by side
