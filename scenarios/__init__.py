@@ -17,3 +17,5 @@ def in_paper_order(names: Iterable[str]) -> list[str]:
 
 #: Most environments one procedure (an exposure, a calibration) may run.
 MAX_SEEDS = 1000
+#: Most trials (or choice runs) one command may plan: a larger plan is refused with its size.
+MAX_RUNS = 1_000_000

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from pathlib import Path
 from typing import Sequence
 
@@ -20,18 +21,44 @@ def shorten(value, limit: int = 80) -> str:
     return quote(value, limit, plain=True)
 
 
+def _prefix(flag: str) -> str:
+    return f"{flag}: " if flag else ""
+
+
+def _shown(value) -> str:
+    """A refused value for a message: text quoted (so an empty one shows), numbers as they are."""
+    return shorten(repr(value) if isinstance(value, str) else value)
+
+
 def check_duration(value: float | None, flag: str, maximum: float = MAX_DURATION_S) -> float | None:
     """A duration in seconds from the command line: finite, > 0 and at most ``maximum``
     (`robot.scenario.MAX_DURATION_S`, one day). None (flag not given) passes through."""
     if value is None:
         return None
     if not is_real(value):
-        raise InputError(f"{flag}: must be a number of seconds (got {shorten(value)})")
+        raise InputError(f"{_prefix(flag)}must be a number of seconds (got {_shown(value)})")
     if not math.isfinite(value) or value <= 0:
-        raise InputError(f"{flag}: must be a finite number of seconds > 0 (got {shorten(value)})")
+        raise InputError(f"{_prefix(flag)}must be a finite number of seconds > 0 (got {_shown(value)})")
     if value > maximum:
-        raise InputError(f"{flag}: must be at most {maximum:g} s (got {shorten(f'{value:g}')})")
+        raise InputError(f"{_prefix(flag)}must be at most {maximum:g} s (got {shorten(f'{value:g}')})")
     return float(value)
+
+
+def check_integer(value, flag: str, lo: int, hi: int, note: str = "") -> int:
+    """An integer in [lo, hi]: not a bool, nor a float (2.0 too), NaN or infinity; InputError
+    naming ``flag`` (and ``note``, what a special value means) otherwise."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not lo <= value <= hi:
+        raise InputError(f"{_prefix(flag)}must be an integer in [{lo}, {hi}]{note} (got {_shown(value)})")
+    return int(value)
+
+
+def check_number(value, flag: str, lo: float, hi: float, above: bool = False) -> float:
+    """A finite real number (not a bool) in [lo, hi], or in (lo, hi] with ``above``; InputError
+    naming ``flag`` otherwise."""
+    if is_real(value) and math.isfinite(value) and (value > lo if above else value >= lo) and value <= hi:
+        return float(value)
+    bounds = f"> {lo:g} and at most {hi:g}" if above else f"in [{lo:g}, {hi:g}]"
+    raise InputError(f"{_prefix(flag)}must be a number {bounds} (got {_shown(value)})")
 
 
 def layout_names() -> tuple[str, ...]:

@@ -1,4 +1,6 @@
-"""Command-line checks that need the mind's parts (the base `scenarios.cli` imports none of them)."""
+"""Command-line checks that need the mind's parts (the base `scenarios.cli` imports none of them).
+
+The numeric and path flags every command shares are defined once in `scenarios.options`."""
 
 from __future__ import annotations
 

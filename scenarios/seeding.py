@@ -32,6 +32,8 @@ def streams(seed: int) -> Streams:
 
 #: Most environment seeds one command may name.
 MAX_SEED_COUNT = 100_000
+#: The largest seed a command line takes (numpy's classic 32-bit seed range).
+MAX_SEED = 2 ** 32 - 1
 
 
 def parse_seeds(values: Sequence[str], flag: str = "--seeds") -> list[int]:
@@ -49,6 +51,8 @@ def parse_seeds(values: Sequence[str], flag: str = "--seeds") -> list[int]:
                                  "FIRST-LAST") from None
             if first < 0 or last < first:
                 raise InputError(f"{flag}: {quote(part, 80)} must be FIRST-LAST with 0 <= FIRST <= LAST")
+            if last > MAX_SEED:
+                raise InputError(f"{flag}: {quote(part, 80)}: a seed is at most {MAX_SEED}")
             if last - first + 1 + len(seeds) > MAX_SEED_COUNT:
                 raise InputError(f"{flag}: at most {MAX_SEED_COUNT} seeds")
             seeds.extend(range(first, last + 1))

@@ -17,7 +17,7 @@ PACKAGE = ROOT / "scenarios"
 #: Bottom to top; a module may import from its own layer and from the layers before it.
 LAYERS = {
     "base": ("__init__", "errors", "checks", "cli", "files", "fingerprint", "lock", "cache", "seeding", "parallel",
-             "version", "published", "colours"),
+             "version", "published", "colours", "options"),
     "results and analysis": ("results", "recorder", "metrics", "claims", "figures", "compare", "report", "video"),
     "mind": ("arbitration", "agent"),
     "trial": ("trial", "gym_env"),
