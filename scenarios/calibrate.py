@@ -17,17 +17,18 @@ from typing import Sequence
 from selection.parameters import resolve_parameter_set
 from selection.params_io import DEFAULT_PARAMETER_FILE
 
-from .cli import ArgumentParser, UsageError, check_duration, check_parameters, check_seed_count, run
+from .cli import ArgumentParser, UsageError, check_parameters, run
 from .checks import scenario_file
 from .flags import check_selector_flags
+from .options import add_duration, add_seed_count, add_workers
 from .protocols.calibration import REFERENCE, measure, write_references
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.calibrate", description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, default=20)
-    parser.add_argument("--duration", type=float, default=1800.0)
-    parser.add_argument("--workers", type=int, default=None)
+    add_seed_count(parser, 20, help="environments of the reference world")
+    add_duration(parser, 1800.0)
+    add_workers(parser)
     parser.add_argument("--write", action="store_true",
                         help="write the values into selection/parameters.yaml (or into the --parameters file)")
     parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
@@ -37,10 +38,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--reference", default=REFERENCE, metavar="NAME|FILE",
                         help=f"the reference world (default {REFERENCE}): a shipped scenario or a scenario file")
     args = parser.parse_args(argv)
-    check_seed_count(args.seeds)
-    check_duration(args.duration, "--duration")
-    if args.workers is not None and args.workers < 1:
-        raise UsageError(f"--workers: must be an integer >= 1 (got {args.workers})")
     check_parameters(args.parameters)
     check_selector_flags([args.selector])
     reference = str(scenario_file(args.reference)) if args.reference != REFERENCE else REFERENCE

@@ -25,7 +25,6 @@ same cycle (their summed commands then nearly cancel and the side can decide).
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import Sequence
 
@@ -35,30 +34,34 @@ from robot.scenario import load_scenario, mirrored
 from selection import SELECTORS
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, check_duration, check_output, check_parameters, run
+from .cli import ArgumentParser, UsageError, check_output, check_parameters, run
 from .agent import validate_scenario
 from .checks import scenario_file
 from .flags import check_selector_flags
+from .options import add_duration, add_grid_step, add_number, add_out, add_seed, add_workers
 from .protocols.choice import ARENA, CellSetting, choice_grid, run_cell
 from .protocols.exposure import load_rho_file, rho_for
+
+#: Where ``--grid`` writes without ``--out``.
+DEFAULT_OUT = "results/choice"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.choice_test", description=__doc__.splitlines()[0])
-    parser.add_argument("--E", type=float, default=None, help="initial E in [0, 1]")
-    parser.add_argument("--Ep", type=float, default=None, help="initial Ep in [0, 1]")
+    add_number(parser, "--E", 0.0, 1.0, None, "initial E in [0, 1]")
+    add_number(parser, "--Ep", 0.0, 1.0, None, "initial Ep in [0, 1]")
     parser.add_argument("--exposure", default=None, help=f"rho adapted to a condition: {', '.join(CONDITIONS)}")
     parser.add_argument("--rho", default=None, help="JSON file with rho (overrides --exposure)")
-    parser.add_argument("--seed", type=int, default=0)
+    add_seed(parser)
     parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
                         help="a choice arena of one's own: one E and one Ep resource (default: the shipped one)")
     parser.add_argument("--selector", default="cbg", metavar="NAME|MODULE:CLASS",
                         help=f"{', '.join(sorted(SELECTORS))} or a plug-in package.module:ClassName")
-    parser.add_argument("--time-limit", type=float, default=None, help="s (default: the arena's duration)")
+    add_duration(parser, None, "s (default: the arena's duration)", flag="--time-limit")
     parser.add_argument("--grid", action="store_true", help="run the whole E x Ep grid")
-    parser.add_argument("--step", type=float, default=0.1, help="grid step (default 0.1: 9 x 9 cells)")
-    parser.add_argument("--out", default="results/choice", help="grid output folder")
-    parser.add_argument("--workers", type=int, default=None)
+    add_grid_step(parser)
+    add_out(parser, f"grid output folder (default {DEFAULT_OUT})")
+    add_workers(parser)
     parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
                         help="parameter set (a preset name or a YAML file); the exposure is that of this set")
     parser.add_argument("--json", action="store_true")
@@ -66,23 +69,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     check_parameters(args.parameters)
     check_selector_flags([args.selector])
 
+    out = DEFAULT_OUT if args.out is None else args.out  # a given --out is checked as it is read
     if args.grid:
         if args.E is not None or args.Ep is not None:
             raise UsageError("--grid runs every (E, Ep) cell: give no --E / --Ep with it")
-        if not (0.0 < args.step <= 0.5) or abs(1.0 / args.step - round(1.0 / args.step)) > 1e-9:
-            raise UsageError(f"--step: must divide 1 into whole steps, e.g. 0.1, 0.2, 0.25 (got {args.step})")
+        check_output(out, "--out", folder=True)
     else:
         for name in ("E", "Ep"):
-            value = getattr(args, name)
-            if value is None:
+            if getattr(args, name) is None:
                 raise UsageError(f"--{name}: required (a number in [0, 1]), or use --grid")
-            if not (math.isfinite(value) and 0.0 <= value <= 1.0):
-                raise UsageError(f"--{name}: must be a number in [0, 1] (got {value})")
-    if args.seed < 0:
-        raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
-    check_duration(args.time_limit, "--time-limit")
-    if args.grid:
-        check_output(args.out, "--out", folder=True)
     arena_file = ARENA if args.scenario is None else scenario_file(args.scenario)
     arena = load_scenario(arena_file)
     validate_scenario(arena)
@@ -97,7 +92,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         rho = rho_for(label, args.parameters)
 
     if args.grid:
-        summary = choice_grid(Path(args.out), label, rho, args.step, args.seed, args.selector, time_limit,
+        summary = choice_grid(Path(out), label, rho, args.step, args.seed, args.selector, time_limit,
                               args.workers, parameters=args.parameters, arena=arena_file)
         if args.json:
             print(json.dumps(summary))

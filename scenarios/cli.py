@@ -23,7 +23,6 @@ from robot.errors import ScenarioError
 from selection import ParameterError, load_parameters
 from selection.parameters import resolve_parameter_set
 
-from . import MAX_SEEDS
 from .errors import InputError, SweepWriteError  # SettingsMismatch is an InputError
 from .files import OutputPathError, check_output_file, check_output_folder
 from .lock import FolderBusy
@@ -31,7 +30,7 @@ from .checks import check_conditions, check_duration, shorten  # value checks sh
 from .seeding import parse_seeds  # the flags' parser of seed lists
 
 __all__ = ["ArgumentParser", "BROKEN_PIPE", "OUTPUT_ERROR", "OutputError", "USAGE_ERROR", "UsageError",
-           "check_conditions", "check_duration", "check_output", "check_parameters", "check_seed_count",
+           "check_conditions", "check_duration", "check_output", "check_parameters",
            "parse_seeds", "run", "shorten"]
 
 USAGE_ERROR = 2
@@ -62,12 +61,6 @@ def check_parameters(value: str | None, flag: str = "--parameters") -> None:
         load_parameters(resolve_parameter_set(value))
     except ParameterError as err:
         raise UsageError(f"{flag}: {err}") from None
-
-
-def check_seed_count(n: int, flag: str = "--seeds") -> None:
-    """A number of environments for one procedure: 1 .. `scenarios.MAX_SEEDS`."""
-    if not 1 <= n <= MAX_SEEDS:
-        raise UsageError(f"{flag}: must be an integer in [1, {MAX_SEEDS}] (got {n})")
 
 
 def check_output(path: str | None, flag: str, folder: bool = False) -> None:

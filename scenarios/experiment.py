@@ -39,9 +39,9 @@ from selection import SELECTORS
 
 from . import CONDITIONS
 from .checks import layout_names
-from .cli import (ArgumentParser, UsageError, check_conditions, check_duration, check_output, check_parameters,
-                  parse_seeds, run)
+from .cli import ArgumentParser, UsageError, check_conditions, check_parameters, run
 from .flags import check_selector_flags
+from .options import add_duration, add_environments, add_out, add_seed_list, add_workers
 from .protocols.choice import choice_grid
 from .protocols.exposure import rho_for
 from .report import build_report
@@ -49,22 +49,18 @@ from .results import JsonlAppender
 from .results import MODELS
 from .sweep import make_plan, run_sweep
 
-#: A sanity bound on --environments (the paper ran 50).
-MAX_ENVIRONMENTS = 100_000
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.experiment", description=__doc__.splitlines()[0])
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), metavar="CONDITION",
                         help=f"shipped scenarios ({', '.join(layout_names())}) or scenario files (.yaml)")
-    parser.add_argument("--environments", type=int, default=None, help="environment seeds 0 .. N-1 (default 50)")
-    parser.add_argument("--seeds", nargs="+", default=None, metavar="SEEDS",
-                        help="environment seeds instead: ranges and lists, e.g. 1000-1019 or 3,5,7")
+    add_environments(parser, None, help="environment seeds 0 .. N-1 (default 50)")
+    add_seed_list(parser, help="environment seeds instead: ranges and lists, e.g. 1000-1019 or 3,5,7")
     parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
                         help="parameter set under the layouts' own overrides (a preset name or a YAML file)")
-    parser.add_argument("--out", required=True, help="output folder (results.jsonl, table1.*, figures)")
-    parser.add_argument("--workers", type=int, default=None,
-                        help="processes (default: every core; never more than the trials to run)")
-    parser.add_argument("--duration", type=float, default=1800.0, help="s per trial (default 1800)")
+    add_out(parser, "output folder (results.jsonl, table1.*, figures)", required=True)
+    add_workers(parser)
+    add_duration(parser, 1800.0, "s per trial (default 1800)")
     parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
                         help=f"default: cbg; {', '.join(sorted(SELECTORS))} or a plug-in package.module:ClassName")
     parser.add_argument("--selectors", nargs="+", default=None, metavar="SELECTOR",
@@ -86,19 +82,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError("--conditions: a condition is named twice")
     if args.seeds is not None and args.environments is not None:
         raise UsageError("--seeds and --environments both name the seeds: give one")
-    if args.seeds is not None:
-        seeds = parse_seeds(args.seeds)
-    else:
-        environments = 50 if args.environments is None else args.environments
-        if not 1 <= environments <= MAX_ENVIRONMENTS:
-            raise UsageError(f"--environments: must be an integer in [1, {MAX_ENVIRONMENTS}] (got {environments})")
-        seeds = list(range(environments))
+    seeds = args.seeds if args.seeds is not None else list(range(50 if args.environments is None
+                                                                   else args.environments))
     check_parameters(args.parameters)
     check_selector_flags([args.selector])
     check_selector_flags(args.selectors or [], "--selectors")
-    if args.workers is not None and args.workers < 1:
-        raise UsageError(f"--workers: must be an integer >= 1 (got {args.workers})")
-    check_duration(args.duration, "--duration")
     if args.scheduler is not None:
         if "://" not in args.scheduler:
             raise UsageError(f"--scheduler: expected an address such as tcp://HOST:PORT (got {args.scheduler!r})")
@@ -106,8 +94,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             import distributed  # noqa: F401
         except ImportError:
             raise UsageError("--scheduler needs Dask's distributed scheduler: pip install '.[distributed]'") from None
-    out = Path(args.out)
-    check_output(args.out, "--out", folder=True)
+    out = Path(args.out)  # checked as it was read
     if args.selector is not None and args.selectors is not None:
         raise UsageError("--selector and --selectors both name the selector: give one")
     selectors = args.selectors or [args.selector or "cbg"]

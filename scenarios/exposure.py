@@ -12,8 +12,9 @@ from __future__ import annotations
 from typing import Sequence
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, check_conditions, check_duration, check_parameters, check_seed_count, run
+from .cli import ArgumentParser, UsageError, check_conditions, check_parameters, run
 from .flags import check_selector_flags
+from .options import add_duration, add_seed_count
 from .protocols.exposure import DEFAULT_DURATION, DEFAULT_SEEDS, SHIPPED, compute, exposure_path, write_exposure
 
 
@@ -22,8 +23,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("conditions", nargs="*", metavar="CONDITION", help=", ".join(CONDITIONS))
     parser.add_argument("--all", action="store_true", help="all three conditions")
     parser.add_argument("--ship", action="store_true", help=f"write into {SHIPPED} (the packaged files)")
-    parser.add_argument("--seeds", type=int, default=DEFAULT_SEEDS)
-    parser.add_argument("--duration", type=float, default=DEFAULT_DURATION)
+    add_seed_count(parser, DEFAULT_SEEDS, help="environments of the exposure")
+    add_duration(parser, DEFAULT_DURATION)
     parser.add_argument("--selector", default="cbg", metavar="NAME|MODULE:CLASS",
                         help="the exposed robot's selector (default cbg; a built-in name or a plug-in)")
     parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
@@ -33,8 +34,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not conditions:
         raise UsageError(f"name a condition ({', '.join(CONDITIONS)}) or give --all")
     check_conditions(conditions)
-    check_seed_count(args.seeds)
-    check_duration(args.duration, "--duration")
     check_parameters(args.parameters)
     check_selector_flags([args.selector])
     if args.ship and args.selector != "cbg":

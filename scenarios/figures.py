@@ -21,7 +21,8 @@ from .files import atomic_path  # noqa: E402
 from .colours import FALLBACK_COLOURS, NONE_COLOUR, channel_colour  # noqa: E402,F401 (re-exported)
 from .recorder import load_recording  # noqa: E402
 from .results import MODELS  # noqa: E402
-from .video import DEFAULT_FPS, DEFAULT_SPEED, check_video_request, write_video  # noqa: E402
+from .options import add_fps, add_out, add_speed  # noqa: E402
+from .video import check_video_request, write_video  # noqa: E402
 
 def save(fig, path: str | Path) -> Path:
     """Write a figure atomically (a temporary file, then renamed) and close it."""
@@ -220,14 +221,13 @@ def main(argv=None) -> int:
     arrays) is one line and exit 2, and nothing is written."""
     parser = ArgumentParser(prog="python -m scenarios.figures", description="time course or video of a recorded trial")
     parser.add_argument("recording")
-    parser.add_argument("--out", default=None, help="time-course PNG")
+    add_out(parser, "time-course PNG", folder=False)
     parser.add_argument("--video", default=None, help="video of the trial (.mp4, or .gif)")
-    parser.add_argument("--speed", type=float, default=DEFAULT_SPEED, help="video speed-up (trial s per video s)")
-    parser.add_argument("--fps", type=int, default=DEFAULT_FPS, help="video frames per second")
+    add_speed(parser)
+    add_fps(parser)
     args = parser.parse_args(argv)
     if args.out is None and args.video is None:
         raise UsageError("give --out PNG, --video MP4 or both")
-    check_output(args.out, "--out")
     try:
         check_video_request(args.video, args.speed, args.fps)
     except ValueError as err:

@@ -26,9 +26,10 @@ from robot.body import BodyParams
 from robot.scenario import load_scenario
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, check_conditions, check_duration, run
+from .cli import ArgumentParser, UsageError, check_conditions, run
 from .files import write_text
 from .fingerprint import describe_diff, diff
+from .options import add_duration, add_environments
 from .results import MANIFEST, RESULTS, read_manifest
 from .seeding import streams
 from .sweep import Plan, condition_path, make_plan, write_manifest
@@ -114,12 +115,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.migrate", description=__doc__.splitlines()[0])
     parser.add_argument("dir")
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), metavar="CONDITION")
-    parser.add_argument("--environments", type=int, default=50)
+    add_environments(parser, 50, help="the folder's environment seeds 0 .. N-1 (default 50)")
     parser.add_argument("--selector", default="cbg")
-    parser.add_argument("--duration", type=float, default=1800.0)
+    add_duration(parser, 1800.0, "s per trial of the folder's sweep (default 1800)")
     args = parser.parse_args(argv)
     check_conditions(args.conditions, "--conditions")
-    check_duration(args.duration, "--duration")
     out = Path(args.dir)
     if not (out / RESULTS).is_file():
         raise UsageError(f"{out}: no {RESULTS} here")

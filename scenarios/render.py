@@ -13,6 +13,7 @@ Trials write frame sequences with ``--frames`` (see ``scenarios.survival``).
 
 from __future__ import annotations
 
+import argparse
 import tempfile
 from pathlib import Path
 from typing import Sequence
@@ -21,11 +22,12 @@ from robot.body import Body, BodyParams
 from robot.frames import FrameWriter
 from robot.scenario import Scenario, load_scenario
 
-from .checks import check_duration, scenario_file
+from .checks import scenario_file
 from .recorder import load_recording
 from .trial import TrialConfig, run_trial
-from .video import DEFAULT_FPS, DEFAULT_SPEED, check_video_request, write_video
+from .video import check_video_request, write_video
 from .cli import ArgumentParser, OutputError, UsageError, check_output, run, shorten
+from .options import add_duration, add_fps, add_out, add_seed, add_speed
 from .seeding import streams
 from .agent import validate_scenario
 
@@ -45,35 +47,34 @@ def render_frames(scenario: Scenario, seed: int, out_dir: str | Path, hires: tup
 
 
 def parse_size(text: str) -> tuple[int, int]:
+    """``--hires WIDTHxHEIGHT`` (an argparse type): width in [8, 4096], height in [2, 4096]."""
     try:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
-        raise UsageError(f"--hires: expected WIDTHxHEIGHT such as 640x128 (got {text!r})") from None
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT such as 640x128 (got {shorten(repr(text))})") from None
     if not (8 <= w <= 4096 and 2 <= h <= 4096):
-        raise UsageError(f"--hires: width must lie in [8, 4096] and height in [2, 4096] (got {text!r})")
+        raise argparse.ArgumentTypeError(f"width must lie in [8, 4096] and height in [2, 4096] "
+                                         f"(got {shorten(repr(text))})")
     return w, h
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.render", description=__doc__.splitlines()[0])
     parser.add_argument("scenario", help="scenario YAML file")
-    parser.add_argument("--seed", type=int, default=0, help="layout seed (default 0)")
-    parser.add_argument("--out", default=None, help="output folder (created) for the start pose's frames")
-    parser.add_argument("--hires", default="640x128", help="size of the figure render (default 640x128)")
+    add_seed(parser, "layout seed (default 0)")
+    add_out(parser, "output folder (created) for the start pose's frames")
+    parser.add_argument("--hires", type=parse_size, default="640x128", metavar="WxH",
+                        help="size of the figure render (default 640x128)")
     parser.add_argument("--video", default=None, metavar="PATH",
                         help="also run the scenario's trial (model NA) from this layout and write its video (.mp4/.gif)")
-    parser.add_argument("--duration", type=float, default=60.0, help="s of trial for --video (default 60)")
-    parser.add_argument("--speed", type=float, default=DEFAULT_SPEED, help="video speed-up (default 10)")
-    parser.add_argument("--fps", type=int, default=DEFAULT_FPS, help="video frames per second (default 5)")
+    add_duration(parser, 60.0, "s of trial for --video (default 60)")
+    add_speed(parser)
+    add_fps(parser)
     args = parser.parse_args(argv)
-    if args.seed < 0:
-        raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
     if args.out is None and args.video is None:
         raise UsageError("give --out FOLDER (the start pose's frames), --video PATH (a trial's video) or both")
-    hires = parse_size(args.hires)
-    check_output(args.out, "--out", folder=True)
+    hires = args.hires
     check_output(args.video, "--video")
-    check_duration(args.duration, "--duration")
     try:
         check_video_request(args.video, args.speed, args.fps)
     except ValueError as err:

@@ -32,8 +32,9 @@ import numpy as np
 import yaml
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, parse_seeds, run
+from .cli import ArgumentParser, UsageError, run
 from .files import write_text
+from .options import add_integer, add_out, add_seed_count, add_seed_list, add_workers
 from .results import JsonlAppender
 from .protocols.study import read_plan, render_summary, run_variant, variant_parameters
 
@@ -236,26 +237,24 @@ def figure(morris: dict, path: Path) -> Path:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.sensitivity", description=__doc__.splitlines()[0])
-    parser.add_argument("--out", required=True)
+    add_out(parser, "output folder (plan.yaml, one subfolder per point, sensitivity.md)", required=True)
     parser.add_argument("--base", default=str(Path(__file__).resolve().parents[1] / "selection" / "parameters.yaml"),
                         help="the parameter set varied around (preset name or YAML file; default: the packaged one)")
-    parser.add_argument("--seeds", nargs="+", default=["1030-1033"])
-    parser.add_argument("--trajectories", type=int, default=2)
-    parser.add_argument("--levels", type=int, default=4)
-    parser.add_argument("--calibrate-seeds", type=int, default=4)
+    add_seed_list(parser, ["1030-1033"], help="exploration seeds (1000 and up; default 1030-1033)")
+    add_integer(parser, "--trajectories", 1, 100, 2, "Morris trajectories (default 2)")
+    add_integer(parser, "--levels", 2, 20, 4, "Morris grid levels (default 4)")
+    add_seed_count(parser, 4, "--calibrate-seeds", lo=0, help="a_ref calibration seeds per point, 0: the base's")
     parser.add_argument("--only", choices=("oat", "morris"), default=None)
-    parser.add_argument("--workers", type=int, default=None)
+    add_workers(parser)
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:
         import SALib  # noqa: F401  (an optional extra)
     except ImportError:
         raise UsageError("the Morris screening needs SALib: pip install '.[sensitivity]'") from None
-    seeds = parse_seeds(args.seeds)
+    seeds = args.seeds
     if min(seeds) < 1000:
         raise UsageError("--seeds: the sensitivity study runs on exploration seeds only (1000 and up)")
-    if not 1 <= args.trajectories <= 100 or not 2 <= args.levels <= 20:
-        raise UsageError("--trajectories must be in [1, 100] and --levels in [2, 20]")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seed_text = ",".join(str(s) for s in seeds)

@@ -40,14 +40,15 @@ from typing import Sequence
 
 from .cli import ArgumentParser, UsageError, run
 from .files import write_text
+from .options import add_out, add_workers
 from .protocols.study import read_plan, render_summary, run_variant, summarise_folder, variant_parameters
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.study", description=__doc__.splitlines()[0])
     parser.add_argument("plan", help="the study plan (YAML)")
-    parser.add_argument("--out", required=True, help="output folder (one subfolder per variant)")
-    parser.add_argument("--workers", type=int, default=None)
+    add_out(parser, "output folder (one subfolder per variant)", required=True)
+    add_workers(parser)
     parser.add_argument("--only", nargs="+", default=None, metavar="VARIANT", help="run only these variants")
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)

@@ -26,31 +26,35 @@ from robot.scenario import load_scenario
 from selection import ACTIONS
 
 from .checks import scenario_file
-from .cli import (ArgumentParser, OutputError, UsageError, check_duration, check_output, check_parameters, run,
-                  shorten)
+from .cli import ArgumentParser, OutputError, UsageError, check_output, check_parameters, run, shorten
 from .agent import scenario_channels, validate_scenario
 from .flags import check_selector_flags
 from .figures import time_course
+from .options import add_duration, add_fps, add_integer, add_seed, add_speed
 from .recorder import load_recording
-from .video import DEFAULT_FPS, DEFAULT_SPEED, check_video_request, write_video
+from .video import check_video_request, write_video
 from .trial import RecordWriteError, TrialConfig, run_trial
+
+
+#: Most decision cycles between two dumped frames (``--frame-every``): a day of trial.
+MAX_FRAME_EVERY = 864_000
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.survival", description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", required=True, help="scenario YAML file")
-    parser.add_argument("--seed", type=int, default=0, help="environment seed (layout and behaviour noise)")
+    add_seed(parser, "environment seed (layout and behaviour noise; default 0)")
     parser.add_argument("--adaptive", action="store_true", help="model A: rho adapts (default: model NA)")
     parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
                         help="default: the scenario's selector:, else cbg; or a plug-in package.module:ClassName")
-    parser.add_argument("--duration", type=float, default=None, help="s (default: the scenario's)")
+    add_duration(parser, None, "s (default: the scenario's)")
     parser.add_argument("--record", default=None, help="save every cycle's signals to this .npz")
     parser.add_argument("--frames", default=None, help="dump camera and overhead PNGs into this folder")
-    parser.add_argument("--frame-every", type=int, default=1, help="decision cycles between frames")
+    add_integer(parser, "--frame-every", 1, MAX_FRAME_EVERY, 1, "decision cycles between frames (default 1)")
     parser.add_argument("--figure", default=None, help="time-course PNG (needs no --record)")
     parser.add_argument("--video", default=None, help="video of the trial, .mp4 or .gif (needs no --record)")
-    parser.add_argument("--speed", type=float, default=DEFAULT_SPEED, help="video speed-up (trial s per video s)")
-    parser.add_argument("--fps", type=int, default=DEFAULT_FPS, help="video frames per second")
+    add_speed(parser)
+    add_fps(parser)
     parser.add_argument("--camera-strip", action="store_true",
                         help="with --video: the robot's camera under each frame (dumps camera frames to a temp folder, "
                              "or uses --frames)")
@@ -62,11 +66,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     check_parameters(args.parameters)
     check_selector_flags([args.selector])
-    if args.seed < 0:
-        raise UsageError(f"--seed: must be an integer >= 0 (got {args.seed})")
-    check_duration(args.duration, "--duration")
-    if args.frame_every < 1:
-        raise UsageError(f"--frame-every: must be an integer >= 1 (got {args.frame_every})")
     # every output is checked before anything is simulated
     check_output(args.record, "--record")
     check_output(args.figure, "--figure")

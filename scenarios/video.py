@@ -36,16 +36,14 @@ from robot.errors import ScenarioError  # noqa: E402
 from robot.scenario import load_scenario  # noqa: E402
 
 from . import LAYOUTS  # noqa: E402
+from .checks import check_integer, check_number  # noqa: E402
 from .colours import channel_colour  # noqa: E402
 from .files import atomic_path  # noqa: E402
+# the speed-up (trial seconds per video second) and frame rate (frames per video second): defaults and bounds
+from .options import DEFAULT_FPS, DEFAULT_SPEED, MAX_FPS, MAX_SPEED  # noqa: E402,F401 (re-exported)
 
 #: Video suffixes and their format.
 FORMATS = {".mp4": "mp4", ".gif": "gif"}
-#: Default speed-up (trial seconds per video second) and frame rate (frames per video second).
-DEFAULT_SPEED = 10.0
-DEFAULT_FPS = 5
-#: Bounds of the frame rate.
-MAX_FPS = 60
 #: Frame size in pixels (both multiples of 16, as H.264 encoders want).
 FRAME_SIZE = (960, 544)
 _DPI = 100
@@ -79,11 +77,10 @@ def video_format(path: str | Path) -> str:
 
 
 def check_video_options(speed: float, fps: int) -> None:
-    """ValueError naming the option unless speed > 0 (finite) and 1 <= fps <= MAX_FPS."""
-    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
-        raise ValueError(f"--speed: must be a number > 0 (got {speed!r})")
-    if not (isinstance(fps, int) and 1 <= fps <= MAX_FPS):
-        raise ValueError(f"--fps: must be an integer from 1 to {MAX_FPS} (got {fps!r})")
+    """ValueError naming the option unless 0 < speed <= MAX_SPEED (finite) and 1 <= fps <= MAX_FPS
+    (the checks of the ``--speed`` and ``--fps`` flags, `scenarios.options`)."""
+    check_number(speed, "--speed", 0.0, MAX_SPEED, above=True)
+    check_integer(fps, "--fps", 1, MAX_FPS)
 
 
 def check_video_request(path: str | Path | None, speed: float, fps: int) -> None:

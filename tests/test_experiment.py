@@ -86,7 +86,7 @@ def test_the_report_is_rebuilt_from_results_jsonl_alone(tmp_path):
 @pytest.mark.parametrize("args, words", [
     (["--conditions", "9E9Ep", "--out", "{tmp}/x"], "unknown condition"),
     (["--environments", "0", "--out", "{tmp}/x"], "--environments"),
-    (["--workers", "0", "--out", "{tmp}/x"], "--workers"),
+    (["--workers", "-1", "--out", "{tmp}/x"], "--workers"),  # 0 is every core
     (["--scheduler", "localhost", "--out", "{tmp}/x"], "--scheduler: expected an address"),
 ])
 def test_bad_sweep_arguments(tmp_path, args, words):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -45,7 +46,8 @@ def call(main, argv, capsys):
 def one_error_line(err: str) -> str:
     lines = err.splitlines()
     assert len(lines) == 1, err
-    assert lines[0].startswith("error: ") and "Traceback" not in err, err
+    # "error: ..." (scenarios.cli.run), or argparse's "python -m scenarios.X: error: argument --flag: ..."
+    assert re.match(r"(python -m scenarios\.\w+: )?error: ", lines[0]) and "Traceback" not in err, err
     assert len(lines[0]) < 500
     return lines[0]
 

@@ -150,8 +150,8 @@ def test_render_cli_writes_camera_and_overhead_pngs(tmp_path):
 @pytest.mark.parametrize("args, words", [
     (["scenarios.render", "{tmp}/nope.yaml", "--out", "{tmp}/out"], "nope.yaml: no such file"),
     (["scenarios.render", "{bad}", "--out", "{tmp}/out"], "bad.yaml: robot.E: must be a number in [0, 1]"),
-    (["scenarios.render", "{bad}", "--seed", "x", "--out", "{tmp}/out"], "argument --seed: invalid int value"),
-    (["scenarios.render", "{bad}", "--seed", "-1", "--out", "{tmp}/out"], "--seed: must be an integer >= 0"),
+    (["scenarios.render", "{bad}", "--seed", "x", "--out", "{tmp}/out"], "argument --seed: must be an integer in [0, "),
+    (["scenarios.render", "{bad}", "--seed", "-1", "--out", "{tmp}/out"], "--seed: must be an integer in [0, "),
     (["scenarios.render", "{bad}", "--hires", "big", "--out", "{tmp}/out"], "--hires: expected WIDTHxHEIGHT"),
 ])
 def test_cli_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, args, words):

@@ -3,6 +3,7 @@
 import errno
 import json
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -33,7 +34,8 @@ def cli(module, *args, timeout=300):
 def one_line_error(res, *words, code=2):
     assert res.returncode == code, (res.returncode, res.stderr)
     lines = res.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), res.stderr
+    # "error: ..." (scenarios.cli.run), or argparse's "python -m scenarios.X: error: argument --flag: ..."
+    assert len(lines) == 1 and re.match(r"(python -m scenarios\.\w+: )?error: ", lines[0]), res.stderr
     for w in words:
         assert w in lines[0], (w, lines[0])
     assert "Traceback" not in res.stderr
@@ -333,7 +335,7 @@ def test_migrate_stamps_a_legacy_folder_only_when_every_record_checks_out(tmp_pa
     ("scenarios.exposure", ["1E1Ep", "--duration", "nan"], "--duration"),
     ("scenarios.exposure", ["1E1Ep", "--seeds", "0"], "--seeds"),
     ("scenarios.calibrate", ["--duration", "-5"], "--duration"),
-    ("scenarios.calibrate", ["--workers", "0"], "--workers"),
+    ("scenarios.calibrate", ["--workers", "-1"], "--workers"),  # 0 is every core
     ("scenarios.migrate", ["{tmp}", "--duration", "inf"], "--duration"),
 ])
 def test_absurd_sweep_values_are_one_line_before_anything_runs(tmp_path, module, args, words):

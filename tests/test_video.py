@@ -4,6 +4,7 @@ view's arena, and the --video flags of scenarios.figures and scenarios.survival.
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -40,7 +41,9 @@ def call(main, argv, capsys):
 
 def one_error_line(err: str) -> str:
     lines = err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in err, err
+    # "error: ..." (scenarios.cli.run), or argparse's "python -m scenarios.X: error: argument --flag: ..."
+    assert len(lines) == 1 and re.match(r"(python -m scenarios\.\w+: )?error: ", lines[0]), err
+    assert "Traceback" not in err
     return lines[0]
 
 
@@ -132,8 +135,8 @@ def test_figures_writes_the_video_of_a_recording(recording, tmp_path, capsys):
     (["--video", "{tmp}/v"], "a video must end in .mp4 or .gif"),
     (["--video", "{tmp}/v.mp4", "--speed", "0"], "--speed: must be a number > 0"),
     (["--video", "{tmp}/v.mp4", "--speed", "inf"], "--speed: must be a number > 0"),
-    (["--video", "{tmp}/v.mp4", "--fps", "0"], "--fps: must be an integer from 1 to 60"),
-    (["--video", "{tmp}/v.mp4", "--fps", "61"], "--fps: must be an integer from 1 to 60"),
+    (["--video", "{tmp}/v.mp4", "--fps", "0"], "--fps: must be an integer in [1, 60]"),
+    (["--video", "{tmp}/v.mp4", "--fps", "61"], "--fps: must be an integer in [1, 60]"),
     (["--video", "{tmp}/no/v.mp4"], "--video"),
 ])
 def test_figures_refuses_bad_video_flags_in_one_line(recording, tmp_path, capsys, argv, needle):

@@ -23,10 +23,10 @@ from robot.strict_yaml import read_text
 from selection import ParameterError, load_parameters
 from selection.parameters import resolve_parameter_set
 
-from .. import CONDITIONS
+from .. import CONDITIONS, MAX_SEEDS
 from . import calibration as calibration_protocol
 from ..claims import groups, mean_share
-from ..checks import check_conditions, check_duration
+from ..checks import check_conditions, check_duration, check_integer
 from ..errors import InputError
 from ..seeding import parse_seeds
 from .choice import choice_grid
@@ -78,9 +78,7 @@ def read_plan(path: Path) -> dict:
     check_conditions(conditions, f"{path}: conditions")
     seeds = parse_seeds([str(data["seeds"])], f"{path}: seeds")
     duration = check_duration(data.get("duration_s", 1800.0), f"{path}: duration_s")
-    calibrate = data.get("calibrate_seeds", 0)
-    if isinstance(calibrate, bool) or not isinstance(calibrate, int) or not 0 <= calibrate <= 1000:
-        raise InputError(f"{path}: calibrate_seeds: must be an integer in [0, 1000]")
+    calibrate = check_integer(data.get("calibrate_seeds", 0), f"{path}: calibrate_seeds", 0, MAX_SEEDS)
     choice = data.get("choice", []) or []
     if not isinstance(choice, list) or any(c not in variants for c in choice):
         raise InputError(f"{path}: choice: must list variant names (of {', '.join(variants)})")
