@@ -23,6 +23,7 @@ from robot.errors import ScenarioError
 from selection import ParameterError, load_parameters
 from selection.parameters import resolve_parameter_set
 
+from . import MAX_RUNS
 from .errors import InputError, SweepWriteError  # SettingsMismatch is an InputError
 from .files import OutputPathError, check_output_file, check_output_folder
 from .lock import FolderBusy
@@ -30,7 +31,7 @@ from .checks import check_conditions, check_duration, shorten  # value checks sh
 from .seeding import parse_seeds  # the flags' parser of seed lists
 
 __all__ = ["ArgumentParser", "BROKEN_PIPE", "OUTPUT_ERROR", "OutputError", "USAGE_ERROR", "UsageError",
-           "check_conditions", "check_duration", "check_output", "check_parameters",
+           "check_conditions", "check_duration", "check_output", "check_parameters", "check_plan_size",
            "parse_seeds", "run", "shorten"]
 
 USAGE_ERROR = 2
@@ -61,6 +62,14 @@ def check_parameters(value: str | None, flag: str = "--parameters") -> None:
         load_parameters(resolve_parameter_set(value))
     except ParameterError as err:
         raise UsageError(f"{flag}: {err}") from None
+
+
+def check_plan_size(runs: int, flags: str, detail: str) -> None:
+    """Refuse a plan of more than `scenarios.MAX_RUNS` runs, naming the flags that set it,
+    its size and how it is made (``detail``, e.g. "3 conditions x 50000 seeds x 2 models")."""
+    if runs > MAX_RUNS:
+        raise UsageError(f"{flags}: the plan is {runs} runs ({detail}), more than the {MAX_RUNS} one command "
+                         "may run; split it")
 
 
 def check_output(path: str | None, flag: str, folder: bool = False) -> None:

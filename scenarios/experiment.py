@@ -39,7 +39,7 @@ from selection import SELECTORS
 
 from . import CONDITIONS
 from .checks import layout_names
-from .cli import ArgumentParser, UsageError, check_conditions, check_parameters, run
+from .cli import ArgumentParser, UsageError, check_conditions, check_parameters, check_plan_size, run
 from .flags import check_selector_flags
 from .options import add_duration, add_environments, add_out, add_seed_list, add_workers
 from .protocols.choice import choice_grid
@@ -105,6 +105,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError("--models: a model is named twice")
     if args.choice and len(selectors) > 1:
         raise UsageError("--choice runs the choice maps of one selector: give --selector, not --selectors")
+    check_plan_size(len(args.conditions) * len(seeds) * len(models) * len(selectors),
+                    "--conditions, --environments/--seeds, --models, --selectors",
+                    f"{len(args.conditions)} conditions x {len(seeds)} seeds x {len(models)} models x "
+                    f"{len(selectors)} selectors")
     the_plan = make_plan(args.conditions, seeds, selectors if len(selectors) > 1 else selectors[0], args.duration,
                          args.parameters, models)
     command = list(sys.argv[1:] if argv is None else argv)

@@ -32,7 +32,7 @@ import numpy as np
 import yaml
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, run
+from .cli import ArgumentParser, UsageError, check_plan_size, run
 from .files import write_text
 from .options import add_integer, add_out, add_seed_count, add_seed_list, add_workers
 from .results import JsonlAppender
@@ -108,6 +108,13 @@ def morris_points(trajectories: int, levels: int, seed: int = 1) -> np.ndarray:
     from SALib.sample import morris
 
     return morris.sample(morris_problem(), N=trajectories, num_levels=levels, seed=seed)
+
+
+def most_points(trajectories: int, only: str | None = None) -> int:
+    """An upper bound on the points a run has (before the base's values are known): every
+    OAT value and the base, and trajectories x (factors + 1) Morris points."""
+    oat = 1 + sum(len(values) for values in DISCRETE.values()) if only != "morris" else 0
+    return oat + (trajectories * (len(FACTORS) + 1) if only != "oat" else 0)
 
 
 def morris_variants(points: np.ndarray) -> dict:
@@ -255,6 +262,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     seeds = args.seeds
     if min(seeds) < 1000:
         raise UsageError("--seeds: the sensitivity study runs on exploration seeds only (1000 and up)")
+    points = most_points(args.trajectories, args.only)
+    check_plan_size(points * (len(seeds) * 2 * len(CONDITIONS) + args.calibrate_seeds),
+                    "--seeds, --trajectories, --calibrate-seeds",
+                    f"up to {points} points x ({len(seeds)} seeds x 2 models x {len(CONDITIONS)} conditions "
+                    f"+ {args.calibrate_seeds} calibration seeds)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seed_text = ",".join(str(s) for s in seeds)

@@ -38,7 +38,7 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from .cli import ArgumentParser, UsageError, run
+from .cli import ArgumentParser, UsageError, check_plan_size, run
 from .files import write_text
 from .options import add_out, add_workers
 from .protocols.study import read_plan, render_summary, run_variant, summarise_folder, variant_parameters
@@ -61,6 +61,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         names = [n for n in names if n in args.only]
     for name in plan["variants"]:  # every variant's parameters are checked before anything runs
         variant_parameters(plan["base"], plan["variants"][name])
+    seeds, conditions = len(plan["seeds"]), len(plan["conditions"])
+    check_plan_size(len(names) * (seeds * conditions * 2 + plan["calibrate_seeds"]), f"{args.plan}, --only",
+                    f"{len(names)} variants x ({seeds} seeds x {conditions} conditions x 2 models + "
+                    f"{plan['calibrate_seeds']} calibration seeds)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
