@@ -19,3 +19,5 @@ def in_paper_order(names: Iterable[str]) -> list[str]:
 MAX_SEEDS = 1000
 #: Most trials (or choice runs) one command may plan: a larger plan is refused with its size.
 MAX_RUNS = 1_000_000
+#: Most frames one video may have.
+MAX_FRAMES = 1_000_000

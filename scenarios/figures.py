@@ -22,7 +22,7 @@ from .colours import FALLBACK_COLOURS, NONE_COLOUR, channel_colour  # noqa: E402
 from .recorder import load_recording  # noqa: E402
 from .results import MODELS  # noqa: E402
 from .options import add_fps, add_out, add_speed  # noqa: E402
-from .video import check_video_request, write_video  # noqa: E402
+from .video import check_video_frames, check_video_request, write_video  # noqa: E402
 
 def save(fig, path: str | Path) -> Path:
     """Write a figure atomically (a temporary file, then renamed) and close it."""
@@ -242,6 +242,11 @@ def main(argv=None) -> int:
         text = str(err) if str(err).startswith(source) else (
             f"{source}: not a trial recording ({type(err).__name__}: {shorten(err)})")
         raise UsageError(text) from None
+    if args.video is not None:
+        try:
+            check_video_frames(float(rec["time_s"][-1]), args.speed, args.fps)
+        except ValueError as err:
+            raise UsageError(str(err)) from None
     meta = rec["meta"]
     title = (f"{shorten(meta.get('scenario'), 60)}, seed {shorten(meta.get('seed'), 20)}, "
              f"{shorten(meta.get('selector'), 20).upper()} {'A' if meta.get('adaptive') else 'NA'}")

@@ -25,7 +25,7 @@ from robot.scenario import Scenario, load_scenario
 from .checks import scenario_file
 from .recorder import load_recording
 from .trial import TrialConfig, run_trial
-from .video import check_video_request, write_video
+from .video import check_video_frames, check_video_request, write_video
 from .cli import ArgumentParser, OutputError, UsageError, check_output, run, shorten
 from .options import add_duration, add_fps, add_out, add_seed, add_speed
 from .seeding import streams
@@ -77,6 +77,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     check_output(args.video, "--video")
     try:
         check_video_request(args.video, args.speed, args.fps)
+        if args.video is not None:
+            check_video_frames(args.duration, args.speed, args.fps)
     except ValueError as err:
         raise UsageError(str(err)) from None
     scenario = load_scenario(scenario_file(args.scenario))  # validated before anything is written

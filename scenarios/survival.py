@@ -32,7 +32,7 @@ from .flags import check_selector_flags
 from .figures import time_course
 from .options import add_duration, add_fps, add_integer, add_seed, add_speed
 from .recorder import load_recording
-from .video import check_video_request, write_video
+from .video import check_video_frames, check_video_request, write_video
 from .trial import RecordWriteError, TrialConfig, run_trial
 
 
@@ -81,6 +81,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     for action in args.disable:
         if action not in names:
             raise UsageError(f"--disable: unknown action {shorten(repr(action))}; allowed: {', '.join(names)}")
+    if args.video:
+        try:
+            check_video_frames(scenario.duration_s if args.duration is None else args.duration, args.speed, args.fps)
+        except ValueError as err:
+            raise UsageError(str(err)) from None
 
     with tempfile.TemporaryDirectory(prefix="survival-") as scratch:
         record = args.record

@@ -35,7 +35,7 @@ from tqdm import tqdm  # noqa: E402
 from robot.errors import ScenarioError  # noqa: E402
 from robot.scenario import load_scenario  # noqa: E402
 
-from . import LAYOUTS  # noqa: E402
+from . import LAYOUTS, MAX_FRAMES  # noqa: E402
 from .checks import check_integer, check_number  # noqa: E402
 from .colours import channel_colour  # noqa: E402
 from .files import atomic_path  # noqa: E402
@@ -81,6 +81,16 @@ def check_video_options(speed: float, fps: int) -> None:
     (the checks of the ``--speed`` and ``--fps`` flags, `scenarios.options`)."""
     check_number(speed, "--speed", 0.0, MAX_SPEED, above=True)
     check_integer(fps, "--fps", 1, MAX_FPS)
+
+
+def check_video_frames(duration_s: float, speed: float, fps: int) -> None:
+    """ValueError naming the flags unless a video of ``duration_s`` of trial has at most
+    `scenarios.MAX_FRAMES` frames (`frame_count`, counted without building the number)."""
+    frames = max(duration_s, 0.0) * fps / speed
+    if not frames < MAX_FRAMES:  # frame_count is frames + 1
+        shown = f"{frame_count(duration_s, speed, fps)}" if math.isfinite(frames) else "too many"
+        raise ValueError(f"--speed, --fps: a video of {duration_s:g} s of trial at {fps} frames per {speed:g} s "
+                         f"would be {shown} frames, more than {MAX_FRAMES}: raise --speed or lower --fps")
 
 
 def check_video_request(path: str | Path | None, speed: float, fps: int) -> None:
@@ -310,6 +320,7 @@ def write_video(rec: Mapping, path: str | Path, speed: float = DEFAULT_SPEED, fp
     time_s = np.asarray(rec["time_s"])
     if len(time_s) == 0:
         raise ValueError("the recording holds no cycle: no video")
+    check_video_frames(float(time_s[-1]), speed, fps)
     n = frame_count(float(time_s[-1]), speed, fps)
     step = speed / fps
     renderer = FrameRenderer(rec, title)
