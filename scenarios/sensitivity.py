@@ -32,8 +32,9 @@ import numpy as np
 import yaml
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, parse_seeds, run
+from .cli import ArgumentParser, UsageError, check_plan_size, run
 from .files import repository_name, write_text
+from .options import add_integer, add_out, add_seed_count, add_seed_list, add_workers
 from .results import JsonlAppender
 from .protocols.study import read_plan, render_summary, run_variant, variant_parameters
 
@@ -107,6 +108,13 @@ def morris_points(trajectories: int, levels: int, seed: int = 1) -> np.ndarray:
     from SALib.sample import morris
 
     return morris.sample(morris_problem(), N=trajectories, num_levels=levels, seed=seed)
+
+
+def most_points(trajectories: int, only: str | None = None) -> int:
+    """An upper bound on the points a run has (before the base's values are known): every
+    OAT value and the base, and trajectories x (factors + 1) Morris points."""
+    oat = 1 + sum(len(values) for values in DISCRETE.values()) if only != "morris" else 0
+    return oat + (trajectories * (len(FACTORS) + 1) if only != "oat" else 0)
 
 
 def morris_variants(points: np.ndarray) -> dict:
@@ -236,26 +244,29 @@ def figure(morris: dict, path: Path) -> Path:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.sensitivity", description=__doc__.splitlines()[0])
-    parser.add_argument("--out", required=True)
+    add_out(parser, "output folder (plan.yaml, one subfolder per point, sensitivity.md)", required=True)
     parser.add_argument("--base", default=str(Path(__file__).resolve().parents[1] / "selection" / "parameters.yaml"),
                         help="the parameter set varied around (preset name or YAML file; default: the packaged one)")
-    parser.add_argument("--seeds", nargs="+", default=["1030-1033"])
-    parser.add_argument("--trajectories", type=int, default=2)
-    parser.add_argument("--levels", type=int, default=4)
-    parser.add_argument("--calibrate-seeds", type=int, default=4)
+    add_seed_list(parser, ["1030-1033"], help="exploration seeds (1000 and up; default 1030-1033)")
+    add_integer(parser, "--trajectories", 1, 100, 2, "Morris trajectories (default 2)")
+    add_integer(parser, "--levels", 2, 20, 4, "Morris grid levels (default 4)")
+    add_seed_count(parser, 4, "--calibrate-seeds", lo=0, help="a_ref calibration seeds per point, 0: the base's")
     parser.add_argument("--only", choices=("oat", "morris"), default=None)
-    parser.add_argument("--workers", type=int, default=None)
+    add_workers(parser)
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:
         import SALib  # noqa: F401  (an optional extra)
     except ImportError:
         raise UsageError("the Morris screening needs SALib: pip install '.[sensitivity]'") from None
-    seeds = parse_seeds(args.seeds)
+    seeds = args.seeds
     if min(seeds) < 1000:
         raise UsageError("--seeds: the sensitivity study runs on exploration seeds only (1000 and up)")
-    if not 1 <= args.trajectories <= 100 or not 2 <= args.levels <= 20:
-        raise UsageError("--trajectories must be in [1, 100] and --levels in [2, 20]")
+    points = most_points(args.trajectories, args.only)
+    check_plan_size(points * (len(seeds) * 2 * len(CONDITIONS) + args.calibrate_seeds),
+                    "--seeds, --trajectories, --calibrate-seeds",
+                    f"up to {points} points x ({len(seeds)} seeds x 2 models x {len(CONDITIONS)} conditions "
+                    f"+ {args.calibrate_seeds} calibration seeds)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seed_text = ",".join(str(s) for s in seeds)

@@ -38,16 +38,17 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from .cli import ArgumentParser, UsageError, run
+from .cli import ArgumentParser, UsageError, check_plan_size, run
 from .files import write_text
+from .options import add_out, add_workers
 from .protocols.study import read_plan, render_summary, run_variant, summarise_folder, variant_parameters
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.study", description=__doc__.splitlines()[0])
     parser.add_argument("plan", help="the study plan (YAML)")
-    parser.add_argument("--out", required=True, help="output folder (one subfolder per variant)")
-    parser.add_argument("--workers", type=int, default=None)
+    add_out(parser, "output folder (one subfolder per variant)", required=True)
+    add_workers(parser)
     parser.add_argument("--only", nargs="+", default=None, metavar="VARIANT", help="run only these variants")
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
@@ -60,6 +61,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         names = [n for n in names if n in args.only]
     for name in plan["variants"]:  # every variant's parameters are checked before anything runs
         variant_parameters(plan["base"], plan["variants"][name])
+    seeds, conditions = len(plan["seeds"]), len(plan["conditions"])
+    check_plan_size(len(names) * (seeds * conditions * 2 + plan["calibrate_seeds"]), f"{args.plan}, --only",
+                    f"{len(names)} variants x ({seeds} seeds x {conditions} conditions x 2 models + "
+                    f"{plan['calibrate_seeds']} calibration seeds)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()

@@ -22,12 +22,18 @@ import sys
 from typing import Sequence
 
 from .cli import ArgumentParser, UsageError, run
+from .options import add_integer, add_workers
 from .parallel import imap_unordered
 from .portable import environment
 from .results import MODELS, read_folder, read_manifest, without_wall_fields
+from .seeding import MAX_SEED
 from .sweep import TrialKey, run_one
 from .trace import first_difference
 from .version import __version__
+
+
+#: Most trials one verification reruns.
+MAX_SAMPLE = 10_000
 
 
 def comparable(record: dict) -> dict:
@@ -81,15 +87,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.verify", description=__doc__.splitlines()[0])
     parser.add_argument("folder", help="a results folder of the experiment runner (manifest.json, results.jsonl)")
     which = parser.add_mutually_exclusive_group()
-    which.add_argument("--sample", type=int, default=None, help="trials drawn at random (default 12)")
+    add_integer(which, "--sample", 1, MAX_SAMPLE, None, "trials drawn at random (default 12)")
     which.add_argument("--trials", nargs="+", metavar="COND:SEED:MODEL", help="these trials")
-    parser.add_argument("--pick-seed", type=int, default=0, help="seed of the random draw (default 0)")
-    parser.add_argument("--workers", type=int, default=None, help="processes (default: every core)")
+    add_integer(parser, "--pick-seed", 0, MAX_SEED, 0, "seed of the random draw (default 0)")
+    add_workers(parser)
     args = parser.parse_args(argv)
-    if args.sample is not None and not 1 <= args.sample <= 10_000:
-        raise UsageError(f"--sample: must be an integer in [1, 10000] (got {args.sample})")
-    if args.workers is not None and args.workers < 0:
-        raise UsageError(f"--workers: must be an integer >= 0 (0: every core) (got {args.workers})")
     try:
         manifest = read_manifest(args.folder)
     except ValueError as err:
@@ -114,7 +116,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("note: the folder was made with other packages: "
               + ", ".join(f"{k} {v}" for k, v in made.get("packages", {}).items() if env["packages"].get(k) != v))
     same = 0
-    for i, got in imap_unordered(_rerun, chosen, args.workers or None):
+    for i, got in imap_unordered(_rerun, chosen, args.workers):
         want = chosen[i]
         if isinstance(got, BaseException):
             print(f"{_trial_name(want)}: the rerun failed: {got.__class__.__name__}: {got}")
