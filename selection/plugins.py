@@ -15,15 +15,23 @@ The protocol (`selection.decision.Selector`), which every built-in selector foll
 
 A plug-in is imported by its path and checked on every call (`CheckedSelector`): a wrong
 shape, a NaN, a value out of range or an exception inside it is a `SelectorError` naming the
-selector and what it broke, instead of a trial that quietly goes wrong. Its import path and its
-module's ``__version__`` (or its distribution's version) are recorded with every trial and
-enter the sweep's fingerprints, so two versions of a model never share results.
+selector and what it broke, instead of a trial that quietly goes wrong.
+
+Its identity (`plugin_identity`) is recorded with every trial and enters the sweep's
+fingerprints, so two versions of a model never share results: its import path, its module's
+``__version__`` (or its distribution's version) and the SHA-256 of its source
+(`source_digest`), so that a plug-in edited between two runs is a new plug-in even when its
+version string did not change (or it has none).
 """
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import importlib.metadata
+import json
+import sys
+from pathlib import Path
 from typing import Any, Optional
 
 import numpy as np
@@ -60,9 +68,56 @@ def load_plugin(path: str) -> type:
     return cls
 
 
+def _module_file(name: str) -> Optional[Path]:
+    module = sys.modules.get(name)
+    file = getattr(module, "__file__", None)
+    return Path(file) if file else None
+
+
+def source_files(path: str) -> dict[str, Path]:
+    """The files whose content decides what the plug-in ``path`` computes, by a name that does
+    not depend on where the checkout lies: the file of the module named in the path, that of the
+    module defining the class (if it is another), and, when the named module belongs to a regular
+    package (one with an ``__init__.py``), every Python file of its top-level package (its helper
+    modules). Code outside these (another package it imports) is seen only through ``__version__``."""
+    module_name, _, class_name = path.partition(":")
+    module = importlib.import_module(module_name)
+    files: dict[str, Path] = {}
+    cls = getattr(module, class_name, None)
+    for name in (module_name, getattr(cls, "__module__", None)):
+        file = _module_file(name) if isinstance(name, str) else None
+        if file is not None:
+            files[name] = file
+    top = module_name.split(".")[0]
+    init = _module_file(top)
+    if init is not None and init.name == "__init__.py":
+        root = init.parent
+        for file in sorted(root.rglob("*.py")):
+            if "__pycache__" not in file.parts:
+                files[f"{top}/{file.relative_to(root).as_posix()}"] = file
+    return files
+
+
+def source_digest(path: str) -> Optional[str]:
+    """SHA-256 (hex) of the plug-in's source files (`source_files`), names and contents; None
+    if it has no file (a module made in memory). SelectorError if a file cannot be read."""
+    files = source_files(path)
+    if not files:
+        return None
+    contents = {}
+    for name, file in sorted(files.items()):
+        try:
+            contents[name] = hashlib.sha256(file.read_bytes()).hexdigest()
+        except OSError as err:
+            raise SelectorError(f"selector {path!r}: cannot read its source {file} ({err.strerror or err})") from None
+    return hashlib.sha256(json.dumps(contents, sort_keys=True).encode()).hexdigest()
+
+
 def plugin_identity(path: str) -> dict[str, Optional[str]]:
-    """What names a plug-in's code: its import path and version (the module's ``__version__``,
-    else its top-level distribution's version, else None)."""
+    """What names a plug-in's code: its import path, version (the module's ``__version__``,
+    else its top-level distribution's version, else None) and the hash of its source
+    (`source_digest`). A plug-in with neither a version nor a source file cannot be told
+    from an edited copy of itself: SelectorError."""
     module_name = path.partition(":")[0]
     module = importlib.import_module(module_name)
     version = getattr(module, "__version__", None)
@@ -71,7 +126,11 @@ def plugin_identity(path: str) -> dict[str, Optional[str]]:
             version = importlib.metadata.version(module_name.split(".")[0])
         except importlib.metadata.PackageNotFoundError:
             version = None
-    return {"path": path, "version": None if version is None else str(version)}
+    source = source_digest(path)
+    if source is None and version is None:
+        raise SelectorError(f"selector {path!r}: {module_name} has no source file and no __version__, so its "
+                            "results cannot be told from those of an edited copy; give the module a __version__")
+    return {"path": path, "version": None if version is None else str(version), "source": source}
 
 
 class CheckedSelector:

@@ -5,17 +5,21 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import uuid
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from robot.scenario import load_scenario
 from scenarios import LAYOUTS
+from scenarios.cli import run
+from scenarios.errors import SettingsMismatch
 from scenarios.experiment import main as experiment_main
 from scenarios.results import read_records
 from scenarios.sweep import make_plan
-from scenarios.trial import TrialConfig, run_trial
-from selection.plugins import SelectorError
+from scenarios.trial import TrialConfig, execute, run_trial
+from selection.plugins import SelectorError, plugin_identity
 
 ROOT = Path(__file__).resolve().parents[1]
 GREEDY = "tests.plugin_selectors:Greedy"
@@ -24,7 +28,9 @@ GREEDY = "tests.plugin_selectors:Greedy"
 def test_a_plugin_runs_a_trial_and_the_record_names_its_code():
     r = run_trial(TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), seed=1, selector=GREEDY, duration_s=30)).to_record()
     assert r["selector"] == GREEDY and r["cycles"] == 300
-    assert r["parameters"]["selector_identity"] == {"path": GREEDY, "version": "1.2.3"}
+    identity = r["parameters"]["selector_identity"]
+    assert identity == {"path": GREEDY, "version": "1.2.3", "source": plugin_identity(GREEDY)["source"]}
+    assert len(identity["source"]) == 64  # the SHA-256 of its source
     assert sum(v for k, v in r["action_share"].items() if k != "none") > 0.5  # it selected things
 
 
@@ -89,3 +95,57 @@ def test_exposure_and_calibration_take_a_plugin_robot_with_their_own_fingerprint
     run = subprocess.run([sys.executable, "-m", "scenarios.exposure", "1E1Ep", "--ship", "--selector", GREEDY],
                          capture_output=True, text=True, cwd=ROOT)
     assert run.returncode == 2 and "the CBG robot's" in run.stderr
+
+
+# -- a plug-in is its source (issue 18, item 5) -----------------------------------------------
+
+GREEDY_SOURCE = (Path(__file__).resolve().parent / "plugin_selectors.py").read_text()
+
+
+def _plugin_module(tmp_path, monkeypatch, text=GREEDY_SOURCE.replace('__version__ = "1.2.3"', "")):
+    """A plug-in module of its own (no __version__ unless ``text`` has one) on sys.path: its name."""
+    name = f"plug_{uuid.uuid4().hex[:10]}"
+    (tmp_path / f"{name}.py").write_text(text)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    return name, tmp_path / f"{name}.py"
+
+
+def test_a_plugin_without_version_edited_between_two_runs_is_not_reused(tmp_path, monkeypatch):
+    (tmp_path / "code").mkdir()
+    name, file = _plugin_module(tmp_path / "code", monkeypatch)
+    out = tmp_path / "out"
+    argv = ["--conditions", "1E1Ep", "--seeds", "0", "--duration", "2", "--selector", f"{name}:Greedy",
+            "--models", "NA", "--out", str(out), "--workers", "1", "--quiet", "--no-report"]
+    assert experiment_main(argv) == 0
+    assert plugin_identity(f"{name}:Greedy")["version"] is None
+    file.write_text(file.read_text().replace("saliences[winner] > 0", "saliences[winner] > 0.5"))
+    with pytest.raises(SettingsMismatch, match=r"selector_identity\.source"):
+        experiment_main(argv)  # before: "0 trials run, 1 reused", the stale result kept
+    assert len(read_records(out / "results.jsonl").records) == 1
+
+
+def test_the_plugins_fingerprint_follows_its_source_even_with_a_version(tmp_path, monkeypatch):
+    name, file = _plugin_module(tmp_path, monkeypatch, GREEDY_SOURCE)
+    before = make_plan(["1E1Ep"], [0], f"{name}:Greedy", 5.0, models=["NA"]).fingerprints
+    assert make_plan(["1E1Ep"], [0], f"{name}:Greedy", 5.0, models=["NA"]).fingerprints == before
+    file.write_text(file.read_text() + "\n# the same version string, other code\n")
+    assert make_plan(["1E1Ep"], [0], f"{name}:Greedy", 5.0, models=["NA"]).fingerprints != before
+
+
+def test_a_helper_module_of_the_plugins_package_is_part_of_its_source(tmp_path, monkeypatch):
+    package = f"plugpkg_{uuid.uuid4().hex[:10]}"
+    (tmp_path / package).mkdir()
+    (tmp_path / package / "__init__.py").write_text("")
+    (tmp_path / package / "helpers.py").write_text("THRESHOLD = 0.0\n")
+    (tmp_path / package / "model.py").write_text(
+        GREEDY_SOURCE.replace('__version__ = "1.2.3"', f"from {package}.helpers import THRESHOLD"))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    path = f"{package}.model:Greedy"
+    before = plugin_identity(path)["source"]
+    (tmp_path / package / "helpers.py").write_text("THRESHOLD = 0.5\n")
+    assert plugin_identity(path)["source"] != before
+
+
+def test_built_in_selectors_keep_their_settings_without_identity():
+    settings = make_plan(["1E1Ep"], [0], "cbg", 5.0, models=["NA"]).settings["conditions"]["1E1Ep"]
+    assert "selector_identity" not in settings
