@@ -15,7 +15,11 @@ The protocol (`selection.decision.Selector`), which every built-in selector foll
 
 A plug-in is imported by its path and checked on every call (`CheckedSelector`): a wrong
 shape, a NaN, a value out of range or an exception inside it is a `SelectorError` naming the
-selector and what it broke, instead of a trial that quietly goes wrong.
+selector and what it broke (one line), instead of a trial that quietly goes wrong. The
+`Decision` it returns is rebuilt and checked whole, however it was made. It gets its own copy
+of everything it is handed (saliences, percept, frontal-cortex input, constructor keywords),
+so that writing into them changes neither the recorded saliences nor what the arbitration sees;
+and the trial gets a copy of its feedback.
 
 Its identity (`plugin_identity`) is recorded with every trial and enters the sweep's
 fingerprints, so two versions of a model never share results: its import path, its module's
@@ -26,11 +30,13 @@ version string did not change (or it has none).
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import importlib
 import importlib.metadata
 import json
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Optional
 
@@ -42,6 +48,16 @@ from .params_io import ParameterError
 
 class SelectorError(ParameterError):
     """A plug-in selector could not be loaded, or broke the protocol (one line, naming it)."""
+
+    def __init__(self, message: str):
+        super().__init__(one_line(message))
+
+
+def one_line(text: str, limit: int = 300) -> str:
+    """``text`` with its whitespace runs (an array's repr, a traceback-like message) as single
+    spaces, cut to ``limit`` characters: a SelectorError is one line of a command's stderr."""
+    flat = " ".join(str(text).split())
+    return flat if len(flat) <= limit else flat[: limit - 1] + "…"
 
 
 def is_plugin(name: str) -> bool:
@@ -133,14 +149,24 @@ def plugin_identity(path: str) -> dict[str, Optional[str]]:
     return {"path": path, "version": None if version is None else str(version), "source": source}
 
 
+def own_percept(percept):
+    """A copy of ``percept`` for a plug-in: a frozen `robot.percept.Percept` of immutable numbers
+    and tuples but for its ``views`` mapping, which is copied."""
+    try:
+        return replace(percept, views=dict(percept.views))
+    except (TypeError, AttributeError):  # not a Percept (a hand-made stand-in): a deep copy
+        return copy.deepcopy(percept)
+
+
 class CheckedSelector:
-    """A plug-in selector with every call checked against the protocol (module docstring)."""
+    """A plug-in selector with every call checked against the protocol, handed its own copy of
+    every input (module docstring)."""
 
     def __init__(self, path: str, n_channels: int, **settings: Any):
         self.path, self.n_channels = path, int(n_channels)
         cls = load_plugin(path)
         try:
-            self.inner = cls(self.n_channels, **settings)
+            self.inner = cls(self.n_channels, **copy.deepcopy(settings))
         except Exception as err:
             raise SelectorError(f"selector {path!r}: {cls.__name__}({self.n_channels}) raised "
                                 f"{type(err).__name__}: {err}") from None
@@ -158,24 +184,38 @@ class CheckedSelector:
 
     @property
     def feedback(self) -> np.ndarray:
+        """A copy of the plug-in's FC_i (what it keeps changing stays its own)."""
         try:
-            value = np.asarray(self.inner.feedback, dtype=np.float64)
+            value = np.array(self.inner.feedback, dtype=np.float64)
         except Exception as err:
             raise self._fail(f"feedback raised or is not numbers ({type(err).__name__}: {err})") from None
         if value.shape != (self.n_channels,) or not np.isfinite(value).all():
-            raise self._fail(f"feedback must be {self.n_channels} finite numbers, got {value!r}"[:300])
+            raise self._fail(f"feedback must be {self.n_channels} finite numbers, got {value!r}")
         return value
 
     def decide(self, saliences, percept, fc_input=None) -> Decision:
+        """The plug-in's decision on copies of the inputs, rebuilt as a fresh checked `Decision`."""
+        mine = np.array(saliences, dtype=np.float64)
+        fc = None if fc_input is None else np.array(fc_input, dtype=np.float64)
         try:
-            decision = self.inner.decide(saliences, percept, fc_input=fc_input)
+            decision = self.inner.decide(mine, own_percept(percept), fc_input=fc)
         except Exception as err:
             raise self._fail(f"decide raised {type(err).__name__}: {err}") from None
+        return self._checked(decision)
+
+    def _checked(self, decision) -> Decision:
+        """``decision`` rebuilt through `Decision`'s own checks (a Decision altered after it was made,
+        or made without them, e.g. by `selection.decision.trusted_decision`) and checked against
+        the channel count: fresh read-only arrays that the plug-in does not hold."""
         if not isinstance(decision, Decision):
             raise self._fail(f"decide must return a selection.Decision, got {type(decision).__name__}")
         n = self.n_channels
-        if decision.efficiencies.shape != (n,):
-            raise self._fail(f"decide returned {decision.efficiencies.shape[0]} efficiencies for {n} channels")
-        if decision.gpi is not None and not np.isfinite(decision.gpi).all():
-            raise self._fail(f"decide returned a GPi that is not finite: {decision.gpi!r}"[:300])
-        return decision
+        try:
+            fresh = Decision(decision.gpi, decision.efficiencies, decision.active)
+        except Exception as err:
+            raise self._fail(f"decide returned a bad Decision ({str(err).removeprefix('Decision: ')})") from None
+        if fresh.efficiencies.shape != (n,):
+            raise self._fail(f"decide returned {fresh.efficiencies.shape[0]} efficiencies for {n} channels")
+        if fresh.gpi is not None and not np.isfinite(fresh.gpi).all():
+            raise self._fail(f"decide returned a GPi that is not finite: {fresh.gpi!r}")
+        return fresh

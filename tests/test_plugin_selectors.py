@@ -149,3 +149,45 @@ def test_a_helper_module_of_the_plugins_package_is_part_of_its_source(tmp_path, 
 def test_built_in_selectors_keep_their_settings_without_identity():
     settings = make_plan(["1E1Ep"], [0], "cbg", 5.0, models=["NA"]).settings["conditions"]["1E1Ep"]
     assert "selector_identity" not in settings
+
+
+# -- a plug-in gets its own copy of its inputs (issue 18, item 10) ------------------------------
+
+def test_a_plugin_that_writes_into_its_inputs_changes_nothing_of_the_trial():
+    scenario = load_scenario(LAYOUTS / "1E1Ep.yaml")
+    mine = execute(TrialConfig(scenario, seed=2, selector="tests.plugin_selectors:Scribbler", duration_s=15))
+    greedy = execute(TrialConfig(scenario, seed=2, selector=GREEDY, duration_s=15))
+    a, b = mine.recorder.arrays(), greedy.recorder.arrays()
+    assert a.keys() == b.keys()
+    for key in b:
+        assert np.array_equal(a[key], b[key], equal_nan=True), key  # gpi: NaN, Greedy has none
+    assert not np.all(a["saliences"] == 0.123)
+
+
+def test_a_plugin_that_changes_its_keywords_does_not_change_the_scenario(tmp_path):
+    path = "tests.plugin_selectors:KeepsItsKeywords"
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text("name: s\narena: {size: 15}\nresources: {random: {E: 1, Ep: 1}}\n"
+                        f"selectors: {{'{path}': {{weights: [1, 2]}}}}\n")
+    r = run_trial(TrialConfig(load_scenario(scenario), seed=0, selector=path, duration_s=1)).to_record()
+    assert r["parameters"]["selectors"][path] == {"weights": [1, 2]}
+
+
+# -- a broken Decision, however it was made, is one line naming the selector ----------------------
+
+@pytest.mark.parametrize("path, message", [
+    ("tests.plugin_selectors:AltersItsDecision",
+     "broke the protocol: decide returned a bad Decision (efficiencies (8,) and active (11,) must be 1-D arrays"),
+    ("tests.plugin_selectors:UncheckedNaN",
+     "broke the protocol: decide returned a bad Decision (efficiencies must lie in [0, 1], got [nan nan"),
+    ("tests.plugin_selectors:ShortGPi",
+     "broke the protocol: decide returned a bad Decision (gpi (3,) and efficiencies (8,) differ in shape)"),
+    ("tests.plugin_selectors:InitRaises", "InitRaises(8) raised RuntimeError: cannot build my model"),
+])
+def test_a_bad_decision_is_one_line_exit_2_from_a_command(path, message, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        run(__import__("scenarios.survival", fromlist=["main"]).main,
+            ["--scenario", "1E1Ep", "--selector", path, "--duration", "2"])
+    err = capsys.readouterr().err.splitlines()
+    assert exit_.value.code == 2 and len(err) == 1, err
+    assert err[0].startswith(f"error: selector '{path}'") and message in err[0], err
