@@ -4,6 +4,8 @@
   stderr, exit 2 (`USAGE_ERROR`), before anything is simulated;
 - a result computed but not saved (its file could not be written at the end): the result
   is printed first, then ``error: cannot write ...``, exit 1 (`OUTPUT_ERROR`);
+- a sweep every trial of which crashed (`SweepFailed`): one line naming errors.jsonl and the
+  first error, exit 2 if every crash was bad input (a plug-in breaking its protocol), else 1;
 - stdout closed early by the reader (``... | head``): no BrokenPipeError traceback; the
   rest of the output goes to /dev/null and the exit code is 141 (`BROKEN_PIPE`,
   128 + SIGPIPE, what a shell reports for a writer killed by the pipe), so a pipeline
@@ -24,7 +26,7 @@ from selection import ParameterError, load_parameters
 from selection.parameters import resolve_parameter_set
 
 from . import MAX_SEEDS
-from .errors import InputError, SweepWriteError  # SettingsMismatch is an InputError
+from .errors import InputError, SweepFailed, SweepWriteError  # SettingsMismatch is an InputError
 from .files import OutputPathError, check_output_file, check_output_folder
 from .lock import FolderBusy
 from .checks import check_conditions, check_duration, shorten  # value checks shared with plan files
@@ -104,6 +106,10 @@ def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None 
             sys.stdout.flush()
             print(f"error: {err}", file=sys.stderr)
             code = OUTPUT_ERROR
+        except SweepFailed as err:
+            sys.stdout.flush()
+            print(f"error: {err}", file=sys.stderr)
+            code = USAGE_ERROR if err.bad_input else OUTPUT_ERROR
         except KeyboardInterrupt:
             print("interrupted", file=sys.stderr)
             code = 130

@@ -17,3 +17,13 @@ class SettingsMismatch(InputError):
 
 class SweepWriteError(RuntimeError):
     """A finished trial's result could not be written; the sweep stopped, nothing is lost: exit 1."""
+
+
+class SweepFailed(RuntimeError):
+    """Every trial of a sweep crashed and none of its plan was there before: nothing to report
+    (one line naming errors.jsonl and the first error). Exit 2 when every crash was bad input
+    (``bad_input``: a plug-in that breaks its protocol, a bad scenario), else 1."""
+
+    def __init__(self, message: str, bad_input: bool = False):
+        super().__init__(message)
+        self.bad_input = bad_input

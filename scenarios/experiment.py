@@ -13,7 +13,8 @@ needs ``pip install .[distributed]``). A progress bar shows the time left.
 
 Every finished trial is appended at once, as one line, to ``OUT/results.jsonl``, with
 its parameters and seed; a trial that raises is appended to ``OUT/errors.jsonl`` and the
-rest go on. An interrupted run (Ctrl-C, kill -9) loses no finished trial: running the
+rest go on (if every one raised, the command ends with one line naming errors.jsonl and the
+first error: exit 2 when they were bad input, a plug-in breaking its protocol, else 1). An interrupted run (Ctrl-C, kill -9) loses no finished trial: running the
 same command again reads ``results.jsonl``, skips every trial already there and runs the
 others. A truncated last line (a kill during a write) is ignored and its trial rerun.
 At the end the report (``scenarios.report``) is written into OUT, and with ``--choice``

@@ -11,7 +11,9 @@ A sweep folder holds exactly one experiment:
 - ``results.jsonl`` gets one line per finished trial, appended as it finishes
   (`scenarios.results.JsonlAppender`). A trial is reused only when a valid record with its
   exact fingerprint is there; unusable lines are skipped and named in one warning.
-- ``errors.jsonl`` gets the trials that raised; the others go on.
+- ``errors.jsonl`` gets the trials that raised; the others go on. If every trial crashed and
+  the folder holds none of the plan's, the sweep ends with `SweepFailed` (one line naming
+  errors.jsonl and the first error), not with a report of nothing.
 - ``.lock`` keeps a second process out while a sweep runs (`scenarios.lock`).
 
 If a result cannot be written (a full disk, a folder made read-only), the sweep stops at
@@ -32,11 +34,13 @@ from typing import Iterator, Sequence
 
 from tqdm import tqdm
 
+from robot.errors import ScenarioError
+from robot.params import ParameterError
 from robot.scenario import Scenario, load_scenario
 from selection.plugins import is_plugin, plugin_identity
 
 from . import LAYOUTS
-from .errors import SettingsMismatch, SweepWriteError
+from .errors import InputError, SettingsMismatch, SweepFailed, SweepWriteError
 from .files import write_text
 from .fingerprint import describe_diff, diff, digest, plain, trial_fingerprint
 from .lock import FolderLock
@@ -118,13 +122,27 @@ def run_one(key: TrialKey) -> dict:
     return TrialRecord(key.condition, key.model, key.fingerprint, __version__, result).to_json()
 
 
+#: The errors that are bad input (a plug-in breaking its protocol is a ParameterError), not a bug.
+INPUT_ERRORS = (ScenarioError, ParameterError, InputError)
+
+
 def _guarded(key: TrialKey):
-    """Run a trial in a worker; a crash comes back as data, not as an exception."""
+    """Run a trial in a worker; a crash comes back as data, not as an exception (``bad_input``:
+    whether it was the input's fault, `INPUT_ERRORS`)."""
     try:
         return run_one(key)
     except Exception as err:  # reported and written to errors.jsonl; the sweep goes on
         return {"error": f"{err.__class__.__name__}: {err}", "traceback": traceback.format_exc(),
-                "key": key.__dict__}
+                "key": key.__dict__, "bad_input": isinstance(err, INPUT_ERRORS)}
+
+
+def _all_failed(out: Path, crashes: list[dict]) -> SweepFailed:
+    """The one line of a sweep none of whose trials finished."""
+    first = " ".join(crashes[0]["error"].split())
+    first = first if len(first) <= 200 else first[:199] + "…"
+    bad_input = all(c.get("bad_input") for c in crashes)
+    return SweepFailed(f"every one of the {len(crashes)} trials crashed, nothing to report (the first: {first}); "
+                       f"see {out / ERRORS}", bad_input)
 
 
 @dataclass(frozen=True)
@@ -258,7 +276,8 @@ def run_sweep(out: Path, the_plan: Plan, workers: int | None = None, scheduler: 
               command: Sequence[str] | None = None) -> dict:
     """Run every planned trial not yet in ``out``; return counts of what happened.
 
-    Raises `scenarios.lock.FolderBusy`, `SettingsMismatch` or `SweepWriteError`."""
+    Raises `scenarios.lock.FolderBusy`, `SettingsMismatch`, `SweepWriteError`, or `SweepFailed`
+    when every trial crashed and the folder holds none of the plan's (errors.jsonl is kept)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     warn = (lambda m: print(m, file=sys.stderr))
@@ -270,6 +289,7 @@ def run_sweep(out: Path, the_plan: Plan, workers: int | None = None, scheduler: 
         counts = {"planned": len(the_plan.keys), "reused": len(done), "ran": 0, "crashed": 0,
                   "set_aside": str(aside) if aside else None}
         started = time.time()
+        crashes: list[dict] = []
         if todo:
             workers = min(workers or default_workers(), len(todo))
             stream = _dask(todo, scheduler) if scheduler else _local(todo, workers)
@@ -289,6 +309,7 @@ def run_sweep(out: Path, the_plan: Plan, workers: int | None = None, scheduler: 
                                 "to resume") from None
                         if crashed:
                             counts["crashed"] += 1
+                            crashes.append(result)
                             bar.write(f"trial {key.condition} seed {key.seed} {key.model} crashed: {result['error']}")
                         else:
                             counts["ran"] += 1
@@ -297,6 +318,8 @@ def run_sweep(out: Path, the_plan: Plan, workers: int | None = None, scheduler: 
                 bar.close()
                 stream.close()
         counts["wall_s"] = time.time() - started
+    if crashes and not done and not counts["ran"]:
+        raise _all_failed(out, crashes)
     return counts
 
 

@@ -114,3 +114,23 @@ def test_a_dask_cluster_on_loopback_gives_the_same_results(tmp_path):
     local_results = _by_key(read_results(tmp_path / "local" / "results.jsonl"))
     assert set(dask_results) == set(plan(TINY["conditions"], 2, "cbg", 20.0))
     assert dask_results == local_results
+
+
+def test_a_sweep_every_trial_of_which_crashed_ends_with_one_line(tmp_path, monkeypatch, capsys):
+    """Not the report's traceback over an empty folder: one line naming errors.jsonl, exit 1 for a bug."""
+    from scenarios.cli import run
+    from scenarios.experiment import main
+
+    def broken(key):
+        raise RuntimeError("a bug\nover two lines")
+
+    monkeypatch.setattr(sweep_module, "run_one", broken)
+    with pytest.raises(SystemExit) as exit_:
+        run(main, ["--conditions", "1E1Ep", "--seeds", "0", "--duration", "2", "--models", "NA", "--out",
+                   str(tmp_path), "--workers", "1", "--quiet"])
+    err = capsys.readouterr().err.splitlines()
+    assert exit_.value.code == 1, err
+    assert err[-1] == (f"error: every one of the 1 trials crashed, nothing to report (the first: RuntimeError: a bug "
+                       f"over two lines); see {tmp_path / 'errors.jsonl'}")
+    assert len((tmp_path / "errors.jsonl").read_text().splitlines()) == 1
+    assert not (tmp_path / "table1.md").exists()

@@ -191,3 +191,17 @@ def test_a_bad_decision_is_one_line_exit_2_from_a_command(path, message, capsys)
     err = capsys.readouterr().err.splitlines()
     assert exit_.value.code == 2 and len(err) == 1, err
     assert err[0].startswith(f"error: selector '{path}'") and message in err[0], err
+
+
+def test_a_sweep_of_a_plugin_whose_constructor_raises_is_one_line_exit_2(tmp_path, capsys):
+    path = "tests.plugin_selectors:InitRaises"
+    with pytest.raises(SystemExit) as exit_:
+        run(experiment_main, ["--conditions", "1E1Ep", "--seeds", "0-1", "--duration", "2", "--selector", path,
+                              "--models", "NA", "--out", str(tmp_path), "--workers", "1", "--quiet"])
+    err = capsys.readouterr().err.splitlines()
+    assert exit_.value.code == 2, err
+    assert err[-1].startswith("error: every one of the 2 trials crashed, nothing to report (the first: "
+                              f"SelectorError: selector '{path}': InitRaises(8) raised RuntimeError: cannot build my "
+                              "model)"), err
+    assert err[-1].endswith(f"see {tmp_path / 'errors.jsonl'}") and "Traceback" not in "\n".join(err)
+    assert len((tmp_path / "errors.jsonl").read_text().splitlines()) == 2
