@@ -19,10 +19,14 @@ class Body:
         self.scenario, self.layout = scenario, layout
         self.world = World(scenario, layout, p.clocks, p.drive, gui=gui, solver_iterations=p.solver_iterations,
                            render_walls=p.render_walls)
-        self.senses = Senses(self.world, p.senses)
-        start = scenario.robot
-        self.metabolism = Metabolism(scenario.metabolism, start.E if E is None else E,
-                                     start.Ep if Ep is None else Ep)
+        try:  # the world's client is freed on every failure (a bad start state, the senses)
+            self.senses = Senses(self.world, p.senses)
+            start = scenario.robot
+            self.metabolism = Metabolism(scenario.metabolism, start.E if E is None else E,
+                                         start.Ep if Ep is None else Ep)
+        except BaseException:
+            self.world.close()
+            raise
 
     @property
     def robot(self):

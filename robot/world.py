@@ -4,7 +4,9 @@ Built from a :class:`~robot.scenario.Scenario` and a resolved
 :class:`~robot.scenario.Layout`. Every PyBullet call names this world's client id, so
 several worlds can live in one process (tests and sweeps rely on it). Headless
 (``DIRECT``) by default; ``gui=True`` opens Bullet's window for people at a screen
-(only one GUI client per process is possible; that is Bullet's limit).
+(only one GUI client per process is possible; that is Bullet's limit). Where that window
+cannot open (no display, `robot.display`) it is a RuntimeError before PyBullet is asked, which
+would end the interpreter; and a world that fails while being built frees its client.
 
 - Floor: an infinite collision plane whose only visual is a 2 cm box hidden under it.
   A body without a visual shape is drawn from its collision shape, and an infinite
@@ -27,6 +29,7 @@ import math
 from .bullet import pb
 
 from .clocks import Clocks
+from .display import display_problem
 from .drive import DifferentialDrive, DriveParams
 from .scenario import RESOURCE_COLOURS, Layout, Scenario
 
@@ -40,9 +43,20 @@ class World:
                  render_walls: bool = False):
         self.scenario, self.layout = scenario, layout
         self.clocks = clocks or Clocks()
+        self.client = -1
+        if gui and (problem := display_problem()) is not None:  # PyBullet would end the interpreter
+            raise RuntimeError(f"PyBullet's window cannot open: {problem}")
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
         if self.client < 0:
             raise RuntimeError("PyBullet could not open a client (a GUI needs a display)")
+        try:
+            self._build(scenario, layout, drive, gui, solver_iterations, render_walls)
+        except BaseException:  # the client is freed on every failure
+            self.close()
+            raise
+
+    def _build(self, scenario: Scenario, layout: Layout, drive: DriveParams | None, gui: bool,
+               solver_iterations: int, render_walls: bool) -> None:
         self.time_s = 0.0
         c = self.client
         pb.resetSimulation(physicsClientId=c)

@@ -21,11 +21,14 @@ Action modes (``action_mode``):
   run; ``info["gpi"]`` is None.
 - ``"saliences"``: ``Box(0, 1, (n_channels,))`` saliences handed to the selector (the CBG by
   default) in place of Eq. 1's: the selector still selects, its frontal cortex fed the same
-  vector, and the arbitration does the rest. Values are used as given (finite; the Box bounds
-  are the nominal range).
-- ``"agent"``: ``Discrete(1)``, the action is ignored and the robot's own mind acts (saliences,
-  selection, arbitration: `scenarios.agent.Agent.act`): the CBG robot driven through the
-  environment, which reproduces ``run_trial`` for the same seed.
+  vector, and the arbitration does the rest. The action must be exactly that: shape
+  ``(n_channels,)``, real numbers in [0, 1].
+- ``"agent"``: ``Discrete(1)``, the action (0, the space's one element) carries nothing and the
+  robot's own mind acts (saliences, selection, arbitration: `scenarios.agent.Agent.act`): the
+  CBG robot driven through the environment, which reproduces ``run_trial`` for the same seed.
+
+An action outside its space is a ValueError naming it and the allowed values, before anything
+of the episode changes.
 
 Observation (``Dict``; R = the table's resources, ("E", "Ep"), in that order; float32 unless said):
 
@@ -40,25 +43,42 @@ Observation (``Dict``; R = the table's resources, ("E", "Ep"), in that order; fl
 
 `step` returns ``(obs, reward, terminated, truncated, info)``: terminated when E reaches 0,
 truncated at the scenario's duration (or ``duration_s``). The reward is the survival time of the
-step (the cycle's ``decision_dt``, 0.1 s) unless ``reward`` is a callable ``reward(info) -> float``
-of the step's ``info``: ``E``, ``Ep`` (after the cycle), ``time_s`` (at its start), ``effect`` (the
-index of the channel that took effect, -1 for none), ``action`` (its name, or None), ``gpi``
-(the selector's GPi per channel, a copy, or None), ``alive``.
+step, ``info["lived_s"]``: the cycle's ``decision_dt`` (0.1 s), except on the step in which the
+robot dies, where it is the time from the step's start to the exact death time
+(`robot.metabolism.Metabolism.death_time`), so that the rewards of an episode add up to its
+survival time. A callable ``reward(info) -> float`` replaces it, of the step's ``info``: ``E``,
+``Ep`` (after the cycle), ``time_s`` (at its start), ``lived_s``, ``effect`` (the index of the
+channel that took effect, -1 for none), ``action`` (its name, or None), ``gpi`` (the selector's
+GPi per channel, a copy, or None), ``alive``.
 
-Other keywords: ``selector`` (a registered name), ``adaptive`` (model A), ``parameters`` (a
-parameter set), ``duration_s`` and the start state ``E``, ``Ep`` (default: the scenario's), as in
-`scenarios.trial.TrialConfig`.
+Other keywords: ``selector`` (a registered name or a plug-in), ``adaptive`` (True: model A,
+False: NA), ``parameters`` (a parameter set: a preset name or a YAML file), ``duration_s`` and the
+start state ``E``, ``Ep`` in [0, 1] (default: the scenario's), as in `scenarios.trial.TrialConfig`;
+``camera_image`` (True or False). Every argument is checked by the constructor: a bad one is a
+ValueError naming it and the allowed values.
+
+``reset(seed=s, options={"E": 0.3, "Ep": 0.8})``: ``options`` sets the start state of this
+episode only (either key, each in [0, 1]); any other key is a ValueError.
+
+A failed `reset` frees the PyBullet client it opened. An environment owns its client, which a
+copy would share: `copy.copy`, `copy.deepcopy` and `pickle` work before the first `reset` and
+after `close`, and raise TypeError mid-episode.
 
 ``render_mode="rgb_array"``: `render` returns the overhead view (`robot.frames.overhead_image`,
-with the robot's trail) above the camera strip (enlarged to the same width).
+with the robot's trail) above the camera strip (enlarged to the same width). ``"human"``:
+PyBullet's own window, listed in ``metadata["render_modes"]`` and accepted only where it can
+open (a display, `robot.display`); elsewhere the constructor raises ValueError (PyBullet itself
+would end the interpreter).
 """
 
 from __future__ import annotations
 
 import math
+import numbers
+import os
 from dataclasses import replace
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Mapping
 
 import cv2
 import numpy as np
@@ -70,12 +90,14 @@ try:
 except ImportError as err:  # pragma: no cover - depends on the installation
     raise ImportError("scenarios.gym_env needs gymnasium: pip install \".[gym]\"") from err
 
+from robot.display import display_problem
+from robot.errors import quote
 from robot.frames import enlarge, overhead_image
 from robot.scenario import Scenario, load_scenario
 from selection.decision import trusted_decision
 
 from . import LAYOUTS
-from .agent import scenario_channels, selector_of
+from .agent import scenario_channels, selection_parameters, selector_of
 from .arbitration import NONE
 from .trial import Trial, TrialConfig, build
 
@@ -85,6 +107,19 @@ ACTION_MODES = ("discrete", "saliences", "agent")
 #: "rgb_array": `render` returns the overhead view and camera strip; "human": PyBullet's own
 #: window (needs a display: under Xvfb for a headless machine), `render` follows the robot with it.
 RENDER_MODES = ("rgb_array", "human")
+#: The keys of `SurvivalEnv.reset`'s ``options``: the episode's start state.
+RESET_OPTIONS = ("E", "Ep")
+
+
+def render_modes() -> list[str]:
+    """The render modes that work here: "human" only where PyBullet's window can open."""
+    return [m for m in RENDER_MODES if m != "human" or display_problem() is None]
+
+
+def _flag(name: str, value, meaning: str) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name}: must be True or False ({meaning}), got {quote(value, 40)}")
+    return bool(value)
 
 
 def resolve_scenario(scenario: str | Path | Scenario) -> Scenario:
@@ -104,7 +139,7 @@ def resolve_scenario(scenario: str | Path | Scenario) -> Scenario:
 class SurvivalEnv(gymnasium.Env):
     """The survival task of Coninx, Guillot & Girard as a Gymnasium environment (module docstring)."""
 
-    metadata = {"render_modes": list(RENDER_MODES), "render_fps": 10}
+    metadata = {"render_modes": render_modes(), "render_fps": 10}
 
     def __init__(self, scenario: str | Path | Scenario = "4E1Ep", selector: str = "cbg", adaptive: bool = False,
                  action_mode: str = "discrete", render_mode: str | None = None, camera_image: bool = False,
@@ -113,16 +148,28 @@ class SurvivalEnv(gymnasium.Env):
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode: {action_mode!r} is not allowed; allowed: {', '.join(ACTION_MODES)}")
         if render_mode is not None and render_mode not in RENDER_MODES:
-            raise ValueError(f"render_mode: {render_mode!r} is not allowed; allowed: None, {', '.join(RENDER_MODES)}")
+            raise ValueError(f"render_mode: {quote(render_mode, 40)} is not allowed; allowed: None, "
+                             f"{', '.join(render_modes())}")
+        if render_mode == "human" and (problem := display_problem()) is not None:
+            raise ValueError(f"render_mode: 'human' needs PyBullet's window, which cannot open here ({problem}); "
+                             f"allowed here: None, {', '.join(render_modes())}")
         if reward is not None and not callable(reward):
             raise ValueError(f"reward: must be a callable reward(info) -> float, got {type(reward).__name__}")
+        adaptive = _flag("adaptive", adaptive, "True: model A, rho adapts; False: model NA")
+        camera_image = _flag("camera_image", camera_image, "whether the observation holds the camera image")
+        if parameters is not None and not isinstance(parameters, (str, os.PathLike)):
+            raise ValueError(f"parameters: must be None, a preset name or a YAML file, got {quote(parameters, 40)}")
         self.scenario = resolve_scenario(scenario)
         self.action_mode, self.render_mode, self.camera_image, self._reward = action_mode, render_mode, \
-            bool(camera_image), reward
-        # The config of every episode but its seed (checks the selector, the duration, the scenario's tables).
-        self._config = TrialConfig(self.scenario, seed=0, adaptive=bool(adaptive), selector=selector,
-                                   parameters=parameters, duration_s=duration_s, E=E, Ep=Ep)
+            camera_image, reward
+        # The config of every episode but its seed (checks the selector, the duration, E and Ep,
+        # the scenario's tables); the parameter set is loaded once here, so that a bad one is
+        # refused now rather than by every reset.
+        self._config = TrialConfig(self.scenario, seed=0, adaptive=adaptive, selector=selector,
+                                   parameters=None if parameters is None else str(parameters),
+                                   duration_s=duration_s, E=E, Ep=Ep)
         selector_of(self.scenario, selector)
+        selection_parameters(self.scenario, self._config.parameters)
         table = scenario_channels(self.scenario)
         self.channels: tuple[str, ...] = tuple(table.names)
         self.resources: tuple[str, ...] = tuple(table.resources)
@@ -158,23 +205,75 @@ class SurvivalEnv(gymnasium.Env):
 
     # -- episodes -------------------------------------------------------------------------
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
+    def reset(self, *, seed: int | None = None, options: Mapping | None = None):
         """A new episode: environment seed ``seed`` (as ``run_trial``'s), else one drawn from the
-        environment's generator (itself seeded by the last ``seed`` given)."""
+        environment's generator (itself seeded by the last ``seed`` given); ``options``: this
+        episode's start state (``E``, ``Ep``, module docstring). Bad options are a ValueError
+        before anything changes; a failure while building the episode frees its client."""
+        start = self._start_state(options)
         super().reset(seed=seed)
         trial_seed = seed if seed is not None else int(self.np_random.integers(0, 2**31 - 1))
         self._close_episode()
-        cfg = replace(self._config, seed=trial_seed, gui=self.render_mode == "human")
+        cfg = replace(self._config, seed=trial_seed, gui=self.render_mode == "human", **start)
         self.parts = parts = build(cfg)
-        self.trial = Trial(parts.body, parts.agent, parts.recorder, parts.stops)
-        self.seed_used = trial_seed
-        self._trail = []
+        try:
+            self.trial = Trial(parts.body, parts.agent, parts.recorder, parts.stops)
+            self.seed_used = trial_seed
+            self._trail = []
+            self._percept = self.trial.sense()
+            self._trail.append(parts.body.pose[:2])
+        except BaseException:
+            self._close_episode()
+            raise
         self._done = False
-        self._percept = self.trial.sense()
-        self._trail.append(parts.body.pose[:2])
         info = {"E": parts.body.metabolism.E, "Ep": parts.body.metabolism.Ep, "time_s": self._percept.time_s,
                 "seed": trial_seed}
         return self._observation(), info
+
+    def _start_state(self, options: Mapping | None) -> dict:
+        """``options`` checked: the start state it sets ({"E": ..., "Ep": ...}, either or none)."""
+        if options is None:
+            return {}
+        if not isinstance(options, Mapping):
+            raise ValueError(f"options: must be None or a mapping with keys among {', '.join(RESET_OPTIONS)}, "
+                             f"got {quote(options, 40)}")
+        unknown = [k for k in options if k not in RESET_OPTIONS]
+        if unknown:
+            raise ValueError(f"options: unknown key {quote(unknown[0], 40)}; allowed: {', '.join(RESET_OPTIONS)} "
+                             "(the episode's start state, each in [0, 1])")
+        start = dict(options)
+        try:
+            replace(self._config, **start)  # TrialConfig's own check of E and Ep
+        except ValueError as err:
+            raise ValueError(f"options: {err}") from None
+        return start
+
+    def _channel(self, action) -> int:
+        """A discrete action checked: an integer (not a bool) of the action space."""
+        n = self.action_space.n
+        value = action.item() if isinstance(action, np.ndarray) and action.shape == () else action
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) or not 0 <= value < n:
+            allowed = "0 (the robot's own mind acts)" if self.action_mode == "agent" else f"an integer in [0, {n})"
+            raise ValueError(f"action: {quote(action, 40)} is not allowed; allowed: {allowed}")
+        return int(value)
+
+    def _saliences(self, action) -> np.ndarray:
+        """A saliences action checked: exactly ``(n_channels,)`` real numbers in [0, 1], as float64."""
+        n = len(self.channels)
+        try:
+            s = np.asarray(action)
+        except Exception:  # an object numpy cannot hold
+            s = np.asarray(None)
+        if s.dtype.kind not in "iuf" or s.shape != (n,):
+            got = f"shape {s.shape} of {s.dtype}" if s.dtype.kind != "O" else quote(action, 40)
+            raise ValueError(f"action: saliences must be {n} finite numbers in [0, 1] (shape ({n},)), got {got}")
+        s = s.astype(np.float64)
+        bad = ~(np.isfinite(s) & (s >= 0.0) & (s <= 1.0))
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise ValueError(f"action: saliences must be {n} finite numbers in [0, 1], got {s[k]!r} for "
+                             f"{self.channels[k]}")
+        return s
 
     def step(self, action):
         if self.trial is None or self._done:
@@ -182,23 +281,24 @@ class SurvivalEnv(gymnasium.Env):
         trial, agent, percept = self.trial, self.parts.agent, self._percept
         mode = self.action_mode
         if mode == "agent":
+            self._channel(action)
             outcome = agent.act(percept)
         elif mode == "discrete":
-            if not self.action_space.contains(action):
-                raise ValueError(f"action: {action!r} is not allowed; allowed: an integer in [0, {self.action_space.n})")
+            channel = self._channel(action)
             full, _ = agent.saliences(percept)
-            e, active = self._lone[int(action)]
+            e, active = self._lone[channel]
             outcome = agent.take(trusted_decision(None, e.copy(), active.copy()), percept, full)
         else:
-            s = np.array(action, dtype=np.float64).reshape(-1)
-            if s.shape != (len(self.channels),) or not np.all(np.isfinite(s)):
-                raise ValueError(f"action: saliences must be {len(self.channels)} finite numbers, got {action!r}")
+            s = self._saliences(action)
             agent.saliences(percept)  # rho for the recorder, as in act
             outcome = agent.take(agent.select(s, s.copy(), percept), percept, s)
         time_s = percept.time_s
-        going = trial.live(percept, outcome)
         body = self.parts.body
+        started = body.metabolism.time_s
+        going = trial.live(percept, outcome)
         terminated = not body.alive
+        # the survival time of the step: all of it, or up to the exact death time within it
+        lived = self.dt if not terminated else min(self.dt, max(0.0, body.metabolism.death_time - started))
         truncated = False
         if going and not terminated:
             if trial.cycle >= trial.max_cycles:
@@ -212,12 +312,12 @@ class SurvivalEnv(gymnasium.Env):
             self._trail.append(body.pose[:2])
         decision = agent.last_decision
         effect = int(outcome.effect)
-        info = {"E": body.metabolism.E, "Ep": body.metabolism.Ep, "time_s": time_s,
+        info = {"E": body.metabolism.E, "Ep": body.metabolism.Ep, "time_s": time_s, "lived_s": lived,
                 "effect": effect,  # NONE (-1) when nothing took effect
                 "action": None if effect == NONE else self.channels[effect],
                 "gpi": None if decision.gpi is None else np.array(decision.gpi),
                 "alive": body.alive}
-        reward = self.dt if self._reward is None else float(self._reward(info))
+        reward = lived if self._reward is None else float(self._reward(info))
         return self._observation(), reward, terminated, truncated, info
 
     def _observation(self) -> dict[str, Any]:
@@ -266,6 +366,18 @@ class SurvivalEnv(gymnasium.Env):
     def close(self) -> None:
         self._close_episode()
         self._done = True
+
+    # -- copies ---------------------------------------------------------------------------
+
+    def __getstate__(self) -> dict:
+        """What `copy`, `copy.deepcopy` and `pickle` take: everything, outside an episode. Mid-episode
+        the environment holds a PyBullet client, which a copy would share (stepping the copy
+        would move this one, closing it would break it): TypeError."""
+        if self.parts is not None:
+            raise TypeError(f"{type(self).__name__} cannot be copied or pickled mid-episode: its world is a "
+                            "PyBullet client, which the copy would share; copy it before reset() or after "
+                            "close(), or make another environment with the same arguments")
+        return self.__dict__.copy()
 
 
 if ENV_ID not in gymnasium.registry:

@@ -188,6 +188,11 @@ class TrialConfig:
         d = self.duration_s
         if d is not None and (not is_real(d) or not 0.0 < d <= MAX_DURATION_S):  # also refuses NaN and inf
             raise ValueError(f"duration_s must be a number in (0, {MAX_DURATION_S:g}] s, got {d!r}")
+        for name in ("E", "Ep"):  # checked here, before a body (a PyBullet client) is built from them
+            value = getattr(self, name)
+            if value is not None and (not is_real(value) or not 0.0 <= value <= 1.0):
+                raise ValueError(f"{name} must be a number in [0, 1] or None (the scenario's start state), "
+                                 f"got {quote(value, 40)}")
 
 
 class RecordWriteError(OSError):

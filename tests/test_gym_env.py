@@ -99,7 +99,10 @@ def test_agent_mode_reproduces_run_trial_exactly():
         steps, total, done = steps + 1, total + reward, terminated or truncated
     assert terminated and not truncated and not info["alive"] and info["E"] == 0.0
     assert env.parts.body.metabolism.death_time == run.result.survival_time_s
-    assert steps == run.result.cycles and total == pytest.approx(steps * 0.1)
+    # the rewards add up to the survival time: the dying step pays only the time alive in it
+    assert steps == run.result.cycles and total == pytest.approx(run.result.survival_time_s, abs=1e-9)
+    assert 0.0 < reward == info["lived_s"] < 0.1
+    assert reward == pytest.approx(run.result.survival_time_s - info["time_s"], abs=1e-9)
     mine, theirs = env.parts.recorder.arrays(), run.recorder.arrays()
     assert mine.keys() == theirs.keys()
     for key in theirs:
@@ -161,7 +164,8 @@ def test_custom_reward_and_rendering():
 
 @pytest.mark.parametrize("kwargs, message", [
     ({"action_mode": "joystick"}, "action_mode: 'joystick' is not allowed; allowed: discrete, saliences, agent"),
-    ({"render_mode": "ansi"}, "render_mode: 'ansi' is not allowed; allowed: None, rgb_array, human"),
+    ({"render_mode": "ansi"}, "render_mode: 'ansi' is not allowed; allowed: None, "
+                              + ", ".join(SurvivalEnv.metadata["render_modes"])),
     ({"scenario": "5E5Ep"}, "scenario: no shipped layout '5E5Ep'; allowed: "),
     ({"reward": 1.0}, "reward: must be a callable"),
 ])
@@ -188,3 +192,146 @@ def test_the_human_mode_opens_pybullets_window_under_xvfb(tmp_path):
                          timeout=300, env={**os.environ, "PYTHONPATH": str(root)})
     assert run.returncode == 0, run.stderr[-1500:]
     assert "stepped 14.8" in run.stdout or "stepped 14.9" in run.stdout, run.stdout[-500:]
+
+
+# -- issue 18: the environment checks what it is given, frees its client, refuses to share it ------
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"E": 2}, "E must be a number in [0, 1] or None (the scenario's start state), got 2"),
+    ({"E": "x"}, "E must be a number in [0, 1] or None (the scenario's start state), got 'x'"),
+    ({"Ep": float("nan")}, "Ep must be a number in [0, 1] or None"),
+    ({"E": True}, "E must be a number in [0, 1] or None"),
+    ({"parameters": "bogus"}, "parameters 'bogus': neither a preset"),
+    ({"parameters": 5}, "parameters: must be None, a preset name or a YAML file, got 5"),
+    ({"adaptive": "no"}, "adaptive: must be True or False (True: model A, rho adapts; False: model NA), got 'no'"),
+    ({"camera_image": 1}, "camera_image: must be True or False"),
+    ({"selector": "nope"}, "unknown selector 'nope'; allowed: "),
+    ({"duration_s": -1}, "duration_s must be a number in (0, "),
+])
+def test_bad_constructor_arguments_are_refused_naming_them(kwargs, message):
+    with pytest.raises(ValueError) as err:
+        SurvivalEnv(**kwargs)
+    assert str(err.value).startswith(message) and "\n" not in str(err.value), str(err.value)
+
+
+def _client_ids():
+    """The id the next PyBullet client gets: it grows by one for every client ever leaked."""
+    import pybullet as pb
+
+    client = pb.connect(pb.DIRECT)
+    pb.disconnect(physicsClientId=client)
+    return client
+
+
+def test_a_failed_reset_frees_its_client(monkeypatch):
+    from robot import body as body_module
+
+    env = SurvivalEnv(duration_s=1.0)
+    before = _client_ids()
+
+    class Broken(body_module.Senses):
+        def __init__(self, *args, **kwargs):
+            raise RuntimeError("the camera broke")
+
+    monkeypatch.setattr(body_module, "Senses", Broken)
+    for _ in range(5):
+        with pytest.raises(RuntimeError, match="the camera broke"):
+            env.reset(seed=0)
+    with pytest.raises(ValueError, match="options: E must be a number in"):
+        env.reset(seed=0, options={"E": 2})
+    assert _client_ids() == before  # before: 5 clients leaked
+    monkeypatch.undo()
+    env.reset(seed=0)  # and the environment still works
+    env.close()
+
+
+def test_reset_options_set_the_start_state_of_that_episode_only():
+    env = SurvivalEnv(duration_s=1.0, E=0.9)
+    obs, info = env.reset(seed=0, options={"E": 0.1, "Ep": 0.7})
+    assert (info["E"], info["Ep"]) == (0.1, 0.7) and obs["E"][0] == np.float32(0.1)
+    assert env.reset(seed=0)[1]["E"] == 0.9  # the constructor's again
+    for options, message in [({"e": 0.1}, "options: unknown key 'e'; allowed: E, Ep"),
+                             ({"E": 1.5}, "options: E must be a number in [0, 1]"),
+                             ([("E", 0.1)], "options: must be None or a mapping with keys among E, Ep")]:
+        with pytest.raises(ValueError) as err:
+            env.reset(seed=0, options=options)
+        assert str(err.value).startswith(message), str(err.value)
+    env.close()
+
+
+@pytest.mark.parametrize("action", [np.zeros((2, 4)), np.full(8, -5.0), np.full(8, 1e6), np.zeros(9),
+                                    np.array(["a"] * 8), [0.5] * 7, None, 3])
+def test_a_saliences_action_outside_its_box_is_refused(action):
+    env = SurvivalEnv(action_mode="saliences", duration_s=1.0)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"^action: saliences must be 8 finite numbers in \[0, 1\]"):
+        env.step(action)
+    assert env.trial.cycle == 0  # nothing of the episode changed
+    env.step(np.full(8, 0.5))
+    env.close()
+
+
+@pytest.mark.parametrize("mode, action", [("discrete", 8), ("discrete", -1), ("discrete", True), ("discrete", 1.0),
+                                          ("discrete", "0"), ("agent", 1), ("agent", None)])
+def test_a_discrete_action_outside_its_space_is_refused(mode, action):
+    env = SurvivalEnv(action_mode=mode, duration_s=1.0)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"^action: .* is not allowed; allowed: "):
+        env.step(action)
+    assert env.trial.cycle == 0
+    env.step(np.int64(0))
+    env.close()
+
+
+def test_an_env_mid_episode_refuses_to_be_copied_and_copies_outside_one():
+    import copy
+    import pickle
+
+    env = SurvivalEnv(duration_s=2.0)
+    env.reset(seed=3)
+    for copier in (copy.copy, copy.deepcopy, pickle.dumps):
+        with pytest.raises(TypeError, match="cannot be copied or pickled mid-episode: its world is a PyBullet client"):
+            copier(env)
+    env.step(0)  # the original is untouched
+    env.close()
+    twin = copy.deepcopy(env)
+    clone = pickle.loads(pickle.dumps(env))
+    a, b, c = (e.reset(seed=4)[0] for e in (env, twin, clone))
+    assert _same(a, b) and _same(a, c)
+    assert len({e.parts.body.world.client for e in (env, twin, clone)}) == 3  # a client each
+    twin.close()
+    env.step(0)  # closing the copy leaves the original working
+    env.close()
+    clone.close()
+
+
+def test_human_mode_without_a_display_is_an_exception_not_the_end_of_the_interpreter():
+    root = Path(__file__).resolve().parents[1]
+    script = (
+        "from scenarios.gym_env import SurvivalEnv\n"
+        "print('modes', SurvivalEnv.metadata['render_modes'])\n"
+        "try:\n"
+        "    SurvivalEnv(render_mode='human', duration_s=1.0).reset(seed=0)\n"
+        "except ValueError as err:\n"
+        "    print('env:', err)\n"
+        "from robot.scenario import load_scenario\n"
+        "from robot.world import World\n"
+        "from scenarios import LAYOUTS\n"
+        "from scenarios.seeding import streams\n"
+        "s = load_scenario(LAYOUTS / '1E1Ep.yaml')\n"
+        "try:\n"
+        "    World(s, s.layout(streams(0).layout), gui=True)\n"
+        "except RuntimeError as err:\n"
+        "    print('world:', err)\n")
+    for display in (None, ":87"):  # none set, and one that is not there
+        env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+        if display is not None:
+            env["DISPLAY"] = display
+        run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=root, env=env,
+                             timeout=120)
+        assert run.returncode == 0, run.stderr[-800:]
+        lines = [line for line in run.stdout.splitlines() if not line.startswith("pybullet build")]
+        assert lines[0] == "modes ['rgb_array']"
+        assert lines[1].startswith("env: render_mode: 'human' needs PyBullet's window, which cannot open here "
+                                   "(no display: DISPLAY"), lines
+        assert lines[2].startswith("world: PyBullet's window cannot open: no display"), lines
