@@ -17,3 +17,14 @@ class SettingsMismatch(InputError):
 
 class SweepWriteError(RuntimeError):
     """A finished trial's result could not be written; the sweep stopped, nothing is lost: exit 1."""
+
+
+class ConditionsError(InputError):
+    """Conditions that cannot be planned together (one given twice, or scenarios whose own
+    ``selector:`` or ``duration_s:`` disagree), in one line. ``detail`` is the message without
+    its ``conditions:`` prefix, for a command line to put its flag's name before; ``setting``
+    names the scenario key that disagrees (None when a condition is given twice)."""
+
+    def __init__(self, detail: str, setting: str | None = None) -> None:
+        super().__init__(f"conditions: {detail}")
+        self.detail, self.setting = detail, setting

@@ -2,12 +2,15 @@
 
     python -m scenarios.experiment --conditions 1E1Ep 4E1Ep 1E4Ep --environments 50 \\
         --out results/table1 [--seeds 1000-1019 ...] [--parameters PRESET|FILE] [--workers N] \\
-        [--duration 1800] [--selector cbg] [--scheduler tcp://HOST:PORT] [--choice] [--no-report]
+        [--duration S] [--selector NAME] [--scheduler tcp://HOST:PORT] [--choice] [--no-report]
     python -m scenarios.experiment --conditions 1E1Ep 4E1Ep 1E4Ep --environments 50 --models NA \
         --selectors cbg gpr wta ite --out results/compare      (selectors side by side: compare.md)
 
 Every environment seed 0 .. N-1 (or those of ``--seeds``) of every condition runs twice on the same layout, with
-model NA (rho frozen) and model A (rho adapts). One process per trial (``--workers``,
+model NA (rho frozen) and model A (rho adapts). Each trial lasts the scenarios' own ``duration_s:`` and runs
+their own ``selector:`` (else the CBG) unless ``--duration`` / ``--selector`` set them for all; conditions
+whose own settings differ are refused, as is a condition given twice (by two spellings of one file, or two
+files of the same content: the same trials). One process per trial (``--workers``,
 default: every core), or the workers of a Dask distributed cluster (``--scheduler``,
 needs ``pip install .[distributed]``). A progress bar shows the time left.
 
@@ -39,6 +42,7 @@ from selection import SELECTORS
 
 from . import CONDITIONS
 from .checks import layout_names
+from .errors import ConditionsError
 from .cli import (ArgumentParser, UsageError, check_conditions, check_duration, check_output, check_parameters,
                   parse_seeds, run)
 from .flags import check_selector_flags
@@ -64,9 +68,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", required=True, help="output folder (results.jsonl, table1.*, figures)")
     parser.add_argument("--workers", type=int, default=None,
                         help="processes (default: every core; never more than the trials to run)")
-    parser.add_argument("--duration", type=float, default=1800.0, help="s per trial (default 1800)")
+    parser.add_argument("--duration", type=float, default=None,
+                        help="s per trial (default: the scenarios' own duration_s, 1800 for the shipped ones)")
     parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
-                        help=f"default: cbg; {', '.join(sorted(SELECTORS))} or a plug-in package.module:ClassName")
+                        help=f"default: the scenarios' own selector:, else cbg; {', '.join(sorted(SELECTORS))} "
+                             "or a plug-in package.module:ClassName")
     parser.add_argument("--selectors", nargs="+", default=None, metavar="SELECTOR",
                         help="run several selectors on the same environments and compare them (compare.md)")
     parser.add_argument("--models", nargs="+", default=None, metavar="MODEL", choices=list(MODELS),
@@ -82,8 +88,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     for condition in args.conditions:  # a shipped scenario's name, or a scenario file of one's own
         if not (condition.endswith((".yaml", ".yml")) and Path(condition).is_file()):
             check_conditions([condition], "--conditions", layout_names())
-    if len(set(args.conditions)) != len(args.conditions):
-        raise UsageError("--conditions: a condition is named twice")
     if args.seeds is not None and args.environments is not None:
         raise UsageError("--seeds and --environments both name the seeds: give one")
     if args.seeds is not None:
@@ -110,7 +114,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     check_output(args.out, "--out", folder=True)
     if args.selector is not None and args.selectors is not None:
         raise UsageError("--selector and --selectors both name the selector: give one")
-    selectors = args.selectors or [args.selector or "cbg"]
+    selectors = args.selectors or [args.selector]
     if len(set(selectors)) != len(selectors):
         raise UsageError("--selectors: a selector is named twice")
     models = args.models or list(MODELS)
@@ -118,8 +122,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError("--models: a model is named twice")
     if args.choice and len(selectors) > 1:
         raise UsageError("--choice runs the choice maps of one selector: give --selector, not --selectors")
-    the_plan = make_plan(args.conditions, seeds, selectors if len(selectors) > 1 else selectors[0], args.duration,
-                         args.parameters, models)
+    try:
+        the_plan = make_plan(args.conditions, seeds, selectors if len(selectors) > 1 else selectors[0],
+                             args.duration, args.parameters, models)
+    except ConditionsError as err:
+        flag = {"selector": "; --selector sets one for all", "duration_s": "; --duration sets one for all"}
+        raise UsageError(f"--conditions: {err.detail}{flag.get(err.setting, '')}") from None
     command = list(sys.argv[1:] if argv is None else argv)
 
     started = time.time()
@@ -135,8 +143,8 @@ def main(argv: Sequence[str] | None = None) -> int:
           f"{counts['crashed']} crashed (see {out / 'errors.jsonl'}); {counts['wall_s']:.0f} s")
     if args.choice:
         for label in ("rho0", *CONDITIONS):
-            s = choice_grid(out / "choice", label, rho_for(label, args.parameters), selector=selectors[0],
-                            workers=args.workers, parameters=args.parameters)
+            s = choice_grid(out / "choice", label, rho_for(label, args.parameters),
+                            selector=the_plan.settings["selector"], workers=args.workers, parameters=args.parameters)
             reused = " (reused: same fingerprint)" if s.get("reused") else ""
             print(f"choice after {label}: E chosen in {s['share_E']:.0%} of cells, Ep in {s['share_Ep']:.0%}{reused}")
     wall = time.time() - started

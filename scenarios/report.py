@@ -243,6 +243,19 @@ def _choice_summaries(out: Path, warn=None) -> list[dict]:
     return found
 
 
+def merged_conditions(settings: dict) -> list[tuple[str, str]]:
+    """Pairs (first, later) of the manifest's conditions with the same settings: their trials
+    have the same fingerprints, so the report counts them once, in one row. Plans made now
+    refuse such conditions (`scenarios.sweep.check_distinct`); a folder made before may hold them."""
+    first_of: dict[str, str] = {}
+    pairs = []
+    for condition, cond_settings in settings.get("conditions", {}).items():
+        first = first_of.setdefault(digest(cond_settings), condition)
+        if first != condition:
+            pairs.append((first, condition))
+    return pairs
+
+
 def build_report(out: Path, warn=lambda m: print(m, file=sys.stderr), echo=print) -> list[Path]:
     """Write table1.md/.csv, the figures and the claims scorecard (claims.md/.json) of a sweep folder
     (of a sweep that ran several selectors: the comparison, `scenarios.compare`).
@@ -254,6 +267,10 @@ def build_report(out: Path, warn=lambda m: print(m, file=sys.stderr), echo=print
     settings, records = planned_records(out, warn)
     if not records:
         raise ReportError(f"{out / RESULTS}: no finished trial of the planned settings to report")
+    for first, later in merged_conditions(settings):
+        if warn is not None:
+            warn(f"warning: {out / MANIFEST}: conditions {first!r} and {later!r} have the same settings, so the "
+                 "same trials: the report counts them once, in one row (rerun them as one condition)")
     if len(settings.get("selectors", ())) > 1:  # several selectors on the same environments: compare them
         return compare.write_comparison(out, records, settings)
     rows = summarise(records)

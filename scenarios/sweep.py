@@ -28,7 +28,7 @@ import time
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator, Sequence
+from typing import Iterator, Mapping, Sequence
 
 from tqdm import tqdm
 
@@ -36,14 +36,14 @@ from robot.scenario import Scenario, load_scenario
 from selection.plugins import is_plugin, plugin_identity
 
 from . import LAYOUTS
-from .errors import SettingsMismatch, SweepWriteError
+from .errors import ConditionsError, SettingsMismatch, SweepWriteError
 from .files import write_text
 from .fingerprint import describe_diff, diff, digest, plain, trial_fingerprint
 from .lock import FolderLock
 from .parallel import default_workers, imap_unordered
 from .portable import environment
 from .results import ERRORS, MANIFEST, MODELS, RESULTS, JsonlAppender, TrialRecord, read_folder, read_manifest
-from .agent import scenario_channels, selection_parameters
+from .agent import DEFAULT_SELECTOR, scenario_channels, selection_parameters, selector_of
 from .trial import TrialConfig, run_trial
 from .version import __version__
 
@@ -110,6 +110,52 @@ def condition_path(condition: str) -> Path:
     return LAYOUTS / f"{condition}.yaml"
 
 
+def check_distinct(conditions: Sequence[str], settings: Mapping[str, dict]) -> None:
+    """Refuse two of ``conditions`` whose ``settings`` (`condition_settings`) are the same:
+    one file under two spellings (``1E1Ep``, ``scenarios/layouts/1E1Ep.yaml``,
+    ``./scenarios/...``) or two files of the same content (whatever their ``name:``). Their
+    trials would have the same fingerprints: planned twice, run twice, and counted once in one
+    row of the report under either name. `ConditionsError` names both."""
+    first_of: dict[str, str] = {}
+    for c in conditions:
+        first = first_of.setdefault(digest(settings[c]), c)
+        if first == c and conditions.count(c) == 1:
+            continue
+        if first == c:
+            raise ConditionsError(f"{c!r} is named twice; give each condition once")
+        if condition_path(first).resolve() == condition_path(c).resolve():
+            raise ConditionsError(f"{first!r} and {c!r} name the same scenario file; give it once")
+        raise ConditionsError(f"{first!r} and {c!r} are scenarios of the same content, so the same trials "
+                              "(a row each would count them twice); give one of them")
+
+
+def run_settings(scenarios: Mapping[str, Scenario], selector: str | Sequence[str] | None = None,
+                 duration: float | None = None) -> tuple[str | Sequence[str], float]:
+    """The selector (or selectors) and duration with which trials of ``scenarios`` (condition
+    -> scenario) run: ``selector`` and ``duration`` when given (a flag, a plan's key), else
+    each scenario's own ``selector:`` (default cbg) and ``duration_s:``, which must then be
+    the same for every scenario (`ConditionsError` naming them and their values otherwise):
+    a scenario's own settings are never silently replaced by a command's defaults."""
+    def one(key: str, given, own, shown):
+        if given is not None:
+            return given
+        values = {c: own(s) for c, s in scenarios.items()}
+        distinct = list(dict.fromkeys(values.values()))
+        if len(distinct) > 1:
+            listed = ", ".join(f"{c} {shown(v)}" for c, v in values.items())
+            raise ConditionsError(f"the scenarios' own {key} differ ({listed}); set one for all", key)
+        return distinct[0] if distinct else None
+
+    chosen = one("selector", selector, selector_of, str)
+    length = one("duration_s", duration, lambda s: s.duration_s, lambda v: f"{v:g} s")
+    return (DEFAULT_SELECTOR if chosen is None else chosen,
+            _default_duration() if length is None else float(length))
+
+
+def _default_duration() -> float:
+    return Scenario.__dataclass_fields__["duration_s"].default
+
+
 def run_one(key: TrialKey) -> dict:
     """One trial of the sweep, as the line written to results.jsonl."""
     scenario = load_scenario(condition_path(key.condition))
@@ -139,16 +185,22 @@ class Plan:
         return [k.fingerprint for k in self.keys]
 
 
-def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str | Sequence[str] = "cbg",
-              duration: float = 1800.0, parameters: str | None = None,
+def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str | Sequence[str] | None = None,
+              duration: float | None = None, parameters: str | None = None,
               models: Sequence[str] = tuple(MODELS)) -> Plan:
     """The trials of ``conditions`` x ``seeds`` x selectors x ``models`` (default NA and A),
     each with its fingerprint, under the parameter set ``parameters`` (a preset name or YAML
     file; None: the packaged defaults). ``selector``: one name, or several to run every
-    selector on the same environments (a comparison, `scenarios.compare`).
+    selector on the same environments (a comparison, `scenarios.compare`); None: the
+    scenarios' own ``selector:`` (default cbg). ``duration``: s per trial; None: the
+    scenarios' own ``duration_s:`` (`run_settings`). The conditions must be distinct
+    scenarios (`check_distinct`); `ConditionsError` otherwise.
 
     One selector and both models give the settings an experiment has always had, so the
     fingerprints of folders made before comparisons existed still match."""
+    conditions = list(conditions)
+    scenarios = {c: load_scenario(condition_path(c)) for c in conditions}
+    selector, duration = run_settings(scenarios, selector, duration)
     selectors = [selector] if isinstance(selector, str) else list(selector)
     unknown = [m for m in models if m not in MODELS]
     if unknown or not models or len(set(models)) != len(models):
@@ -156,8 +208,9 @@ def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str | S
     if not selectors or len(set(selectors)) != len(selectors):
         raise ValueError(f"selectors must be distinct names, got {selectors}")
     ordered_models = [m for m in MODELS if m in models]
-    per_selector = {sel: {c: condition_settings(load_scenario(condition_path(c)), sel, duration, parameters)
-                          for c in conditions} for sel in selectors}
+    per_selector = {sel: {c: condition_settings(scenarios[c], sel, duration, parameters) for c in conditions}
+                    for sel in selectors}
+    check_distinct(conditions, per_selector[selectors[0]])
     keys = []
     for c in conditions:
         for sel in selectors:
