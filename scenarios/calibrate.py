@@ -1,11 +1,13 @@
 """Calibration: the reference availabilities of the adaptive motivation.
 
-    python -m scenarios.calibrate [--seeds 20] [--duration 1800] [--write] [--parameters SET]
+    python -m scenarios.calibrate [--seeds 20] [--duration S] [--write] [--parameters SET] [--reference FILE]
 
 The command line of `scenarios.protocols.calibration` (what is measured, and how it is
 cached, is described there). Prints the reference availabilities a_ref_E and a_ref_Ep; with
 ``--write`` writes them into ``selection/parameters.yaml`` in place (or into the
 ``--parameters`` file: ``--parameters`` calibrates the reference robot of another parameter set).
+The reference robot runs the reference scenario's own ``selector:`` (else the CBG) for its own
+``duration_s:`` (1800 s for the shipped 1E1Ep) unless ``--selector`` / ``--duration`` say otherwise.
 """
 
 from __future__ import annotations
@@ -26,14 +28,16 @@ from .protocols.calibration import REFERENCE, measure, write_references
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.calibrate", description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=20)
-    parser.add_argument("--duration", type=float, default=1800.0)
+    parser.add_argument("--duration", type=float, default=None,
+                        help="s per run (default: the reference scenario's duration_s, 1800 for 1E1Ep)")
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--write", action="store_true",
                         help="write the values into selection/parameters.yaml (or into the --parameters file)")
     parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
                         help="calibrate the reference robot of this parameter set (a preset name or a YAML file)")
-    parser.add_argument("--selector", default="cbg", metavar="NAME|MODULE:CLASS",
-                        help="the reference robot's selector (default cbg; a built-in name or a plug-in)")
+    parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
+                        help="the reference robot's selector (default: the reference scenario's selector:, else cbg; "
+                             "a built-in name or a plug-in)")
     parser.add_argument("--reference", default=REFERENCE, metavar="NAME|FILE",
                         help=f"the reference world (default {REFERENCE}): a shipped scenario or a scenario file")
     args = parser.parse_args(argv)

@@ -1,7 +1,7 @@
 """The behavioural choice test (Coninx et al., Figs. 5-6).
 
     python -m scenarios.choice_test --E 0.4 --Ep 0.7 [--exposure 1E1Ep|4E1Ep|1E4Ep] [--rho FILE]
-        [--seed 0] [--selector cbg] [--time-limit 60] [--json]
+        [--seed 0] [--selector NAME] [--time-limit S] [--json]
     python -m scenarios.choice_test --grid --exposure 4E1Ep [--step 0.1] [--out results/choice]
 
 The command line of `scenarios.protocols.choice` (the procedure is described there).
@@ -11,8 +11,10 @@ one Ep resource at equal distance, with its inner state set to (E, Ep) and its r
 the values reached after exposure to a condition (``--exposure``; see
 `scenarios.exposure`), or read from a file (``--rho``), or the initial rho0 (neither),
 and then frozen. It runs until it is on one resource (blob width 45 degrees) or until the
-time limit: the resource it is on is its choice ("none" at the limit). ``--grid`` runs
-every (E, Ep) cell of a grid and writes the Fig. 6 style map (PNG) and its data (CSV).
+time limit (default: the arena's ``duration_s:``): the resource it is on is its choice ("none"
+at the limit). The robot runs the arena's own ``selector:`` (else the CBG) unless ``--selector``
+says otherwise. ``--grid`` runs every (E, Ep) cell of a grid and writes the Fig. 6 style map (PNG)
+and its data (CSV).
 
 Every cell is run twice: in the arena as shipped (E on the left) and in its mirror image
 (`robot.scenario.mirrored`: E on the right). The chosen resource type is what counts; a
@@ -36,7 +38,7 @@ from selection import SELECTORS
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_duration, check_output, check_parameters, run
-from .agent import validate_scenario
+from .agent import selector_of, validate_scenario
 from .checks import scenario_file
 from .flags import check_selector_flags
 from .protocols.choice import ARENA, CellSetting, choice_grid, run_cell
@@ -52,8 +54,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
                         help="a choice arena of one's own: one E and one Ep resource (default: the shipped one)")
-    parser.add_argument("--selector", default="cbg", metavar="NAME|MODULE:CLASS",
-                        help=f"{', '.join(sorted(SELECTORS))} or a plug-in package.module:ClassName")
+    parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
+                        help=f"default: the arena's selector:, else cbg; {', '.join(sorted(SELECTORS))} "
+                             "or a plug-in package.module:ClassName")
     parser.add_argument("--time-limit", type=float, default=None, help="s (default: the arena's duration)")
     parser.add_argument("--grid", action="store_true", help="run the whole E x Ep grid")
     parser.add_argument("--step", type=float, default=0.1, help="grid step (default 0.1: 9 x 9 cells)")
@@ -90,6 +93,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError(f"--scenario: {arena_file}: a choice arena holds exactly one E and one Ep resource")
     mirrored(arena)  # every cell also runs in the mirror image: placed resources only (ScenarioError otherwise)
     time_limit = arena.duration_s if args.time_limit is None else args.time_limit
+    selector = selector_of(arena, args.selector)  # the arena's own unless the flag says otherwise
     if args.rho is not None:
         rho, label = load_rho_file(args.rho), Path(args.rho).stem
     else:
@@ -97,7 +101,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         rho = rho_for(label, args.parameters)
 
     if args.grid:
-        summary = choice_grid(Path(args.out), label, rho, args.step, args.seed, args.selector, time_limit,
+        summary = choice_grid(Path(args.out), label, rho, args.step, args.seed, selector, time_limit,
                               args.workers, parameters=args.parameters, arena=arena_file)
         if args.json:
             print(json.dumps(summary))
@@ -110,7 +114,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"  {f}")
         return 0
 
-    cell = run_cell(CellSetting(args.E, args.Ep, tuple(rho), args.seed, args.selector, time_limit,
+    cell = run_cell(CellSetting(args.E, args.Ep, tuple(rho), args.seed, selector, time_limit,
                                 args.parameters, str(arena_file))).to_record()
     cell["exposure"] = label
     if args.json:

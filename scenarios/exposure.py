@@ -1,10 +1,12 @@
 """rho after exposure to a condition, for the behavioural choice test (Coninx et al., Fig. 6).
 
-    python -m scenarios.exposure 4E1Ep [--seeds 6] [--duration 1800] [--parameters SET]
+    python -m scenarios.exposure 4E1Ep [--seeds 6] [--duration S] [--selector NAME] [--parameters SET]
     python -m scenarios.exposure --all --ship      (rewrites the packaged scenarios/rho/*.json)
 
 The command line of `scenarios.protocols.exposure` (what an exposure is, and how it is
-shipped, cached and fingerprinted, is described there).
+shipped, cached and fingerprinted, is described there). Each condition runs its own
+``selector:`` (else the CBG) for its own ``duration_s:`` unless ``--selector`` / ``--duration`` say
+otherwise.
 """
 
 from __future__ import annotations
@@ -14,7 +16,8 @@ from typing import Sequence
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_conditions, check_duration, check_parameters, check_seed_count, run
 from .flags import check_selector_flags
-from .protocols.exposure import DEFAULT_DURATION, DEFAULT_SEEDS, SHIPPED, compute, exposure_path, write_exposure
+from .protocols.exposure import DEFAULT_SEEDS, SHIPPED, compute, exposure_path, write_exposure
+from .sweep import own_settings
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -23,9 +26,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--all", action="store_true", help="all three conditions")
     parser.add_argument("--ship", action="store_true", help=f"write into {SHIPPED} (the packaged files)")
     parser.add_argument("--seeds", type=int, default=DEFAULT_SEEDS)
-    parser.add_argument("--duration", type=float, default=DEFAULT_DURATION)
-    parser.add_argument("--selector", default="cbg", metavar="NAME|MODULE:CLASS",
-                        help="the exposed robot's selector (default cbg; a built-in name or a plug-in)")
+    parser.add_argument("--duration", type=float, default=None,
+                        help="s per run (default: the condition's duration_s, 1800 for the paper's)")
+    parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
+                        help="the exposed robot's selector (default: the condition's selector:, else cbg; "
+                             "a built-in name or a plug-in)")
     parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
                         help="parameter set under the layouts' own overrides (a preset name or a YAML file)")
     args = parser.parse_args(argv)
@@ -37,7 +42,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     check_duration(args.duration, "--duration")
     check_parameters(args.parameters)
     check_selector_flags([args.selector])
-    if args.ship and args.selector != "cbg":
+    if args.ship and any(own_settings(c, args.selector)[0] != "cbg" for c in conditions):
         raise UsageError("--ship writes the packaged exposures, which are the CBG robot's: drop --selector or --ship")
     if args.ship and args.parameters is not None:
         raise UsageError("--ship writes the packaged exposures, which are those of the packaged parameters: "

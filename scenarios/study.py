@@ -8,7 +8,7 @@ experiment every variant runs::
     base: v0.2-table1             # a preset name or a YAML file (complete or partial)
     conditions: [1E1Ep, 4E1Ep, 1E4Ep]
     seeds: 1000-1009              # as --seeds: ranges and lists
-    duration_s: 1800
+    duration_s: 1800              # s per trial (default: the conditions' own duration_s)
     calibrate_seeds: 10           # re-measure a_ref for every variant (0: keep the base's)
     choice: [product-md]          # variants that also get the four mirrored choice maps
     variants:

@@ -152,6 +152,11 @@ def run_settings(scenarios: Mapping[str, Scenario], selector: str | Sequence[str
             _default_duration() if length is None else float(length))
 
 
+def own_settings(condition: str, selector: str | None = None, duration: float | None = None) -> tuple[str, float]:
+    """`run_settings` of one condition: ``selector`` and ``duration`` if given, else its own."""
+    return run_settings({condition: load_scenario(condition_path(condition))}, selector, duration)
+
+
 def _default_duration() -> float:
     return Scenario.__dataclass_fields__["duration_s"].default
 
@@ -229,7 +234,7 @@ def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str | S
     return Plan(settings, tuple(keys))
 
 
-def plan(conditions: Sequence[str], environments: int, selector: str = "cbg", duration: float = 1800.0
+def plan(conditions: Sequence[str], environments: int, selector: str | None = None, duration: float | None = None
          ) -> list[TrialKey]:
     """The planned trials for environment seeds 0 .. environments - 1."""
     return list(make_plan(conditions, range(environments), selector, duration).keys)
@@ -353,8 +358,8 @@ def run_sweep(out: Path, the_plan: Plan, workers: int | None = None, scheduler: 
     return counts
 
 
-def sweep(out: Path, conditions: Sequence[str], environments: int, selector: str = "cbg",
-          duration: float = 1800.0, workers: int | None = None, scheduler: str | None = None,
+def sweep(out: Path, conditions: Sequence[str], environments: int, selector: str | None = None,
+          duration: float | None = None, workers: int | None = None, scheduler: str | None = None,
           progress: bool = True, fresh: bool = False, wait: bool = False) -> dict:
     """`run_sweep` for environment seeds 0 .. environments - 1."""
     return run_sweep(out, make_plan(conditions, range(environments), selector, duration), workers, scheduler,

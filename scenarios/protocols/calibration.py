@@ -27,7 +27,7 @@ from ..cache import cache_dir, read_cached, write_cached
 from ..errors import InputError
 from ..files import write_text
 from ..fingerprint import digest
-from ..sweep import condition_path, condition_settings
+from ..sweep import condition_path, condition_settings, own_settings
 from .conditions import motivation_of, run_condition
 
 SEED_OFFSET = 100_000  # calibration seeds never coincide with the experiments' 0..N-1
@@ -44,20 +44,24 @@ def seeds_of(n: int) -> list[int]:
     return [SEED_OFFSET + k for k in range(n)]
 
 
-def fingerprint(seeds: int, duration: float, parameters: str | None = None, reference: str = REFERENCE,
-                selector: str = "cbg") -> str:
+def fingerprint(seeds: int, duration: float | None = None, parameters: str | None = None,
+                reference: str = REFERENCE, selector: str | None = None) -> str:
     """Digest of what decides a calibration (the motivation keys of `NOT_READ` left out);
-    ``reference``: the reference condition (a shipped name or a scenario file; its content counts)."""
+    ``reference``: the reference condition (a shipped name or a scenario file; its content
+    counts); ``duration`` and ``selector``: None for the reference's own (`own_settings`)."""
+    selector, duration = own_settings(reference, selector, duration)
     cond = condition_settings(load_scenario(condition_path(reference)), selector, duration, parameters)
     for key in NOT_READ:
         cond["selection"]["motivation"].pop(key)
     return digest({"kind": "calibration", "model": "NA", "condition": cond, "seeds": seeds_of(seeds)})
 
 
-def measure(seeds: int, duration: float, workers: int | None = None, reuse: bool = True,
-            parameters: str | None = None, reference: str = REFERENCE, selector: str = "cbg") -> dict:
+def measure(seeds: int, duration: float | None = None, workers: int | None = None, reuse: bool = True,
+            parameters: str | None = None, reference: str = REFERENCE, selector: str | None = None) -> dict:
     """The reference availabilities under the parameter set ``parameters``: cached under
-    their fingerprint, computed if need be."""
+    their fingerprint, computed if need be. ``duration`` and ``selector``: None for the
+    reference scenario's own ``duration_s:`` and ``selector:`` (else cbg)."""
+    selector, duration = own_settings(reference, selector, duration)
     fp = fingerprint(seeds, duration, parameters, reference, selector)
     path = cache_dir() / f"calibration-{fp}.json"
     cached = read_cached(path, fp) if reuse else None
@@ -80,7 +84,7 @@ def _measure(seeds: int, duration: float, workers: int | None, parameters: str |
         raise InputError(f"no {motivation.period_s:g} s period completed in {duration:g} s; use a longer duration")
     return {"a_ref_E": float(counts[:, 0].mean()), "a_ref_Ep": float(counts[:, 1].mean()),
             "periods": int(len(counts)), "sd_E": float(counts[:, 0].std()), "sd_Ep": float(counts[:, 1].std()),
-            "seeds": seeds_of(seeds), "duration_s": duration, "reference": reference,
+            "seeds": seeds_of(seeds), "duration_s": duration, "reference": reference, "selector": selector,
             "survived": int(sum(r.survived for r in results))}
 
 

@@ -33,7 +33,7 @@ from ..fingerprint import digest
 from ..figures import choice_map
 from ..parallel import run_all
 from ..results import ChoiceResult
-from ..sweep import condition_settings
+from ..sweep import condition_settings, run_settings
 from ..trial import OnResource, TrialConfig, execute
 
 ARENA = LAYOUTS / "choice.yaml"
@@ -147,13 +147,16 @@ def _files(out: Path, label: str) -> list[Path]:
 
 
 def choice_grid(out: Path, label: str, rho: Sequence[float], step: float = 0.1, seed: int = 0,
-                selector: str = "cbg", time_limit: float = 60.0, workers: int | None = None,
+                selector: str | None = None, time_limit: float | None = None, workers: int | None = None,
                 reuse: bool = True, parameters: str | None = None, arena: str | Path = ARENA) -> dict:
     """Run the grid for ``rho`` and write its map (PNG), data (CSV) and summary (JSON) into
     ``out`` as ``choice_<label>.*``; return the summary (shares of each choice, files).
+    ``selector`` and ``time_limit``: None for the arena's own ``selector:`` (else cbg) and
+    ``duration_s:`` (`scenarios.sweep.run_settings`).
 
     With ``reuse``, a map already in ``out`` whose fingerprint matches is returned as it is
     (``"reused": True``) instead of being run again."""
+    selector, time_limit = run_settings({str(arena): load_scenario(arena)}, selector, time_limit)
     fp = grid_fingerprint(rho, step, seed, selector, time_limit, parameters, arena)
     csv_path, png, meta_path = _files(Path(out), label)
     if reuse and csv_path.exists() and png.exists():

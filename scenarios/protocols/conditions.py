@@ -13,11 +13,12 @@ from ..results import TrialRecord, TrialResult
 from ..sweep import make_plan, run_one
 
 
-def run_condition(condition: str, seeds: Sequence[int], model: str, duration: float,
-                  parameters: str | None = None, selector: str = "cbg", workers: int | None = None
+def run_condition(condition: str, seeds: Sequence[int], model: str, duration: float | None = None,
+                  parameters: str | None = None, selector: str | None = None, workers: int | None = None
                   ) -> list[TrialResult]:
     """The results of model ``model`` ("NA" or "A") in ``condition`` for each environment
-    seed (in seed order), under the parameter set ``parameters``."""
+    seed (in seed order), under the parameter set ``parameters``; ``selector`` and
+    ``duration``: None for the scenario's own (`scenarios.sweep.own_settings`)."""
     keys = [k for k in make_plan([condition], list(seeds), selector, duration, parameters).keys if k.model == model]
     return [TrialRecord.from_json(r).result for r in run_all(run_one, keys, workers)]
 

@@ -41,35 +41,38 @@ from .. import CONDITIONS
 from ..cache import cache_dir, read_cached, write_cached
 from ..errors import InputError
 from ..fingerprint import digest
-from ..sweep import condition_path, condition_settings
+from ..sweep import condition_path, condition_settings, own_settings
 from .conditions import motivation_of, run_condition
 
 SHIPPED = Path(__file__).resolve().parents[1] / "rho"
 SEED_BASE = 200_000
 DEFAULT_SEEDS = 6
-DEFAULT_DURATION = 1800.0
 
 
 def seeds_of(n: int) -> list[int]:
     return [SEED_BASE + k for k in range(n)]
 
 
-def settings(condition: str, seeds: int, duration: float, parameters: str | None = None,
-             selector: str = "cbg") -> dict:
-    """Everything that decides an exposure's rho (its fingerprint is the digest of this)."""
+def settings(condition: str, seeds: int, duration: float | None = None, parameters: str | None = None,
+             selector: str | None = None) -> dict:
+    """Everything that decides an exposure's rho (its fingerprint is the digest of this);
+    ``duration`` and ``selector``: None for the condition's own (`own_settings`)."""
+    selector, duration = own_settings(condition, selector, duration)
     return {"kind": "exposure", "model": "A", "seeds": seeds_of(seeds),
             "condition": condition_settings(load_scenario(condition_path(condition)), selector, duration, parameters)}
 
 
-def fingerprint(condition: str, seeds: int, duration: float, parameters: str | None = None,
-                selector: str = "cbg") -> str:
+def fingerprint(condition: str, seeds: int, duration: float | None = None, parameters: str | None = None,
+                selector: str | None = None) -> str:
     return digest(settings(condition, seeds, duration, parameters, selector))
 
 
-def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
-            workers: int | None = None, parameters: str | None = None, selector: str = "cbg") -> dict:
-    """Run the exposure: model A in ``seeds`` environments (the ``selector`` robot; the CBG by
-    default); the mean final rho and a_E, a_Ep."""
+def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float | None = None,
+            workers: int | None = None, parameters: str | None = None, selector: str | None = None) -> dict:
+    """Run the exposure: model A in ``seeds`` environments (the ``selector`` robot; default:
+    the condition's own ``selector:``, else the CBG) for ``duration`` s (default: the
+    condition's own ``duration_s:``); the mean final rho and a_E, a_Ep."""
+    selector, duration = own_settings(condition, selector, duration)
     results = run_condition(condition, seeds_of(seeds), "A", duration, parameters, selector, workers)
     rho = np.mean([[r.final["rho"][a] for a in ACTIONS] for r in results], axis=0)
     return {
@@ -121,12 +124,13 @@ def stored_problem(data: dict, motivation: MotivationParams | None = None) -> st
     return rho_problem(rho, motivation_of() if motivation is None else motivation)
 
 
-def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
+def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float | None = None,
                  quiet: bool = False, parameters: str | None = None) -> dict:
     """The stored or cached exposure for ``condition`` under the parameter set
-    ``parameters``, computed (and cached) if need be."""
+    ``parameters``, computed (and cached) if need be (``duration``: None for the condition's own)."""
     if condition not in CONDITIONS:
         raise InputError(f"unknown condition {condition!r}; allowed: {', '.join(CONDITIONS)}")
+    _, duration = own_settings(condition, None, duration)
     fp = fingerprint(condition, seeds, duration, parameters)
     cached = cache_dir() / f"rho-{condition}-{fp}.json"
     motivation = motivation_of(parameters)

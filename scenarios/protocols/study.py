@@ -18,6 +18,7 @@ from typing import Any, Mapping, Sequence
 
 import yaml
 
+from robot.scenario import load_scenario
 from robot.strict_yaml import load as strict_load
 from robot.strict_yaml import read_text
 from selection import ParameterError, load_parameters
@@ -27,13 +28,13 @@ from .. import CONDITIONS
 from . import calibration as calibration_protocol
 from ..claims import groups, mean_share
 from ..checks import check_conditions, check_duration
-from ..errors import InputError
+from ..errors import ConditionsError, InputError
 from ..seeding import parse_seeds
 from .choice import choice_grid
 from .exposure import rho_for
 from ..files import write_text
 from ..report import build_report, planned_records
-from ..sweep import make_plan, run_sweep
+from ..sweep import condition_path, make_plan, run_settings, run_sweep
 
 PLAN_KEYS = ("base", "conditions", "seeds", "duration_s", "calibrate_seeds", "choice", "variants", "note")
 CHOICE_LABELS = ("rho0", *CONDITIONS)
@@ -77,7 +78,12 @@ def read_plan(path: Path) -> dict:
     conditions = data.get("conditions", list(CONDITIONS))
     check_conditions(conditions, f"{path}: conditions")
     seeds = parse_seeds([str(data["seeds"])], f"{path}: seeds")
-    duration = check_duration(data.get("duration_s", 1800.0), f"{path}: duration_s")
+    duration = check_duration(data.get("duration_s"), f"{path}: duration_s")
+    try:  # the conditions' own selector: and duration_s: unless the plan sets the duration
+        selector, duration = run_settings({c: load_scenario(condition_path(c)) for c in conditions}, None, duration)
+    except ConditionsError as err:
+        hint = "; duration_s sets one for all" if err.setting == "duration_s" else ""
+        raise InputError(f"{path}: conditions: {err.detail}{hint}") from None
     calibrate = data.get("calibrate_seeds", 0)
     if isinstance(calibrate, bool) or not isinstance(calibrate, int) or not 0 <= calibrate <= 1000:
         raise InputError(f"{path}: calibrate_seeds: must be an integer in [0, 1000]")
@@ -88,7 +94,7 @@ def read_plan(path: Path) -> dict:
         base = resolve_parameter_set(data["base"])
     except ParameterError as err:
         raise InputError(f"{path}: base: {err}") from None
-    return {"base": base, "conditions": list(conditions), "seeds": seeds, "duration_s": duration,
+    return {"base": base, "conditions": list(conditions), "seeds": seeds, "duration_s": duration, "selector": selector,
             "calibrate_seeds": calibrate, "choice": list(choice), "note": data.get("note", ""),
             "variants": {name: changes or {} for name, changes in variants.items()}}
 
@@ -126,13 +132,13 @@ def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress:
         # measure the reference robot of these parameters (its a_ref are outputs, not inputs)
         write_parameters(params_path, params, header)
         calibration = calibration_protocol.measure(plan["calibrate_seeds"], plan["duration_s"], workers,
-                                        parameters=str(params_path))
+                                                   parameters=str(params_path), selector=plan["selector"])
         params["motivation"]["a_ref_E"] = round(calibration["a_ref_E"], 4)
         params["motivation"]["a_ref_Ep"] = round(calibration["a_ref_Ep"], 4)
         header += (f"# a_ref_E, a_ref_Ep measured by scenarios.calibrate on this variant's reference robot "
                    f"({plan['calibrate_seeds']} seeds from {calibration_protocol.SEED_OFFSET}, {plan['duration_s']:g} s)\n")
     write_parameters(params_path, params, header)
-    the_plan = make_plan(plan["conditions"], plan["seeds"], "cbg", plan["duration_s"], str(params_path))
+    the_plan = make_plan(plan["conditions"], plan["seeds"], plan["selector"], plan["duration_s"], str(params_path))
     log(f"[{name}] {len(the_plan.keys)} trials")
     counts = run_sweep(folder, the_plan, workers, progress=progress, command=["study", name])
     choice = []
