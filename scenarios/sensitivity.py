@@ -23,6 +23,7 @@ factor; and the OAT table (each option's verdicts and outcomes beside the base's
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -31,11 +32,13 @@ from typing import Sequence
 import numpy as np
 import yaml
 
+from selection.parameters import PRESETS
+
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, parse_seeds, run
 from .files import repository_name, write_text
 from .results import JsonlAppender
-from .protocols.study import read_plan, render_summary, run_variant, variant_parameters
+from .protocols.study import check_plan, render_summary, run_variant, variant_parameters
 
 #: Discrete options and their values (section, key) -> values; the base's own value is skipped.
 DISCRETE = {
@@ -257,9 +260,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not 1 <= args.trajectories <= 100 or not 2 <= args.levels <= 20:
         raise UsageError("--trajectories must be in [1, 100] and --levels in [2, 20]")
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     seed_text = ",".join(str(s) for s in seeds)
-    probe = read_plan(_write_plan(out, args.base, seed_text, args.calibrate_seeds, {"base": {}}))
+    # the plan is checked whole before anything is written; what the flags gave is named by the flag
+    where = plan_places(out / "plan.yaml")
+    probe = check_plan(plan_data(args.base, seed_text, args.calibrate_seeds, {"base": {}}), where, Path.cwd())
     base_params = variant_parameters(probe["base"], {})
     points = morris_points(args.trajectories, args.levels)
     variants = {}
@@ -267,9 +271,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         variants.update(oat_variants(base_params))
     if args.only != "oat":
         variants.update(morris_variants(points))
-    plan = read_plan(_write_plan(out, args.base, seed_text, args.calibrate_seeds, variants))
-    for name in variants:  # every point's parameters are checked before anything runs
-        variant_parameters(plan["base"], variants[name])
+    plan = check_plan(plan_data(args.base, seed_text, args.calibrate_seeds, variants), where, Path.cwd())
+    out.mkdir(parents=True, exist_ok=True)
+    write_plan(out, plan)
     np.savetxt(out / "morris_points.csv", points, delimiter=",", header=",".join(FACTORS), comments="")
     started = time.time()
     rows = {}
@@ -300,14 +304,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
-def _write_plan(out: Path, base: str, seeds: str, calibrate_seeds: int, variants: dict) -> Path:
-    path = out / "plan.yaml"
-    data = {"base": base, "conditions": list(CONDITIONS), "seeds": seeds, "duration_s": 1800.0,
+#: The flags a sensitivity study makes its plan's keys from, named in messages about those keys.
+PLAN_FLAGS = {"base": "--base", "seeds": "--seeds", "calibrate_seeds": "--calibrate-seeds"}
+
+
+def plan_places(path: Path):
+    """What a message about a key of the plan begins with: the flag it came from, else the plan file's key."""
+    return lambda key: PLAN_FLAGS.get(key) or (f"{path}: {key}" if key else str(path))
+
+
+def plan_data(base: str, seeds: str, calibrate_seeds: int, variants: dict) -> dict:
+    """The study plan (`scenarios.study`) of the sensitivity study's points."""
+    return {"base": base, "conditions": list(CONDITIONS), "seeds": seeds, "duration_s": 1800.0,
             "calibrate_seeds": calibrate_seeds, "choice": [],
             "note": "Written by scenarios.sensitivity: the one-at-a-time variants and the Morris points.",
             "variants": variants}
-    write_text(path, yaml.safe_dump(data, sort_keys=False))
-    return path
+
+
+def write_plan(out: Path, plan: dict) -> Path:
+    """``OUT/plan.yaml``: the checked plan as a study plan of its own (its base a preset's
+    name, or the file relative to OUT, as a plan's ``base:`` is read)."""
+    base = plan["base"]
+    name = base.stem if base.parent.resolve() == PRESETS.resolve() else os.path.relpath(base.resolve(), out.resolve())
+    data = plan_data(name, ",".join(map(str, plan["seeds"])), plan["calibrate_seeds"], plan["variants"])
+    return write_text(out / "plan.yaml", yaml.safe_dump(data, sort_keys=False))
 
 
 if __name__ == "__main__":

@@ -5,9 +5,9 @@
 The plan (a YAML file) names a base parameter set, the variants as changes to it, and the
 experiment every variant runs::
 
-    base: v0.2-table1             # a preset name or a YAML file (complete or partial)
+    base: v0.2-table1             # a preset name or a YAML file (complete or partial), relative to the plan
     conditions: [1E1Ep, 4E1Ep, 1E4Ep]
-    seeds: 1000-1009              # as --seeds: ranges and lists
+    seeds: 1000-1009              # as --seeds: ranges and lists; or a YAML list, [1000, 1003-1005]
     duration_s: 1800              # s per trial (default: the conditions' own duration_s)
     calibrate_seeds: 10           # re-measure a_ref for every variant (0: keep the base's)
     choice: [product-md]          # variants that also get the four mirrored choice maps
@@ -27,6 +27,12 @@ For each variant, in ``OUT/<variant>/``:
 
 Then ``OUT/summary.md`` and ``OUT/summary.json`` put every variant's verdicts and main
 figures side by side. Interrupting loses no finished trial: the same command resumes.
+
+The whole plan is checked before anything runs (every key, every variant's parameters).
+Each variant's row is kept in ``OUT/<variant>/row.json`` under the fingerprint of what made
+it (its complete parameters, the conditions' settings, seeds, duration, calibration, choice
+maps, project version). A variant not run this time (``--only``) is summarised only from a
+row this plan would make: a folder left by another plan is named and left out, never mixed in.
 The procedure is `scenarios.protocols.study`; this module is its command line.
 """
 
@@ -40,7 +46,7 @@ from typing import Sequence
 
 from .cli import ArgumentParser, UsageError, run
 from .files import write_text
-from .protocols.study import read_plan, render_summary, run_variant, summarise_folder, variant_parameters
+from .protocols.study import read_plan, render_summary, reused_row, run_variant, variant_fingerprint
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -58,23 +64,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         if missing:
             raise UsageError(f"--only: no variant {missing[0]!r}; the plan has {', '.join(names)}")
         names = [n for n in names if n in args.only]
-    for name in plan["variants"]:  # every variant's parameters are checked before anything runs
-        variant_parameters(plan["base"], plan["variants"][name])
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
-    rows = []
+    rows, left_out = [], []
     for name in plan["variants"]:
         if name in names:
             rows.append(run_variant(out, name, plan, args.workers, not args.quiet,
                                     log=lambda m: print(m, file=sys.stderr)))
-        elif (out / name / "claims.json").exists():  # summarised from what an earlier run left
-            rows.append(summarise_folder(out / name, name, plan["variants"][name]))
+            continue
+        row = reused_row(out / name, variant_fingerprint(plan, name))  # only a row this plan would make
+        if row is not None:
+            rows.append(row)
+        elif (out / name).exists():
+            left_out.append(name)
+    if left_out:
+        print(f"warning: left out of the summary: {', '.join(left_out)} (their folders in {out} hold another "
+              f"plan's results, or predate fingerprinted study rows); run them with --only {' '.join(left_out)} "
+              "(trials of the same settings are reused)", file=sys.stderr)
     wall = time.time() - started
     write_text(out / "summary.json", json.dumps({"plan": {**plan, "base": str(plan["base"])}, "rows": rows,
-                                                 "wall_s": wall}, indent=1, default=str) + "\n")
-    write_text(out / "summary.md", render_summary(plan, rows))
-    print(render_summary(plan, rows))
+                                                 "left_out": left_out, "wall_s": wall}, indent=1, default=str) + "\n")
+    write_text(out / "summary.md", render_summary(plan, rows, left_out))
+    print(render_summary(plan, rows, left_out))
     print(f"{out / 'summary.md'} ({wall:.0f} s)")
     return 0
 

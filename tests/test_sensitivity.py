@@ -1,5 +1,7 @@
 """scenarios.sensitivity: the one-at-a-time variants, the Morris points and their analysis."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -87,3 +89,17 @@ def test_the_sensitivity_study_refuses_reported_seeds(tmp_path):
 
     with pytest.raises(UsageError, match="exploration seeds only"):
         sens.main(["--out", str(tmp_path), "--seeds", "0-3"])
+
+
+def test_the_written_plan_is_a_study_plan_that_finds_the_same_base(tmp_path, monkeypatch):
+    from scenarios.protocols.study import check_plan, read_plan
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "mine.yaml").write_text("motivation: {rho0: {Sleep: 0.3}}\n")
+    out = tmp_path / "deep" / "out"
+    out.mkdir(parents=True)
+    for base in ("mine.yaml", "v0.2-table1"):
+        where = sens.plan_places(out / "plan.yaml")
+        plan = check_plan(sens.plan_data(base, "1030", 1, {"base": {}}), where, Path.cwd())
+        again = read_plan(sens.write_plan(out, plan))
+        assert again["base"].resolve() == plan["base"].resolve() and again["seeds"] == [1030]

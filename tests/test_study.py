@@ -81,3 +81,96 @@ def test_a_tiny_study_runs_calibrates_each_variant_and_resumes(tmp_path):
     again = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO)
     assert again.returncode == 0
     assert [r["trials_run"] for r in json.loads((out / "summary.json").read_text())["rows"]] == [0, 0]
+
+
+# --- issue 18: the plan is checked whole before anything runs, and its messages name the right thing ----
+
+@pytest.mark.parametrize("seeds, expected", [([0, 1], [0, 1]), ([1000, "1003-1004"], [1000, 1003, 1004]),
+                                             (7, [7]), ("3,5", [3, 5])])
+def test_seeds_as_a_yaml_list_a_number_or_a_string(tmp_path, seeds, expected):
+    assert read_plan(_plan(tmp_path, base="v0.2-table1", seeds=seeds, variants={"x": {}}))["seeds"] == expected
+
+
+@pytest.mark.parametrize("data, message", [
+    ({"seeds": [0, True]}, r"seeds: True is not a seed"),
+    ({"seeds": [[0]]}, r"seeds: \[0\] is not a seed"),
+    ({"note": 5}, r"note: must be text"),
+    ({"conditions": "1E1Ep"}, r"conditions: must be a list of conditions"),
+    ({"conditions": ["1E1Ep", "1E1Ep"]}, r"conditions: '1E1Ep' is named twice"),
+    ({"variants": {"x": {"motivation": {"law": "cubic"}}}}, r"variants\.x: motivation\.law: must be one of"),
+])
+def test_every_key_is_checked_when_the_plan_is_read(tmp_path, data, message):
+    plan = {"base": "v0.2-table1", "seeds": "1000", "variants": {"x": {}}, **data}
+    with pytest.raises(InputError, match=message) as err:
+        read_plan(_plan(tmp_path, **plan))
+    assert str(err.value).startswith(str(tmp_path / "plan.yaml")) and "\n" not in str(err.value)
+
+
+def test_a_relative_base_is_the_plans_neighbour_not_the_working_folders(tmp_path, monkeypatch):
+    folder = tmp_path / "study"
+    folder.mkdir()
+    (folder / "mine.yaml").write_text("motivation: {rho0: {Sleep: 0.3}}\n")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    plan = read_plan(_plan(folder, base="mine.yaml", seeds="1000", variants={"x": {}}))
+    assert plan["base"].resolve() == (folder / "mine.yaml").resolve()
+    (elsewhere / "mine.yaml").write_text("motivation: {rho0: {Sleep: 0.9}}\n")  # a decoy beside the caller
+    assert read_plan(_plan(folder, base="mine.yaml", seeds="1000", variants={"x": {}}))["base"].resolve() \
+        == (folder / "mine.yaml").resolve()
+
+
+def test_the_duration_is_the_conditions_own_unless_the_plan_sets_it(tmp_path):
+    plan = read_plan(_plan(tmp_path, base="v0.2-table1", seeds="1000", variants={"x": {}}))
+    assert plan["duration_s"] == 1800.0 and plan["selector"] == "cbg"
+    assert read_plan(_plan(tmp_path, base="v0.2-table1", seeds="1000", duration_s=30,
+                           variants={"x": {}}))["duration_s"] == 30.0
+
+
+def test_a_bad_note_is_refused_before_any_variant_runs(tmp_path):
+    from scenarios.study import main
+
+    plan = _plan(tmp_path, base="v0.2-table1", conditions=["1E1Ep"], seeds="1000", duration_s=2, note=5,
+                 variants={"x": {}})
+    with pytest.raises(InputError, match="note"):
+        main([str(plan), "--out", str(tmp_path / "out"), "--quiet"])
+    assert not (tmp_path / "out").exists()
+
+
+def test_sensitivity_names_its_flag_not_its_plan_file(tmp_path, capsys):
+    pytest.importorskip("SALib")
+    from scenarios.cli import run
+    from scenarios.sensitivity import main
+
+    out = tmp_path / "out"
+    for argv, flag in ((["--calibrate-seeds", "-1"], "--calibrate-seeds"), (["--base", "nope"], "--base")):
+        with pytest.raises(SystemExit) as exit_:
+            run(main, ["--out", str(out), "--seeds", "1030", *argv])
+        err = capsys.readouterr().err.splitlines()
+        assert exit_.value.code == 2 and len(err) == 1 and err[0].startswith(f"error: {flag}: "), err
+        assert "plan.yaml" not in err[0]
+    assert not out.exists()  # nothing written
+
+
+def test_study_rows_come_only_from_the_plan_that_made_them(tmp_path):
+    """PLAN2 --only c into PLAN1's folder: rows a and b, made with PLAN1's seeds and duration,
+    are left out of PLAN2's summary (and named), not mixed with c under PLAN2's header."""
+    from scenarios.study import main
+
+    variants = {"a": {}, "b": {"motivation": {"rho0": {"Sleep": 0.3}}}, "c": {"motivation": {"rho0": {"Sleep": 0.4}}}}
+    one = _plan(tmp_path, base="v0.2-table1", conditions=["1E1Ep"], seeds="1000", duration_s=2, variants=variants)
+    out = tmp_path / "S"
+    assert main([str(one), "--out", str(out), "--quiet", "--workers", "1", "--only", "a", "b"]) == 0
+    again = tmp_path / "again"
+    again.mkdir()
+    two = _plan(again, base="v0.2-table1", conditions=["1E1Ep"], seeds="1001", duration_s=3, variants=variants)
+    assert main([str(two), "--out", str(out), "--quiet", "--workers", "1", "--only", "c"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert [r["variant"] for r in summary["rows"]] == ["c"]
+    assert summary["left_out"] == ["a", "b"]
+    text = (out / "summary.md").read_text()
+    assert "| c |" in text and "| a |" not in text and "a, b" in text
+    # the same plan again: every row is its own, reused
+    assert main([str(one), "--out", str(out), "--quiet", "--workers", "1", "--only", "a"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert [r["variant"] for r in summary["rows"]] == ["a", "b"] and summary["left_out"] == ["c"]

@@ -14,7 +14,7 @@ from __future__ import annotations
 import copy
 import json
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import yaml
 
@@ -22,20 +22,24 @@ from robot.scenario import load_scenario
 from robot.strict_yaml import load as strict_load
 from robot.strict_yaml import read_text
 from selection import ParameterError, load_parameters
-from selection.parameters import resolve_parameter_set
+from selection.parameters import preset_names, resolve_parameter_set
 
 from .. import CONDITIONS
 from . import calibration as calibration_protocol
 from ..claims import groups, mean_share
-from ..checks import check_conditions, check_duration
+from ..checks import check_conditions, check_duration, shorten
 from ..errors import ConditionsError, InputError
 from ..seeding import parse_seeds
 from .choice import choice_grid
 from .exposure import rho_for
+from ..cache import read_cached
 from ..files import write_text
+from ..fingerprint import digest
 from ..report import build_report, planned_records
-from ..sweep import condition_path, make_plan, run_settings, run_sweep
+from ..sweep import condition_path, condition_settings, make_plan, run_settings, run_sweep
 
+#: In each variant's folder: its row of the summary, and the fingerprint of what made it.
+ROW = "row.json"
 PLAN_KEYS = ("base", "conditions", "seeds", "duration_s", "calibrate_seeds", "choice", "variants", "note")
 CHOICE_LABELS = ("rho0", *CONDITIONS)
 
@@ -52,51 +56,95 @@ def deep_merge(base: Mapping, changes: Mapping) -> dict:
 
 
 def read_plan(path: Path) -> dict:
-    """The plan file, checked: one-line InputError naming the file and the key otherwise."""
+    """The plan file, checked whole (`check_plan`): one-line InputError naming the file and the key otherwise."""
+    path = Path(path)
     try:
         data = strict_load(read_text(path))
     except FileNotFoundError:
         raise InputError(f"{path}: no such file") from None
     except (OSError, yaml.YAMLError, UnicodeDecodeError) as err:
         raise InputError(f"{path}: cannot read the plan ({err.__class__.__name__})") from None
+    return check_plan(data, lambda key: f"{path}: {key}" if key else str(path), path.parent)
+
+
+def check_plan(data: Any, where: Callable[[str | None], str], folder: Path | None = None) -> dict:
+    """A plan's data, every key checked (so that nothing fails once variants have run), with
+    its defaults filled in: the conditions' own duration and selector, the base's file. A
+    relative ``base:`` file is ``folder``'s (the plan's own folder; None: as given).
+
+    ``where(key)`` is what a message about ``key`` begins with (``where(None)``: about the
+    whole plan): the plan file and the key, or the flag a command line made the key from."""
     if not isinstance(data, dict):
-        raise InputError(f"{path}: the plan must be a mapping with keys {', '.join(PLAN_KEYS)}")
+        raise InputError(f"{where(None)}: the plan must be a mapping with keys {', '.join(PLAN_KEYS)}")
     unknown = [k for k in data if k not in PLAN_KEYS]
     if unknown:
-        raise InputError(f"{path}: unknown key {unknown[0]!r}; allowed: {', '.join(PLAN_KEYS)}")
+        raise InputError(f"{where(None)}: unknown key {unknown[0]!r}; allowed: {', '.join(PLAN_KEYS)}")
     for key in ("base", "seeds", "variants"):
         if key not in data:
-            raise InputError(f"{path}: missing key {key!r}")
+            raise InputError(f"{where(None)}: missing key {key!r}")
     variants = data["variants"]
     if not isinstance(variants, dict) or not variants:
-        raise InputError(f"{path}: variants: must map variant names to parameter changes")
+        raise InputError(f"{where('variants')}: must map variant names to parameter changes")
     for name, changes in variants.items():
         if not isinstance(name, str) or not name.replace("-", "").replace("_", "").isalnum():
-            raise InputError(f"{path}: variants: {name!r} is not a name (letters, digits, - and _)")
+            raise InputError(f"{where('variants')}: {name!r} is not a name (letters, digits, - and _)")
         if changes is not None and not isinstance(changes, dict):
-            raise InputError(f"{path}: variants.{name}: must be a mapping of parameter changes")
+            raise InputError(f"{where(f'variants.{name}')}: must be a mapping of parameter changes")
     conditions = data.get("conditions", list(CONDITIONS))
-    check_conditions(conditions, f"{path}: conditions")
-    seeds = parse_seeds([str(data["seeds"])], f"{path}: seeds")
-    duration = check_duration(data.get("duration_s"), f"{path}: duration_s")
+    if not isinstance(conditions, list) or not conditions:
+        raise InputError(f"{where('conditions')}: must be a list of conditions ({', '.join(CONDITIONS)})")
+    check_conditions(conditions, where("conditions"))
+    twice = next((c for i, c in enumerate(conditions) if c in conditions[:i]), None)
+    if twice is not None:
+        raise InputError(f"{where('conditions')}: {twice!r} is named twice; give each condition once")
+    seeds = parse_seeds(seed_texts(data["seeds"], where("seeds")), where("seeds"))
+    duration = check_duration(data.get("duration_s"), where("duration_s"))
     try:  # the conditions' own selector: and duration_s: unless the plan sets the duration
         selector, duration = run_settings({c: load_scenario(condition_path(c)) for c in conditions}, None, duration)
     except ConditionsError as err:
         hint = "; duration_s sets one for all" if err.setting == "duration_s" else ""
-        raise InputError(f"{path}: conditions: {err.detail}{hint}") from None
+        raise InputError(f"{where('conditions')}: {err.detail}{hint}") from None
     calibrate = data.get("calibrate_seeds", 0)
     if isinstance(calibrate, bool) or not isinstance(calibrate, int) or not 0 <= calibrate <= 1000:
-        raise InputError(f"{path}: calibrate_seeds: must be an integer in [0, 1000]")
+        raise InputError(f"{where('calibrate_seeds')}: must be an integer in [0, 1000] (got {shorten(calibrate)})")
     choice = data.get("choice", []) or []
-    if not isinstance(choice, list) or any(c not in variants for c in choice):
-        raise InputError(f"{path}: choice: must list variant names (of {', '.join(variants)})")
+    if not isinstance(choice, list) or any(not isinstance(c, str) or c not in variants for c in choice):
+        raise InputError(f"{where('choice')}: must list variant names (of {', '.join(variants)})")
+    note = data.get("note", "")
+    if note is None:
+        note = ""
+    if not isinstance(note, str):
+        raise InputError(f"{where('note')}: must be text (got {shorten(note)})")
+    base = data["base"]
+    if not isinstance(base, str) or not base:
+        raise InputError(f"{where('base')}: must be a preset name or a parameter file (got {shorten(base)})")
+    given = base
+    if folder is not None and base not in preset_names() and not Path(base).is_absolute():
+        base = str(Path(folder) / base)  # a file beside the plan, wherever the command is run from
     try:
-        base = resolve_parameter_set(data["base"])
-    except ParameterError as err:
-        raise InputError(f"{path}: base: {err}") from None
+        base = resolve_parameter_set(base)
+    except ParameterError:
+        looked = f" (looked for {shorten(base, 200)})" if base != given else ""
+        raise InputError(f"{where('base')}: parameters {shorten(repr(given))}: neither a preset "
+                         f"({', '.join(preset_names())}) nor an existing .yaml file{looked}") from None
+    variants = {name: changes or {} for name, changes in variants.items()}
+    for name, changes in variants.items():  # every variant's parameters, before any runs
+        try:
+            variant_parameters(base, changes)
+        except InputError as err:
+            raise InputError(f"{where(f'variants.{name}')}: {err}") from None
     return {"base": base, "conditions": list(conditions), "seeds": seeds, "duration_s": duration, "selector": selector,
-            "calibrate_seeds": calibrate, "choice": list(choice), "note": data.get("note", ""),
-            "variants": {name: changes or {} for name, changes in variants.items()}}
+            "calibrate_seeds": calibrate, "choice": list(choice), "note": note, "variants": variants}
+
+
+def seed_texts(value: Any, flag: str) -> list[str]:
+    """A plan's ``seeds:`` as `parse_seeds` takes them: a text (``1000-1009``, ``3,5,7``), one
+    seed, or a YAML list of those (``[0, 1]``, ``[1000, 1003-1004]``)."""
+    items = value if isinstance(value, list) else [value]
+    for v in items:
+        if isinstance(v, bool) or not isinstance(v, (int, str)):
+            raise InputError(f"{flag}: {shorten(v)} is not a seed (a number >= 0) or a range FIRST-LAST")
+    return [str(v) for v in items]
 
 
 def variant_parameters(base: Path, changes: Mapping) -> dict:
@@ -109,7 +157,10 @@ def variant_parameters(base: Path, changes: Mapping) -> dict:
 
 
 def read_yaml_mapping(path: Path) -> dict:
-    data = strict_load(read_text(path)) or {}
+    try:
+        data = strict_load(read_text(path)) or {}
+    except (OSError, yaml.YAMLError, UnicodeDecodeError) as err:
+        raise InputError(f"{path}: cannot read the parameters ({err.__class__.__name__})") from None
     return data if isinstance(data, dict) else {}
 
 
@@ -118,8 +169,35 @@ def write_parameters(path: Path, params: dict, header: str) -> None:
     write_text(path, header + body)
 
 
+def variant_fingerprint(plan: dict, name: str) -> str:
+    """Digest of everything that makes variant ``name``'s row of ``plan``: its complete
+    parameters (not the base's name), every condition's settings (`condition_settings`, the
+    project version included), the seeds, duration and selector, the calibration's seeds (and
+    reference world) and whether it gets choice maps. A row is reused only under it."""
+    def settings(condition: str) -> dict:
+        cond = condition_settings(load_scenario(condition_path(condition)), plan["selector"], plan["duration_s"])
+        cond.pop("selection")  # the variant's own parameters enter below, complete
+        return cond
+
+    return digest({"kind": "study row", "parameters": variant_parameters(plan["base"], plan["variants"][name]),
+                   "conditions": {c: settings(c) for c in plan["conditions"]}, "seeds": plan["seeds"],
+                   "duration_s": plan["duration_s"], "selector": plan["selector"],
+                   "calibrate_seeds": plan["calibrate_seeds"],
+                   "reference": settings(calibration_protocol.REFERENCE) if plan["calibrate_seeds"] else None,
+                   "choice": name in plan["choice"]})
+
+
+def reused_row(folder: Path, fingerprint: str) -> dict | None:
+    """The row a variant folder's ``row.json`` keeps, if it was made under ``fingerprint``
+    (None otherwise: another plan's, or a folder from before rows were fingerprinted)."""
+    data = read_cached(Path(folder) / ROW, fingerprint,
+                       lambda d: None if isinstance(d.get("row"), dict) else "not a study row")
+    return None if data is None else data["row"]
+
+
 def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress: bool, log=print) -> dict:
-    """Parameters, calibration, sweep, report (and choice maps) of one variant; its summary."""
+    """Parameters, calibration, sweep, report (and choice maps) of one variant; its summary,
+    also kept in ``row.json`` under its `variant_fingerprint` for later summaries to reuse."""
     folder = out / name
     folder.mkdir(parents=True, exist_ok=True)
     params_path = folder / "parameters.yaml"
@@ -147,7 +225,10 @@ def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress:
             choice.append(choice_grid(folder / "choice", label, rho_for(label, str(params_path)), workers=workers,
                                       parameters=str(params_path)))
     build_report(folder, echo=lambda *_: None)
-    return summarise_folder(folder, name, changes, calibration, counts)
+    row = summarise_folder(folder, name, changes, calibration, counts)
+    write_text(folder / ROW, json.dumps({"fingerprint": variant_fingerprint(plan, name), "row": row}, indent=1,
+                                        default=str) + "\n")
+    return row
 
 
 def summarise_folder(folder: Path, name: str, changes: Mapping, calibration=None, counts=None) -> dict:
@@ -184,7 +265,8 @@ def _f(x, fmt="{:.1%}") -> str:
     return "–" if x is None else fmt.format(x)
 
 
-def render_summary(plan: dict, rows: Sequence[dict]) -> str:
+def render_summary(plan: dict, rows: Sequence[dict], left_out: Sequence[str] = ()) -> str:
+    """The summary's Markdown; ``left_out``: variants whose folders hold rows this plan did not make."""
     seeds = plan["seeds"]
     lines = [f"# Study summary ({len(rows)} variants)", "",
              f"Base {plan['base'].name}; conditions {', '.join(plan['conditions'])}; seeds {seeds[0]}..{seeds[-1]} "
@@ -210,6 +292,9 @@ def render_summary(plan: dict, rows: Sequence[dict]) -> str:
             f"{_f(r['effect_sizes'].get('c_ep_relative_fall_4E1Ep'))} |")
     lines += ["", "Each variant's parameters, scorecard (claims.md) and records are in its folder. "
               "(e) is scored only for the variants with choice maps.", ""]
+    if left_out:
+        lines += [f"Not in this summary: {', '.join(left_out)}: their folders hold results of another plan (or "
+                  "of a run before study rows were fingerprinted); run them with --only to add them.", ""]
     lines += ["| variant | changes from the base |", "|---|---|"]
     lines += [f"| {r['variant']} | `{json.dumps(r['changes'], sort_keys=True)}` |" for r in rows]
     return "\n".join(lines) + "\n"
