@@ -38,7 +38,7 @@ from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, parse_seeds, run
 from .files import repository_name, write_text
 from .results import JsonlAppender
-from .protocols.study import check_plan, render_summary, run_variant, variant_parameters
+from .protocols.study import check_plan, check_variant_folder, render_summary, run_variant, variant_parameters
 
 #: Discrete options and their values (section, key) -> values; the base's own value is skipped.
 DISCRETE = {
@@ -272,6 +272,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.only != "oat":
         variants.update(morris_variants(points))
     plan = check_plan(plan_data(args.base, seed_text, args.calibrate_seeds, variants), where, Path.cwd())
+    for name in variants:  # a point's folder made with other seeds is refused before anything runs
+        check_variant_folder(out / name, plan)
     out.mkdir(parents=True, exist_ok=True)
     write_plan(out, plan)
     np.savetxt(out / "morris_points.csv", points, delimiter=",", header=",".join(FACTORS), comments="")

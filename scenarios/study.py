@@ -46,7 +46,7 @@ from typing import Sequence
 
 from .cli import ArgumentParser, UsageError, run
 from .files import write_text
-from .protocols.study import read_plan, render_summary, reused_row, run_variant, variant_fingerprint
+from .protocols.study import check_variant_folder, read_plan, render_summary, reused_row, run_variant, variant_fingerprint
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -65,6 +65,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise UsageError(f"--only: no variant {missing[0]!r}; the plan has {', '.join(names)}")
         names = [n for n in names if n in args.only]
     out = Path(args.out)
+    for name in names:  # a variant folder another plan made is refused before anything runs
+        check_variant_folder(out / name, plan)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
     rows, left_out = [], []

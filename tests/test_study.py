@@ -167,6 +167,10 @@ def test_study_rows_come_only_from_the_plan_that_made_them(tmp_path):
     assert main([str(two), "--out", str(out), "--quiet", "--workers", "1", "--only", "c"]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert [r["variant"] for r in summary["rows"]] == ["c"]
+    with pytest.raises(InputError, match=r"S/a: holds the sweep of another plan \(seeds \[1000\] -> \[1001\]; "
+                                         r"duration_s 2.0 -> 3.0\)"):
+        main([str(two), "--out", str(out), "--quiet", "--workers", "1", "--only", "b", "a"])
+    assert json.loads((out / "b" / "row.json").read_text())["row"]["trials_run"] == 2  # b not rerun
     assert summary["left_out"] == ["a", "b"]
     text = (out / "summary.md").read_text()
     assert "| c |" in text and "| a |" not in text and "a, b" in text

@@ -36,6 +36,7 @@ from ..cache import read_cached
 from ..files import write_text
 from ..fingerprint import digest
 from ..report import build_report, planned_records
+from ..results import read_manifest
 from ..sweep import condition_path, condition_settings, make_plan, run_settings, run_sweep
 
 #: In each variant's folder: its row of the summary, and the fingerprint of what made it.
@@ -193,6 +194,28 @@ def reused_row(folder: Path, fingerprint: str) -> dict | None:
     data = read_cached(Path(folder) / ROW, fingerprint,
                        lambda d: None if isinstance(d.get("row"), dict) else "not a study row")
     return None if data is None else data["row"]
+
+
+def check_variant_folder(folder: Path, plan: dict) -> None:
+    """Refuse (InputError, one line) a variant folder whose sweep another plan made: other
+    seeds, duration, selector or conditions than ``plan``'s. Checked for every variant to run
+    before any runs (the sweep would refuse it only when its turn came; its parameters, which
+    a calibration may yet change, are the sweep's to check)."""
+    try:
+        manifest = read_manifest(folder)
+    except ValueError as err:
+        raise InputError(str(err).split("; use --fresh")[0] + "; move the folder aside or use another --out") from None
+    if manifest is None:
+        return
+    settings = manifest["settings"]
+    theirs = {"seeds": settings.get("seeds"), "duration_s": settings.get("duration_s"),
+              "selector": settings.get("selector"), "conditions": sorted(settings.get("conditions") or ())}
+    ours = {"seeds": plan["seeds"], "duration_s": plan["duration_s"], "selector": plan["selector"],
+            "conditions": sorted(plan["conditions"])}
+    differ = [f"{key} {shorten(theirs[key])} -> {shorten(ours[key])}" for key in ours if theirs[key] != ours[key]]
+    if differ:
+        raise InputError(f"{folder}: holds the sweep of another plan ({'; '.join(differ)}); move the folder "
+                         "aside or use another --out")
 
 
 def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress: bool, log=print) -> dict:
