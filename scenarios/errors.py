@@ -27,3 +27,14 @@ class SweepFailed(RuntimeError):
     def __init__(self, message: str, bad_input: bool = False):
         super().__init__(message)
         self.bad_input = bad_input
+
+
+class ConditionsError(InputError):
+    """Conditions that cannot be planned together (one given twice, or scenarios whose own
+    ``selector:`` or ``duration_s:`` disagree), in one line. ``detail`` is the message without
+    its ``conditions:`` prefix, for a command line to put its flag's name before; ``setting``
+    names the scenario key that disagrees (None when a condition is given twice)."""
+
+    def __init__(self, detail: str, setting: str | None = None) -> None:
+        super().__init__(f"conditions: {detail}")
+        self.detail, self.setting = detail, setting
