@@ -24,7 +24,7 @@ LAYERS = {
     "trial": ("trial", "gym_env"),
     "sweep": ("sweep",),
     "procedures": ("protocols.__init__", "protocols.conditions", "protocols.calibration", "protocols.exposure",
-                   "protocols.choice", "protocols.study"),
+                   "protocols.choice", "protocols.study", "protocols.runs"),
     "command line": ("flags", "survival", "choice_test", "experiment", "exposure", "calibrate", "study",
                      "sensitivity", "render", "migrate", "verify", "repath"),
 }

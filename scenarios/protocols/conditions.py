@@ -2,24 +2,36 @@
 
 from __future__ import annotations
 
-from typing import Sequence
+from pathlib import Path
+from typing import Any, Sequence
 
 from selection import load_parameters
 from selection.motivation import MotivationParams
 from selection.parameters import resolve_parameter_set
 
-from ..parallel import run_all
-from ..results import TrialRecord, TrialResult
+from ..results import TrialRecord, TrialResult, record_problem
 from ..sweep import make_plan, run_one
+from .runs import run_kept
 
 
 def run_condition(condition: str, seeds: Sequence[int], model: str, duration: float,
-                  parameters: str | None = None, selector: str = "cbg", workers: int | None = None
-                  ) -> list[TrialResult]:
+                  parameters: str | None = None, selector: str = "cbg", workers: int | None = None,
+                  keep: Path | None = None) -> list[TrialResult]:
     """The results of model ``model`` ("NA" or "A") in ``condition`` for each environment
-    seed (in seed order), under the parameter set ``parameters``."""
+    seed (in seed order), under the parameter set ``parameters``. With ``keep`` (a progress
+    file, `scenarios.protocols.runs`), each finished trial is appended there as its sweep
+    record, keyed by its trial fingerprint, and the trials already there are not run again."""
     keys = [k for k in make_plan([condition], list(seeds), selector, duration, parameters).keys if k.model == model]
-    return [TrialRecord.from_json(r).result for r in run_all(run_one, keys, workers)]
+    records = run_kept(run_one, [(k.fingerprint, k) for k in keys], keep, lambda record: record, _record, workers)
+    return [TrialRecord.from_json(r).result for r in records]
+
+
+def _record(key: str, record: Any) -> dict:
+    """A kept line's record, if it is a complete trial record of the trial ``key``."""
+    problem = record_problem(record)
+    if problem is not None or record["fingerprint"] != key:
+        raise ValueError(problem or "another trial's record")
+    return record
 
 
 def motivation_of(parameters: str | None = None) -> MotivationParams:
