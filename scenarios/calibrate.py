@@ -6,6 +6,10 @@ The command line of `scenarios.protocols.calibration` (what is measured, and how
 cached, is described there). Prints the reference availabilities a_ref_E and a_ref_Ep; with
 ``--write`` writes them into ``selection/parameters.yaml`` in place (or into the
 ``--parameters`` file: ``--parameters`` calibrates the reference robot of another parameter set).
+The new file replaces the old one only once it has been loaded back and holds the values; a
+measurement that cannot make a valid file (a reference world without one of the resources
+gives a_ref = 0) is refused in one line, exit 2, nothing written. Each finished trial is kept
+as it finishes: an interrupted calibration (Ctrl-C, exit 130) resumes on the same command.
 """
 
 from __future__ import annotations
@@ -17,10 +21,12 @@ from typing import Sequence
 from selection.parameters import resolve_parameter_set
 from selection.params_io import DEFAULT_PARAMETER_FILE
 
-from .cli import ArgumentParser, UsageError, check_duration, check_parameters, check_seed_count, run
+from .cli import (ArgumentParser, UsageError, check_duration, check_output, check_parameters, check_seed_count,
+                  run)
 from .checks import scenario_file
 from .flags import check_selector_flags
-from .protocols.calibration import REFERENCE, measure, write_references
+from .protocols.calibration import (REFERENCE, check_references_file, measure, reference_text, unseen_resources,
+                                    write_references)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -47,14 +53,23 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.write and args.parameters is None and reference != REFERENCE:
         raise UsageError(f"--write with --reference writes the reference of a parameter set of your own: give "
                          f"--parameters FILE (the packaged defaults are calibrated on {REFERENCE})")
+    target = None
+    if args.write:  # a file that could not take the values is refused before anything is measured
+        target = DEFAULT_PARAMETER_FILE if args.parameters is None else resolve_parameter_set(args.parameters)
+        check_references_file(target)
+        check_output(str(target), "--write")
+        unseen = unseen_resources(reference)
+        if unseen:
+            raise UsageError(f"--reference {args.reference}: holds no {unseen[0]} resource, so a_ref_{unseen[0]} "
+                             f"would be 0, which no parameter file may hold: --write needs a reference world "
+                             f"with every resource")
     values = measure(args.seeds, args.duration, args.workers, parameters=args.parameters, reference=reference,
                      selector=args.selector)
     print(json.dumps(values if len(values["seeds"]) <= 5 else {**values, "seeds": "%d..%d" % (
         values["seeds"][0], values["seeds"][-1])}, indent=1))
-    if args.write:
-        target = DEFAULT_PARAMETER_FILE if args.parameters is None else resolve_parameter_set(args.parameters)
+    if target is not None:
         write_references(values, target)
-        print(f"wrote a_ref_E = {values['a_ref_E']:.4f}, a_ref_Ep = {values['a_ref_Ep']:.4f} "
+        print(f"wrote a_ref_E = {reference_text(values['a_ref_E'])}, a_ref_Ep = {reference_text(values['a_ref_Ep'])} "
               f"into {target}", file=sys.stderr)
     return 0
 

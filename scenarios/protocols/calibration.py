@@ -16,19 +16,23 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
 from robot.scenario import load_scenario
-from selection.motivation import period_availabilities
+from selection import ParameterError, SelectionParameters, load_parameters
+from selection.motivation import A_REF_RANGE, period_availabilities
 from selection.params_io import DEFAULT_PARAMETER_FILE
 
 from ..cache import cache_dir, read_cached, write_cached
+from ..agent import scenario_channels
 from ..errors import InputError
-from ..files import write_text
+from ..files import atomic_path
 from ..fingerprint import digest
 from ..sweep import condition_path, condition_settings
 from .conditions import motivation_of, run_condition
+from .runs import discard
 
 SEED_OFFSET = 100_000  # calibration seeds never coincide with the experiments' 0..N-1
 REFERENCE = "1E1Ep"
@@ -57,22 +61,26 @@ def fingerprint(seeds: int, duration: float, parameters: str | None = None, refe
 def measure(seeds: int, duration: float, workers: int | None = None, reuse: bool = True,
             parameters: str | None = None, reference: str = REFERENCE, selector: str = "cbg") -> dict:
     """The reference availabilities under the parameter set ``parameters``: cached under
-    their fingerprint, computed if need be."""
+    their fingerprint, computed if need be. While it is computed, each finished trial is kept
+    (`scenarios.protocols.runs`, beside the cache file) so that an interrupted calibration
+    resumes; with ``reuse`` False nothing stored is read."""
     fp = fingerprint(seeds, duration, parameters, reference, selector)
     path = cache_dir() / f"calibration-{fp}.json"
     cached = read_cached(path, fp) if reuse else None
     if cached is not None:
         return {**cached, "reused": str(path)}
-    values = _measure(seeds, duration, workers, parameters, reference, selector)
+    keep = cache_dir() / f"calibration-{fp}.runs.jsonl" if reuse else None
+    values = _measure(seeds, duration, workers, parameters, reference, selector, keep)
     values["fingerprint"] = fp
     values["parameter_set"] = parameters
-    write_cached(path, values)
+    if write_cached(path, values):
+        discard(keep)
     return values
 
 
 def _measure(seeds: int, duration: float, workers: int | None, parameters: str | None = None,
-             reference: str = REFERENCE, selector: str = "cbg") -> dict:
-    results = run_condition(reference, seeds_of(seeds), "NA", duration, parameters, selector, workers)
+             reference: str = REFERENCE, selector: str = "cbg", keep: Path | None = None) -> dict:
+    results = run_condition(reference, seeds_of(seeds), "NA", duration, parameters, selector, workers, keep)
     motivation = motivation_of(parameters)
     counts = np.array([c for r in results
                        for c in period_availabilities(motivation, r.period_counts, r.period_awake_s)], dtype=float)
@@ -84,11 +92,94 @@ def _measure(seeds: int, duration: float, workers: int | None, parameters: str |
             "survived": int(sum(r.survived for r in results))}
 
 
-def write_references(values: dict, path: Path = DEFAULT_PARAMETER_FILE) -> None:
-    """Write a_ref_E and a_ref_Ep into a parameter file in place (its other lines untouched)."""
-    text = path.read_text(encoding="utf-8")
-    for key in ("a_ref_E", "a_ref_Ep"):
-        text, n = re.subn(rf"^(\s*{key}:\s*)[-+0-9.eE]+", rf"\g<1>{values[key]:.4f}", text, count=1, flags=re.M)
+def unseen_resources(reference: str = REFERENCE) -> list[str]:
+    """The resources the reference robot's availabilities are measured for (its channel table's)
+    that the reference world holds none of: their a_ref would be 0, which no parameter file
+    may hold (`write_references` refuses it; the command line refuses it before measuring)."""
+    scenario = load_scenario(condition_path(reference))
+    held = {r.type for r in scenario.resources.placed} | {t for t, n in scenario.resources.random_counts.items() if n > 0}
+    return [r for r in scenario_channels(scenario).resources if r not in held]
+
+
+#: The keys `write_references` replaces.
+REFERENCE_KEYS = ("a_ref_E", "a_ref_Ep")
+
+
+def reference_text(value: float) -> str:
+    """How a measured reference is written: four decimals, or four significant digits when
+    four decimals would move it by more than 0.1 % (a small reference never rounds to 0),
+    with a mantissa of the form YAML reads as a number ("3.000e-05"; "3e-05" is a string)."""
+    text = f"{value:.4f}"
+    if value == 0 or abs(float(text) - value) > 1e-3 * abs(value):
+        text = f"{value:.4g}"
+        if "e" in text:
+            text = f"{value:.3e}"
+    return text
+
+
+def _replaced(text: str, values: dict, path: Path) -> str:
+    for key in REFERENCE_KEYS:
+        text, n = re.subn(rf"^(\s*{key}:\s*)[-+0-9.eE]+", lambda m: m.group(1) + reference_text(values[key]),
+                          text, count=1, flags=re.M)
         if n != 1:
             raise InputError(f"{path}: no line '{key}: <number>' to replace")
-    write_text(path, text)
+    return text
+
+
+def check_references_file(path: Path) -> None:
+    """Refuse, before anything is measured, a parameter file `write_references` could not
+    update: unreadable, or without a line ``a_ref_E: <number>`` and ``a_ref_Ep: <number>``."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(f"{path}: cannot be read ({err.__class__.__name__})") from None
+    _replaced(text, {key: 1.0 for key in REFERENCE_KEYS}, path)
+
+
+def write_parameter_file(path: Path, text: str, why: str = "",
+                         check: Callable[[SelectionParameters], str | None] = lambda loaded: None
+                         ) -> SelectionParameters:
+    """Replace the parameter file ``path`` with ``text`` only if ``text`` is a valid one: it is
+    written beside ``path`` first and loaded back through the loader every command uses
+    (`selection.load_parameters`), and ``check(loaded)`` must find nothing wrong, so that no
+    command is left with a file it refuses. InputError otherwise (one line naming ``path``,
+    ``why`` it was written and what is wrong), with the old file untouched. Returns what the
+    new file loads as."""
+    path = Path(path)
+    why = f"{why}: " if why else ""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+        try:
+            loaded = load_parameters(tmp)
+        except ParameterError as err:
+            detail = str(err).replace(str(tmp), str(path))
+            raise InputError(f"{path}: not written: {why}not a valid parameter file ({detail})") from None
+        problem = check(loaded)
+        if problem is not None:
+            raise InputError(f"{path}: not written: {why}{problem}")
+    return loaded
+
+
+def write_references(values: dict, path: Path = DEFAULT_PARAMETER_FILE) -> None:
+    """Write a_ref_E and a_ref_Ep into a parameter file in place (its other lines untouched).
+
+    The new file replaces the old one only if it loads and holds the written references
+    (`write_parameter_file`). A measurement that cannot make a valid file (a reference world
+    in which a resource was never seen gives a_ref = 0) is refused with InputError, one line,
+    and nothing is written."""
+    path = Path(path)
+    written = {key: float(reference_text(values[key])) for key in REFERENCE_KEYS}
+    for key in REFERENCE_KEYS:  # the usual cause, said in the project's words before any file is touched
+        if not A_REF_RANGE[0] <= written[key] <= A_REF_RANGE[1]:
+            raise InputError(f"{path}: not written: the measured {key} = {values[key]:.4g} lies outside "
+                             f"[{A_REF_RANGE[0]:g}, {A_REF_RANGE[1]:g}] (the reference world "
+                             f"{values.get('reference', REFERENCE)} must show every resource)")
+    text = _replaced(path.read_text(encoding="utf-8"), values, path)
+
+    def holds_them(loaded: SelectionParameters) -> str | None:
+        read_back = {key: getattr(loaded.motivation, key) for key in REFERENCE_KEYS}
+        return None if read_back == written else (f"the file read back gives {read_back}, not the measured "
+                                                  f"{written}")
+
+    write_parameter_file(path, text, "the measured " + ", ".join(f"{key} = {values[key]:.4g}"
+                                                                   for key in REFERENCE_KEYS), holds_them)
