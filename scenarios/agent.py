@@ -17,7 +17,7 @@ the selector's name, the clocks and a random stream for the behaviours' noise.
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -183,10 +183,10 @@ class Agent:
 
     @classmethod
     def build(cls, params: SelectionParameters, selector: str, clocks: Clocks, rng: np.random.Generator,
-              behaviour: BehaviourParams, adaptive: bool = False, rho: Sequence[float] | None = None,
+              behaviour: BehaviourParams, adaptive: bool = False, rho: Mapping[str, float] | None = None,
               disabled: Sequence[str] = (), selector_settings: dict | None = None) -> "Agent":
-        """The mind of a trial: model A (``adaptive``) or NA; ``rho`` freezes rho at those values
-        (e.g. after an exposure, for the choice test); ``rng`` feeds the behaviours' noise;
+        """The mind of a trial: model A (``adaptive``) or NA; ``rho`` ({channel name: value}) freezes rho at
+        those values (e.g. after an exposure, for the choice test); ``rng`` feeds the behaviours' noise;
         ``selector_settings``: the selector's own parameters (`selector_overrides`)."""
         motivation = AdaptiveMotivation(params.motivation, adaptive=adaptive)
         if rho is not None:

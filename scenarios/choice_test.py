@@ -9,10 +9,14 @@ The command line of `scenarios.protocols.choice` (the procedure is described the
 The robot stands in the choice arena (``scenarios/layouts/choice.yaml``) facing one E and
 one Ep resource at equal distance, with its inner state set to (E, Ep) and its rho set to
 the values reached after exposure to a condition (``--exposure``; see
-`scenarios.exposure`), or read from a file (``--rho``), or the initial rho0 (neither),
-and then frozen. It runs until it is on one resource (blob width 45 degrees) or until the
+`scenarios.exposure`), or read from a file (``--rho``: {"rho": {channel: value}} for every
+channel of the arena's table), or the initial rho0 (neither), and then frozen. rho reaches
+the robot by channel name, so an arena with a channel table of its own (``channels:``, in
+any order, with channels of its own) gets each value on its own channel. It runs until it is on one resource (blob width 45 degrees) or until the
 time limit: the resource it is on is its choice ("none" at the limit). ``--grid`` runs
-every (E, Ep) cell of a grid and writes the Fig. 6 style map (PNG) and its data (CSV).
+every (E, Ep) cell of a grid and writes the Fig. 6 style map (PNG) and its data (CSV);
+each finished run is kept as it finishes (``OUT/choice_<label>.<fingerprint>.runs.jsonl``),
+so that an interrupted grid (Ctrl-C, exit 130) resumes on the same command.
 
 Every cell is run twice: in the arena as shipped (E on the left) and in its mirror image
 (`robot.scenario.mirrored`: E on the right). The chosen resource type is what counts; a
@@ -36,10 +40,10 @@ from selection import SELECTORS
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_duration, check_output, check_parameters, run
-from .agent import validate_scenario
+from .agent import scenario_channels, validate_scenario
 from .checks import scenario_file
 from .flags import check_selector_flags
-from .protocols.choice import ARENA, CellSetting, choice_grid, run_cell
+from .protocols.choice import ARENA, CellSetting, arena_rho, choice_grid, run_cell
 from .protocols.exposure import load_rho_file, rho_for
 
 
@@ -90,11 +94,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError(f"--scenario: {arena_file}: a choice arena holds exactly one E and one Ep resource")
     mirrored(arena)  # every cell also runs in the mirror image: placed resources only (ScenarioError otherwise)
     time_limit = arena.duration_s if args.time_limit is None else args.time_limit
-    if args.rho is not None:
-        rho, label = load_rho_file(args.rho), Path(args.rho).stem
+    table = scenario_channels(arena)
+    if args.rho is not None:  # by channel name, for the arena's own channel table
+        rho, label = load_rho_file(args.rho, table), Path(args.rho).stem
     else:
         label = args.exposure or "rho0"
-        rho = rho_for(label, args.parameters)
+        rho = arena_rho(rho_for(label, args.parameters, arena), arena_file,
+                        "rho0 (the initial rho)" if label == "rho0" else f"--exposure {label}")
 
     if args.grid:
         summary = choice_grid(Path(args.out), label, rho, args.step, args.seed, args.selector, time_limit,
@@ -110,7 +116,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"  {f}")
         return 0
 
-    cell = run_cell(CellSetting(args.E, args.Ep, tuple(rho), args.seed, args.selector, time_limit,
+    cell = run_cell(CellSetting(args.E, args.Ep, rho, args.seed, args.selector, time_limit,
                                 args.parameters, str(arena_file))).to_record()
     cell["exposure"] = label
     if args.json:

@@ -44,7 +44,7 @@ from .cli import (ArgumentParser, UsageError, check_conditions, check_duration, 
 from .flags import check_selector_flags
 from .protocols.choice import choice_grid
 from .protocols.exposure import rho_for
-from .report import build_report
+from .report import EXPERIMENT_GRID, build_report, choice_key
 from .results import JsonlAppender
 from .results import MODELS
 from .sweep import make_plan, run_sweep
@@ -135,8 +135,9 @@ def main(argv: Sequence[str] | None = None) -> int:
           f"{counts['crashed']} crashed (see {out / 'errors.jsonl'}); {counts['wall_s']:.0f} s")
     if args.choice:
         for label in ("rho0", *CONDITIONS):
-            s = choice_grid(out / "choice", label, rho_for(label, args.parameters), selector=selectors[0],
-                            workers=args.workers, parameters=args.parameters)
+            s = choice_grid(out / "choice", label, rho_for(label, args.parameters), EXPERIMENT_GRID["step"],
+                            EXPERIMENT_GRID["seed"], selectors[0], EXPERIMENT_GRID["time_limit_s"],
+                            workers=args.workers, parameters=args.parameters, experiment=choice_key(the_plan.settings))
             reused = " (reused: same fingerprint)" if s.get("reused") else ""
             print(f"choice after {label}: E chosen in {s['share_E']:.0%} of cells, Ep in {s['share_Ep']:.0%}{reused}")
     wall = time.time() - started

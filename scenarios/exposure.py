@@ -4,7 +4,8 @@
     python -m scenarios.exposure --all --ship      (rewrites the packaged scenarios/rho/*.json)
 
 The command line of `scenarios.protocols.exposure` (what an exposure is, and how it is
-shipped, cached and fingerprinted, is described there).
+shipped, cached and fingerprinted, is described there). Each finished run is kept as it
+finishes: an interrupted exposure (Ctrl-C, exit 130) resumes on the same command.
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ from typing import Sequence
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_conditions, check_duration, check_parameters, check_seed_count, run
 from .flags import check_selector_flags
-from .protocols.exposure import DEFAULT_DURATION, DEFAULT_SEEDS, SHIPPED, compute, exposure_path, write_exposure
+from .protocols.exposure import (DEFAULT_DURATION, DEFAULT_SEEDS, SHIPPED, compute, exposure_path, finished,
+                                 write_exposure)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -47,6 +49,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         path = exposure_path(data, args.ship)
         if not write_exposure(data, path):
             return 1
+        finished(data)
         rho = ", ".join(f"{a} {v:.3f}" for a, v in data["rho"].items())
         print(f"{condition}: a_E {data['a_E']:.2f}, a_Ep {data['a_Ep']:.2f}; rho {rho} -> {path}")
     return 0

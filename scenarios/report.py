@@ -7,7 +7,10 @@ time, mean C_Ep, survivors, Sleep share and idle share, with the paper's Table 1
 beside ours; two-sample Kolmogorov-Smirnov D and p between NA and A for the survival
 times, the durations of the unsuccessful runs and C_Ep) and the figures
 ``survival.png``, ``consumption.png``, ``action_shares.png``. If ``choice/`` holds
-choice maps (``scenarios.experiment --choice``), their E shares are tabulated too.
+choice maps made for this experiment (``scenarios.experiment --choice``: each carries the
+experiment's `choice_key`, the fingerprint of its selector, parameters and grid), their E
+shares are tabulated, with their real grid, and scored as claim (e); any other map there is
+left out with one warning naming it.
 It also writes ``claims.md`` and ``claims.json``: the paper's claims (a)-(e) scored with
 criteria fixed before any exploration (`scenarios.claims`), each check's statistic,
 threshold and pass/fail, and the effect sizes beside the paper's.
@@ -22,9 +25,10 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import sys
 from pathlib import Path
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 from scipy.stats import ks_2samp
@@ -198,13 +202,33 @@ def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict], se
             if (c, m) in rows:
                 md.append(f"| {c} | {m} | " + " | ".join(f"{v:.1%}" for v in rows[(c, m)]["shares"].values()) + " |")
     if choice:
+        grids = list(dict.fromkeys(grid_text(s) for s in choice))
         md += ["", "## Behavioural choice test (Fig. 6)", "",
-               "Share of the 9 × 9 (E, Ep) cells in which the robot chose each resource, by exposure "
+               f"Share of the {' / '.join(grids)} in which the robot chose each resource, by exposure "
                "(rho0 is the initial rho, before any exposure).", "",
                "| exposure | E chosen | Ep chosen | none |", "|---|---|---|---|"]
         for s in choice:
             md.append(f"| {s['exposure']} | {s['share_E']:.0%} | {s['share_Ep']:.0%} | {s['share_none']:.0%} |")
     return [out / "table1.csv", write_text(out / "table1.md", "\n".join(md) + "\n")]
+
+
+#: The grid of the choice maps an experiment makes (``scenarios.experiment --choice``, a study's
+#: ``choice:``), in the shipped arena: what `choice_key` asks of a map.
+EXPERIMENT_GRID = {"step": 0.1, "seed": 0, "time_limit_s": 60.0}
+
+
+def choice_key(settings: Mapping) -> str:
+    """The key a choice map must carry (its summary's ``experiment``) for the report of the
+    experiment whose planned settings (its manifest's) are ``settings`` to use it: the
+    fingerprint of what makes the experiment's maps, i.e. its selector, its parameters (each
+    condition's selection parameters, which hold the parameter set's content, and the
+    parameter set's name), the project version and the grid (`EXPERIMENT_GRID`)."""
+    conditions = settings.get("conditions") or {}
+    return digest({"kind": "choice-maps-of-an-experiment", "selector": settings.get("selector"),
+                   "selectors": settings.get("selectors"), "parameter_set": settings.get("parameter_set"),
+                   "selection": {c: v.get("selection") if isinstance(v, Mapping) else None
+                                 for c, v in conditions.items()},
+                   "version": settings.get("version"), "grid": EXPERIMENT_GRID})
 
 
 class ReportError(ValueError):
@@ -226,8 +250,14 @@ def planned_records(out: Path, warn=None) -> tuple[dict, list[dict]]:
     return manifest["settings"], records
 
 
-def _choice_summaries(out: Path, warn=None) -> list[dict]:
+def _choice_summaries(out: Path, settings: Mapping, warn=None) -> list[dict]:
+    """The choice maps in ``out/choice/`` made for this experiment: a summary is used only if
+    it carries the experiment's `choice_key` (its selector, parameters and grid) and states
+    that selector and grid itself; any other
+    (a map made by hand with ``choice_test --grid``, another experiment's) is left out with
+    one warning naming it."""
     found = []
+    key = choice_key(settings)
     for label in ("rho0", *CONDITIONS):
         path = out / "choice" / f"choice_{label}.json"
         if not path.exists():
@@ -235,12 +265,32 @@ def _choice_summaries(out: Path, warn=None) -> list[dict]:
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
             float(data["share_E"]), float(data["share_Ep"]), float(data["share_none"]), str(data["exposure"])
+            int(data["cells"])
         except (OSError, ValueError, KeyError, TypeError) as err:
             if warn is not None:
                 warn(f"warning: {path}: not a choice-map summary ({err.__class__.__name__}); left out of the report")
             continue
+        made_here = (data.get("experiment") == key and data["exposure"] == label
+                     and data.get("selector") == settings.get("selector")
+                     and all(data.get(k) == v for k, v in EXPERIMENT_GRID.items()))
+        if not made_here:
+            if warn is not None:
+                made = ", ".join(f"{k} {data.get(k)}" for k in ("selector", "parameter_set", "step", "seed",
+                                                                 "time_limit_s"))
+                warn(f"warning: {path}: not made for this experiment (its selector, parameters or grid: {made}; "
+                     f"rerun the experiment with --choice to make its maps); left out of the report")
+            continue
         found.append(data)
     return found
+
+
+def grid_text(summary: Mapping) -> str:
+    """The grid of a choice map in words: "9 × 9 (E, Ep) cells (step 0.1)"."""
+    cells = int(summary["cells"])
+    side = math.isqrt(cells)
+    size = f"{side} × {side}" if side * side == cells else str(cells)
+    step = summary.get("step")
+    return f"{size} (E, Ep) cells" + ("" if step is None else f" (grid step {float(step):g})")
 
 
 def build_report(out: Path, warn=lambda m: print(m, file=sys.stderr), echo=print) -> list[Path]:
@@ -258,7 +308,7 @@ def build_report(out: Path, warn=lambda m: print(m, file=sys.stderr), echo=print
         return compare.write_comparison(out, records, settings)
     rows = summarise(records)
     ks_results = tests(rows)
-    choice = _choice_summaries(out, warn)
+    choice = _choice_summaries(out, settings, warn)
     paths = write_tables(out, rows, ks_results, choice, settings)
     paths += table1_figures(out, rows)
     card = claims.scorecard(records, {c["exposure"]: c for c in choice}, settings)

@@ -170,7 +170,7 @@ class TrialConfig:
     duration_s: float | None = None  # default: the scenario's
     E: float | None = None  # start state; default: the scenario's
     Ep: float | None = None
-    rho: Sequence[float] | None = None  # fixed rho (frozen), e.g. after an exposure
+    rho: Mapping[str, float] | None = None  # fixed rho (frozen) by channel name, e.g. after an exposure
     disabled: tuple[str, ...] = ()  # channels forced off (salience 0, never active)
     record: str | Path | None = None  # .npz path
     frames: str | Path | None = None  # folder for frame dumps
@@ -184,7 +184,10 @@ class TrialConfig:
             object.__setattr__(self, "behaviour", self.scenario.behaviour)
         if self.body is None:
             object.__setattr__(self, "body", self.scenario.body)
-        check_disabled(self.disabled, scenario_channels(self.scenario))
+        table = scenario_channels(self.scenario)
+        check_disabled(self.disabled, table)
+        if self.rho is not None:  # by channel name: the scenario's table may order its channels otherwise
+            table.by_name(self.rho, "rho")
         d = self.duration_s
         if d is not None and (not is_real(d) or not 0.0 < d <= MAX_DURATION_S):  # also refuses NaN and inf
             raise ValueError(f"duration_s must be a number in (0, {MAX_DURATION_S:g}] s, got {d!r}")
@@ -290,7 +293,8 @@ def _result(cfg: TrialConfig, parts: TrialParts, final_pose, wall: float) -> Tri
     dt = cfg.body.clocks.decision_dt
     parameters = {"selection": params.to_dict(), "behaviour": asdict(cfg.behaviour),
                   "body": _jsonable(asdict(cfg.body)),
-                  "fixed_rho": list(map(float, cfg.rho)) if cfg.rho is not None else None}
+                  "fixed_rho": ({n: float(v) for n, v in zip(names, params.channels.by_name(cfg.rho))}
+                                if cfg.rho is not None else None)}
     if is_plugin(selector):  # which code made the decisions (only for plug-ins: built-in records keep their form)
         parameters["selector_identity"] = plugin_identity(selector)
     if cfg.scenario.selectors:  # only when given, so that records without them keep their form

@@ -123,6 +123,24 @@ class ChannelTable:
         except ValueError:
             raise ValueError(f"unknown channel {quote(name, 40)}; channels: {', '.join(self.names)}") from None
 
+    def by_name(self, values: Mapping[str, Any], what: str = "values") -> tuple[Any, ...]:
+        """The values of a mapping {channel name: value} in channel order: how a per-channel
+        value crosses from a file, an exposure or another table into this one (never by
+        position, since two tables may hold the same channels in another order). ValueError,
+        one line naming ``what`` and the first channel missing or unknown, otherwise."""
+        if not isinstance(values, Mapping):
+            raise ValueError(f"{what}: must map channel names to values ({', '.join(self.names)}), "
+                             f"got {kind_of(values)}")
+        unknown = [k for k in values if k not in self.names]
+        if unknown:
+            raise ValueError(f"{what}: unknown channel {quote(unknown[0], 40)}; the channels of the table: "
+                             f"{', '.join(self.names)}")
+        missing = [n for n in self.names if n not in values]
+        if missing:
+            raise ValueError(f"{what}: missing {missing[0]}; give a value for each channel of the table: "
+                             f"{', '.join(self.names)}")
+        return tuple(values[n] for n in self.names)
+
     def mask(self, kind: Optional[str] = None, resource: Optional[str] = None,
              behaviour: Optional[str] = None, input: Optional[str] = None) -> np.ndarray:
         """Boolean array over the channels: those matching every criterion given."""

@@ -309,7 +309,12 @@ class AdaptiveMotivation:
 
     # -- control --------------------------------------------------------------------------------
     def set_rho(self, rho, freeze: bool = True) -> None:
-        """Set ρ (one value in (0, 1) per channel); with freeze (default) ρ no longer adapts."""
+        """Set ρ (one value in (0, 1) per channel): a mapping {channel name: value}, which
+        crosses by name (`ChannelTable.by_name`; what a caller from outside the table gives),
+        or the values in this table's channel order (the state's own form, `import_state`);
+        with freeze (default) ρ no longer adapts."""
+        if isinstance(rho, Mapping):
+            rho = self.params.channels.by_name(rho, "rho")
         values = np.array(rho, dtype=np.float64)
         n = len(self.params.channels)
         if values.shape != (n,) or not ((values > 0) & (values < 1)).all():

@@ -52,7 +52,7 @@ def test_a_random_scenario_is_refused(data):
 
 def test_a_mirrored_cell_has_E_on_the_right():
     rho = exposure.rho_for("rho0")
-    setting = choice_test.CellSetting(0.5, 0.5, tuple(rho), time_limit=1.0)
+    setting = choice_test.CellSetting(0.5, 0.5, rho, time_limit=1.0)
     run = choice_test.run_choice(setting, mirror=True)
     E = next(r for r in run.layout["resources"] if r["type"] == "E")
     rx, ry = run.layout["robot"]["position"]
@@ -81,7 +81,7 @@ def test_the_grid_fingerprint_marks_mirrored_maps():
 
     rho = exposure.rho_for("rho0")
     old = digest({"kind": "choice-grid", "arena": condition_settings(load_scenario(choice_test.ARENA), "cbg", 60.0),
-                  "rho": [float(v) for v in rho], "step": 0.1, "seed": 0})
+                  "rho": [float(v) for v in rho.values()], "step": 0.1, "seed": 0})
     assert choice_test.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0) != old
 
 

@@ -358,7 +358,8 @@ def test_a_mirrored_choice_arena_gives_the_mirrored_trajectory(tmp_path, E, Ep):
     from scenarios.recorder import load_recording
     from scenarios.trial import OnResource, TrialConfig, execute
 
-    rho0 = list(load_parameters().motivation.rho0)
+    motivation = load_parameters().motivation
+    rho0 = dict(zip(motivation.channels.names, motivation.rho0))  # rho crosses by channel name
     poses = []
     for mirror in (False, True):
         path = tmp_path / f"m{int(mirror)}.npz"

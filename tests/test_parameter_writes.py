@@ -94,3 +94,12 @@ def test_the_real_measurement_in_a_world_without_ep_writes_nothing(mine, tmp_pat
         calibration.write_references(values, mine)
     assert mine.read_text() == MINE
 
+
+def test_a_study_variant_file_is_validated_before_it_replaces_the_old_one(tmp_path):
+    from scenarios.protocols.study import write_parameters
+
+    path = tmp_path / "parameters.yaml"
+    path.write_text(MINE)
+    with pytest.raises(InputError, match=r"parameters.yaml: not written: the variant's parameters: not a valid"):
+        write_parameters(path, {"motivation": {"a_ref_Ep": 0.0}}, "# header\n")
+    assert path.read_text() == MINE

@@ -17,27 +17,33 @@ from __future__ import annotations
 
 import csv
 import json
-from dataclasses import dataclass
+import math
+from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from robot.params import is_real
 from robot.scenario import Scenario, load_scenario, mirrored
-from selection import ACTIONS
+from selection.channels import ChannelTable
 
 from .. import LAYOUTS
+from ..agent import scenario_channels
 from ..cache import read_cached
-from ..files import atomic_path, write_text
+from ..errors import InputError
+from ..files import atomic_path, repository_name, write_text
 from ..fingerprint import digest
 from ..figures import choice_map
-from ..parallel import run_all
 from ..results import ChoiceResult
 from ..sweep import condition_settings
 from ..trial import OnResource, TrialConfig, execute
+from .exposure import rho_problem
+from .runs import discard, run_kept
 
 ARENA = LAYOUTS / "choice.yaml"
-_APPROACH = (ACTIONS.index("ApproachE"), ACTIONS.index("ApproachEp"))
+#: What a run's answer can be: a resource type of the arena, or none at the time limit.
+ANSWERS = ("E", "Ep", "none")
 
 
 def choice_arena(mirror: bool = False, arena: str | Path = ARENA) -> Scenario:
@@ -47,33 +53,76 @@ def choice_arena(mirror: bool = False, arena: str | Path = ARENA) -> Scenario:
     return mirrored(scenario) if mirror else scenario
 
 
+def arena_rho(rho: Any, arena: str | Path = ARENA, source: str = "rho") -> dict[str, float]:
+    """``rho`` (by channel name) checked against the channel table of ``arena`` and put in its
+    channel order: every channel of the table given once, no other, each in (0, 1)
+    (`scenarios.protocols.exposure.rho_problem`). A rho never crosses by position: the arena's
+    table may hold the packaged channels in another order, or others. InputError (one line
+    naming ``source``, the channel and the arena) otherwise."""
+    table = scenario_channels(load_scenario(arena))
+    problem = rho_problem(dict(rho) if isinstance(rho, Mapping) else rho, channels=table)
+    if problem is not None:
+        raise InputError(f"{source}: {problem} (the channel table of the arena {repository_name(arena)})")
+    if isinstance(rho, list):
+        rho = dict(zip(table.names, rho))
+    return {n: float(v) for n, v in zip(table.names, table.by_name(rho))}
+
+
+def approach_channels(table: ChannelTable) -> tuple[np.ndarray, np.ndarray]:
+    """The channels (boolean masks over ``table``) that approach the E and the Ep resource."""
+    return table.mask(behaviour="approach", resource="E"), table.mask(behaviour="approach", resource="Ep")
+
+
 @dataclass(frozen=True)
 class CellSetting:
-    """What one choice run is: the start state, the frozen rho and how the robot is run."""
+    """What one choice run is: the start state, the frozen rho and how the robot is run.
+
+    ``rho`` is given as a mapping {channel name: value} (every channel of the arena's table)
+    and held as (name, value) pairs; it reaches the robot by name."""
 
     E: float
     Ep: float
-    rho: tuple[float, ...]
+    rho: Any
     seed: int = 0
     selector: str = "cbg"
     time_limit: float = 60.0
     parameters: str | None = None
     arena: str = str(ARENA)
 
+    def __post_init__(self) -> None:
+        rho = self.rho
+        if isinstance(rho, Mapping):
+            rho = tuple((str(n), float(v)) for n, v in rho.items())
+        if not (isinstance(rho, tuple) and all(isinstance(p, tuple) and len(p) == 2 and isinstance(p[0], str)
+                                                for p in rho)):
+            raise TypeError(f"CellSetting.rho: must map channel names to values, got {type(self.rho).__name__}")
+        object.__setattr__(self, "rho", rho)
+
+    @property
+    def rho_by_name(self) -> dict[str, float]:
+        return dict(self.rho)
+
     def describe(self) -> dict[str, Any]:
         return {"E": self.E, "Ep": self.Ep, "seed": self.seed, "selector": self.selector,
-                "parameter_set": self.parameters, "rho": dict(zip(ACTIONS, map(float, self.rho))),
-                "time_limit_s": self.time_limit}
+                "parameter_set": self.parameters, "rho": self.rho_by_name, "time_limit_s": self.time_limit}
+
+
+def cell_config(setting: CellSetting, mirror: bool = False) -> TrialConfig:
+    """The trial of one choice run, in the arena or (``mirror``) its mirror image."""
+    return TrialConfig(choice_arena(mirror, setting.arena), seed=setting.seed, selector=setting.selector,
+                       duration_s=setting.time_limit, E=setting.E, Ep=setting.Ep, rho=setting.rho_by_name,
+                       parameters=setting.parameters)
 
 
 def run_choice(setting: CellSetting, mirror: bool = False) -> ChoiceResult:
-    """One run: which resource the robot reaches first, in the arena or (``mirror``) its mirror image."""
+    """One run: which resource the robot reaches first, in the arena or (``mirror``) its mirror
+    image; ``co_selected`` reads the approach channels of the arena's own table."""
     on = OnResource()
-    run = execute(TrialConfig(choice_arena(mirror, setting.arena), seed=setting.seed, selector=setting.selector,
-                              duration_s=setting.time_limit, E=setting.E, Ep=setting.Ep, rho=list(setting.rho),
-                              parameters=setting.parameters), extra_stops=(on,))
+    config = cell_config(setting, mirror)
+    run = execute(config, extra_stops=(on,))
     active = run.recorder.active[:run.recorder.n]
-    co_selected = bool(active.size and np.any(active[:, _APPROACH[0]] & active[:, _APPROACH[1]]))
+    to_E, to_Ep = approach_channels(scenario_channels(config.scenario))
+    co_selected = bool(active.size and np.any(active[:, to_E].any(axis=1) & active[:, to_Ep].any(axis=1)))
     return ChoiceResult(chosen=on.resource or "none", time_s=on.time_s, co_selected=co_selected,
                         cycles=run.result.cycles, layout=run.result.layout, wall_time_s=run.result.wall_time_s)
 
@@ -120,50 +169,100 @@ def grid_values(step: float) -> list[float]:
     return [round(k * step, 10) for k in range(1, n)]
 
 
-def run_grid(rho: Sequence[float], step: float, seed: int, selector: str, time_limit: float,
-             workers: int | None = None, parameters: str | None = None, arena: str | Path = ARENA
-             ) -> tuple[list[float], list[float], list[ChoiceCell]]:
-    """Every cell of the grid, each in both images (runs spread over ``workers`` processes)."""
+def run_key(grid: str, E: float, Ep: float, mirror: bool) -> str:
+    """The key of one run of the grid whose fingerprint is ``grid`` (`scenarios.protocols.runs`)."""
+    return digest({"grid": grid, "E": float(E), "Ep": float(Ep), "mirror": bool(mirror)})
+
+
+def _encode(result: ChoiceResult) -> dict:
+    return asdict(result)
+
+
+def _decode(key: str, data: Any) -> ChoiceResult:
+    """A kept run's result, checked field by field (ValueError if it is not one)."""
+    result = ChoiceResult(**data)  # TypeError on missing or unknown fields
+    ok = (result.chosen in ANSWERS and isinstance(result.co_selected, bool)
+          and isinstance(result.cycles, int) and not isinstance(result.cycles, bool) and result.cycles >= 0
+          and (result.time_s is None or (is_real(result.time_s) and math.isfinite(result.time_s)))
+          and isinstance(result.layout, dict) and is_real(result.wall_time_s))
+    if not ok or (result.chosen == "none") != (result.time_s is None):
+        raise ValueError("not a choice run")
+    return result
+
+
+def run_grid(rho: Mapping[str, float], step: float, seed: int, selector: str, time_limit: float,
+             workers: int | None = None, parameters: str | None = None, arena: str | Path = ARENA,
+             keep: Path | None = None) -> tuple[list[float], list[float], list[ChoiceCell]]:
+    """Every cell of the grid, each in both images (runs spread over ``workers`` processes).
+    With ``keep`` (a progress file), each finished run is appended there as it finishes and
+    the runs already there are not run again (`scenarios.protocols.runs`)."""
     Es = Eps = grid_values(step)
-    settings = [CellSetting(E, Ep, tuple(rho), seed, selector, time_limit, parameters, str(arena))
+    settings = [CellSetting(E, Ep, rho, seed, selector, time_limit, parameters, str(arena))
                 for Ep in Eps for E in Es]
-    runs = run_all(_run, [(s, mirror) for s in settings for mirror in (False, True)], workers)
+    fp = grid_fingerprint(rho, step, seed, selector, time_limit, parameters, arena)
+    jobs = [(run_key(fp, s.E, s.Ep, mirror), (s, mirror)) for s in settings for mirror in (False, True)]
+    runs = run_kept(_run, jobs, keep, _encode, _decode, workers)
     return Es, Eps, [ChoiceCell(s, runs[2 * i], runs[2 * i + 1]) for i, s in enumerate(settings)]
 
 
-def grid_fingerprint(rho: Sequence[float], step: float, seed: int, selector: str, time_limit: float,
+def grid_fingerprint(rho: Mapping[str, float], step: float, seed: int, selector: str, time_limit: float,
                      parameters: str | None = None, arena: str | Path = ARENA) -> str:
-    """Digest of everything that decides a choice map: the arena, every parameter (see
-    `scenarios.sweep.condition_settings`), the frozen rho, the grid step, seed and time limit;
-    ``"mirrored": True`` since every cell is run in both images, so a map made before that
-    (one image only) is never reused as a mirrored one."""
+    """Digest of everything that decides a choice map: the arena (its channel table included),
+    every parameter (see `scenarios.sweep.condition_settings`), the frozen rho (in the arena's
+    channel order, taken by name), the grid step, seed and time limit; ``"mirrored": True``
+    since every cell is run in both images, so a map made before that (one image only) is
+    never reused as a mirrored one."""
+    scenario = load_scenario(arena)
+    values = scenario_channels(scenario).by_name(rho, "rho")
     return digest({"kind": "choice-grid",
-                   "arena": condition_settings(load_scenario(arena), selector, time_limit, parameters),
-                   "rho": [float(v) for v in rho], "step": float(step), "seed": int(seed), "mirrored": True})
+                   "arena": condition_settings(scenario, selector, time_limit, parameters),
+                   "rho": [float(v) for v in values], "step": float(step), "seed": int(seed), "mirrored": True})
 
 
 def _files(out: Path, label: str) -> list[Path]:
     return [out / f"choice_{label}.{ext}" for ext in ("csv", "png", "json")]
 
 
-def choice_grid(out: Path, label: str, rho: Sequence[float], step: float = 0.1, seed: int = 0,
+def progress_file(out: Path, label: str, fp: str) -> Path:
+    """Where the finished runs of a grid being run are kept (removed once its map is written)."""
+    return Path(out) / f"choice_{label}.{fp}.runs.jsonl"
+
+
+def choice_grid(out: Path, label: str, rho: Mapping[str, float], step: float = 0.1, seed: int = 0,
                 selector: str = "cbg", time_limit: float = 60.0, workers: int | None = None,
-                reuse: bool = True, parameters: str | None = None, arena: str | Path = ARENA) -> dict:
-    """Run the grid for ``rho`` and write its map (PNG), data (CSV) and summary (JSON) into
-    ``out`` as ``choice_<label>.*``; return the summary (shares of each choice, files).
+                reuse: bool = True, parameters: str | None = None, arena: str | Path = ARENA,
+                experiment: str | None = None) -> dict:
+    """Run the grid for ``rho`` (by channel name, `arena_rho`) and write its map (PNG), data
+    (CSV) and summary (JSON) into ``out`` as ``choice_<label>.*``; return the summary (shares
+    of each choice, files). ``experiment``: the key of the experiment the map is made for
+    (`scenarios.report.choice_key`), stored in the summary so that its report uses the map
+    and no other.
 
     With ``reuse``, a map already in ``out`` whose fingerprint matches is returned as it is
-    (``"reused": True``) instead of being run again."""
+    (``"reused": True``) instead of being run again, and a grid interrupted before its map was
+    written resumes from its finished runs (`progress_file`)."""
+    rho = arena_rho(rho, arena, f"rho {label}")
     fp = grid_fingerprint(rho, step, seed, selector, time_limit, parameters, arena)
     csv_path, png, meta_path = _files(Path(out), label)
+    files = [str(p) for p in (csv_path, png, meta_path)]
     if reuse and csv_path.exists() and png.exists():
         summary = read_cached(meta_path, fp)
         if summary is not None:
-            return {**summary, "reused": True, "files": [str(p) for p in (csv_path, png, meta_path)]}
-    Es, Eps, cells = run_grid(rho, step, seed, selector, time_limit, workers, parameters, arena)
-    meta = {"seed": seed, "selector": selector, "time_limit_s": time_limit, "rho": dict(zip(ACTIONS, rho)),
+            if experiment is not None and summary.get("experiment") != experiment:
+                summary["experiment"] = experiment  # the same map (same fingerprint), now made for this experiment
+                write_text(meta_path, json.dumps(summary, indent=1) + "\n")
+            return {**summary, "reused": True, "files": files}
+    keep = progress_file(Path(out), label, fp) if reuse else None
+    Es, Eps, cells = run_grid(rho, step, seed, selector, time_limit, workers, parameters, arena, keep=keep)
+    meta = {"seed": seed, "selector": selector, "time_limit_s": time_limit, "rho": rho,
             "step": step, "parameter_set": parameters, "fingerprint": fp}
-    return write_grid(Path(out), label, Es, Eps, cells, meta)
+    if Path(arena) != ARENA:
+        meta["arena"] = repository_name(arena)
+    if experiment is not None:
+        meta["experiment"] = experiment
+    summary = write_grid(Path(out), label, Es, Eps, cells, meta)
+    discard(keep)
+    return summary
 
 
 def _time(t) -> str:

@@ -11,7 +11,9 @@ Computing it takes a minute, so it is kept:
    ``python -m scenarios.exposure --all --ship``);
 2. otherwise a per-user cache, ``$XDG_CACHE_HOME/adaptive-motivation-cbg/`` (or
    ``~/.cache/...``);
-3. otherwise it is computed and cached.
+3. otherwise it is computed and cached. While it is computed, each finished run is kept in
+   the cache (``rho-<condition>-<fingerprint>.runs.jsonl``, `scenarios.protocols.runs`):
+   an interrupted exposure resumes where it stopped.
 
 A stored file is used only if its ``fingerprint`` matches the current one: a digest of
 everything that shapes the exposure (the condition's validated scenario, the selection,
@@ -32,17 +34,20 @@ from typing import Any
 
 import numpy as np
 
+from robot.errors import quote
 from robot.params import is_real
-from robot.scenario import load_scenario
-from selection import ACTIONS
+from robot.scenario import Scenario, load_scenario
+from selection.channels import DEFAULT_CHANNELS, ChannelTable
 from selection.motivation import MotivationParams, rho_bounds
 
 from .. import CONDITIONS
 from ..cache import cache_dir, read_cached, write_cached
 from ..errors import InputError
+from ..agent import selection_parameters
 from ..fingerprint import digest
 from ..sweep import condition_path, condition_settings
 from .conditions import motivation_of, run_condition
+from .runs import discard
 
 SHIPPED = Path(__file__).resolve().parents[1] / "rho"
 SEED_BASE = 200_000
@@ -66,47 +71,63 @@ def fingerprint(condition: str, seeds: int, duration: float, parameters: str | N
     return digest(settings(condition, seeds, duration, parameters, selector))
 
 
+def progress_file(condition: str, fp: str) -> Path:
+    """Where the finished runs of an exposure being computed are kept (`scenarios.protocols.runs`)."""
+    return cache_dir() / f"rho-{condition}-{fp}.runs.jsonl"
+
+
 def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
             workers: int | None = None, parameters: str | None = None, selector: str = "cbg") -> dict:
     """Run the exposure: model A in ``seeds`` environments (the ``selector`` robot; the CBG by
-    default); the mean final rho and a_E, a_Ep."""
-    results = run_condition(condition, seeds_of(seeds), "A", duration, parameters, selector, workers)
-    rho = np.mean([[r.final["rho"][a] for a in ACTIONS] for r in results], axis=0)
+    default); the mean final rho and a_E, a_Ep. Each finished run is kept as it finishes
+    (`progress_file`), so that an interrupted exposure resumes; `finished` removes them once
+    the exposure is stored."""
+    fp = fingerprint(condition, seeds, duration, parameters, selector)
+    results = run_condition(condition, seeds_of(seeds), "A", duration, parameters, selector, workers,
+                            keep=progress_file(condition, fp))
+    names = list(results[0].final["rho"])  # the condition's channels, by name
+    rho = np.mean([[r.final["rho"][a] for a in names] for r in results], axis=0)
     return {
         "condition": condition,
-        "rho": dict(zip(ACTIONS, map(float, rho))),
+        "rho": dict(zip(names, map(float, rho))),
         "a_E": float(np.mean([r.final["a_E"] for r in results])),
         "a_Ep": float(np.mean([r.final["a_Ep"] for r in results])),
         "seeds": seeds_of(seeds),
         "duration_s": duration,
         "survived": int(sum(r.survived for r in results)),
         "parameter_set": parameters,
-        "fingerprint": fingerprint(condition, seeds, duration, parameters, selector),
+        "fingerprint": fp,
         **({"selector": selector} if selector != "cbg" else {}),
     }
 
 
-def rho_problem(rho: Any, motivation: MotivationParams | None = None) -> str | None:
-    """What is wrong with a rho (None if usable): a mapping by channel name or a list in
-    channel order, every channel given once, each a number in the open interval (0, 1). With
-    ``motivation``, each must also lie within its group's adaptation bounds (what an exposure
-    can reach: a stored exposure outside them is stale)."""
-    if isinstance(rho, dict):
-        unknown = sorted(set(rho) - set(ACTIONS))
-        missing = [a for a in ACTIONS if a not in rho]
-        if unknown or missing:
-            what = f"unknown key {unknown[0]!r}" if unknown else f"missing {missing[0]}"
-            return f"rho: {what}; it must give all of {', '.join(ACTIONS)}"
-        values = [rho[a] for a in ACTIONS]
-    elif isinstance(rho, list) and len(rho) == len(ACTIONS):
-        values = rho
-    else:
-        return (f"rho: must be {len(ACTIONS)} numbers in (0, 1), as a list or a mapping by action "
-                f"({', '.join(ACTIONS)})")
-    bounds = rho_bounds(motivation) if motivation is not None else [(0.0, 1.0)] * len(ACTIONS)
-    for a, v, (lo, hi) in zip(ACTIONS, values, bounds):
+def finished(data: dict) -> None:
+    """An exposure has been stored: its kept runs go."""
+    discard(progress_file(data["condition"], data["fingerprint"]))
+
+
+def rho_problem(rho: Any, motivation: MotivationParams | None = None,
+                channels: ChannelTable | None = None) -> str | None:
+    """What is wrong with a rho (None if usable): a mapping by channel name (or a list in the
+    table's channel order), every channel of the table given once and no other, each a
+    number in the open interval (0, 1). The table is ``channels``, else that of
+    ``motivation``, else the packaged one. With ``motivation``, each must also lie within its
+    group's adaptation bounds (what an exposure can reach: a stored exposure outside them is
+    stale)."""
+    table = channels if channels is not None else motivation.channels if motivation is not None else DEFAULT_CHANNELS
+    if isinstance(rho, list) and len(rho) == len(table):
+        rho = dict(zip(table.names, rho))
+    if not isinstance(rho, dict):
+        return (f"rho: must be {len(table)} numbers in (0, 1), as a mapping by channel "
+                f"({', '.join(table.names)}) or a list in that order")
+    try:
+        values = table.by_name(rho, "rho")
+    except ValueError as err:
+        return str(err)
+    bounds = rho_bounds(motivation) if motivation is not None else [(0.0, 1.0)] * len(table)
+    for a, v, (lo, hi) in zip(table.names, values, bounds):
         if not is_real(v) or not math.isfinite(v) or not 0.0 < v < 1.0:
-            return f"rho.{a}: must be a number in (0, 1), got {v!r}"
+            return f"rho.{a}: must be a number in (0, 1), got {quote(v)}"
         if not lo - 1e-12 <= v <= hi + 1e-12:
             return f"rho.{a} = {v:.4g} lies outside the configured bounds [{lo:g}, {hi:g}]"
     return None
@@ -115,10 +136,11 @@ def rho_problem(rho: Any, motivation: MotivationParams | None = None) -> str | N
 def stored_problem(data: dict, motivation: MotivationParams | None = None) -> str | None:
     """What is wrong with a stored exposure (None if usable): its rho must map every channel
     and lie within the adaptation bounds (`rho_problem`)."""
+    motivation = motivation_of() if motivation is None else motivation
     rho = data.get("rho")
     if not isinstance(rho, dict):
-        return f"rho must map exactly the channels {', '.join(ACTIONS)}"
-    return rho_problem(rho, motivation_of() if motivation is None else motivation)
+        return f"rho must map exactly the channels {', '.join(motivation.channels.names)}"
+    return rho_problem(rho, motivation)
 
 
 def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = DEFAULT_DURATION,
@@ -138,21 +160,27 @@ def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float = D
         print(f"exposure to {condition}: running model A in {seeds} environments of {duration:g} s "
               f"(once; cached in {cache_dir()})", file=sys.stderr)
     data = compute(condition, seeds, duration, parameters=parameters)
-    write_cached(cached, data)  # a read-only home still gets its answer
+    if write_cached(cached, data):  # a read-only home still gets its answer
+        finished(data)
     return data
 
 
-def rho_for(label: str, parameters: str | None = None) -> list[float]:
-    """rho in channel order: "rho0" (the initial rho, no exposure) or a condition's exposure,
-    under the parameter set ``parameters``."""
+def rho_for(label: str, parameters: str | None = None, scenario: Scenario | None = None) -> dict[str, float]:
+    """rho by channel name: "rho0" (the initial rho, no exposure: that of ``scenario``'s own
+    parameters and channel table when given, else of the parameter set ``parameters``) or a
+    condition's exposure under the parameter set ``parameters``."""
     if label == "rho0":
-        return list(motivation_of(parameters).rho0)
-    return [exposure_rho(label, parameters=parameters)["rho"][a] for a in ACTIONS]
+        motivation = motivation_of(parameters) if scenario is None else \
+            selection_parameters(scenario, parameters).motivation
+        return {n: float(v) for n, v in zip(motivation.channels.names, motivation.rho0)}
+    return {a: float(v) for a, v in exposure_rho(label, parameters=parameters)["rho"].items()}
 
 
-def load_rho_file(path: str | Path) -> list[float]:
-    """rho in channel order from a JSON file: {"rho": {action: value, ...}} (every channel) or
-    {"rho": [one value per channel]}, each in (0, 1) (`rho_problem`); InputError otherwise."""
+def load_rho_file(path: str | Path, channels: ChannelTable = DEFAULT_CHANNELS) -> dict[str, float]:
+    """rho by channel name from a JSON file: {"rho": {channel: value, ...}} (every channel of
+    ``channels``, the table it is for, and no other) or {"rho": [one value per channel, in
+    that table's order]}, each in (0, 1) (`rho_problem`); InputError otherwise (one line
+    naming the file and the channel)."""
     path = Path(path)
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -163,11 +191,12 @@ def load_rho_file(path: str | Path) -> list[float]:
     except ValueError as err:
         raise InputError(f"{path}: is not valid JSON ({err})") from None
     rho = data.get("rho") if isinstance(data, dict) else None
-    problem = rho_problem(rho)
+    problem = rho_problem(rho, channels=channels)
     if problem is not None:
         raise InputError(f"{path}: {problem}")
-    values = [rho[a] for a in ACTIONS] if isinstance(rho, dict) else rho
-    return [float(v) for v in values]
+    if isinstance(rho, list):
+        rho = dict(zip(channels.names, rho))
+    return {n: float(v) for n, v in zip(channels.names, channels.by_name(rho))}
 
 
 def write_exposure(data: dict, path: Path) -> bool:

@@ -31,8 +31,7 @@ from ..errors import InputError
 from ..seeding import parse_seeds
 from .choice import choice_grid
 from .exposure import rho_for
-from ..files import write_text
-from ..report import build_report, planned_records
+from ..report import EXPERIMENT_GRID, build_report, choice_key, planned_records
 from ..sweep import make_plan, run_sweep
 
 PLAN_KEYS = ("base", "conditions", "seeds", "duration_s", "calibrate_seeds", "choice", "variants", "note")
@@ -108,8 +107,10 @@ def read_yaml_mapping(path: Path) -> dict:
 
 
 def write_parameters(path: Path, params: dict, header: str) -> None:
+    """A variant's complete parameter file, replacing the old one only once it loads back
+    (`scenarios.protocols.calibration.write_parameter_file`)."""
     body = yaml.safe_dump(params, sort_keys=False, default_flow_style=None, width=110)
-    write_text(path, header + body)
+    calibration_protocol.write_parameter_file(path, header + body, "the variant's parameters")
 
 
 def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress: bool, log=print) -> dict:
@@ -127,8 +128,8 @@ def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress:
         write_parameters(params_path, params, header)
         calibration = calibration_protocol.measure(plan["calibrate_seeds"], plan["duration_s"], workers,
                                         parameters=str(params_path))
-        params["motivation"]["a_ref_E"] = round(calibration["a_ref_E"], 4)
-        params["motivation"]["a_ref_Ep"] = round(calibration["a_ref_Ep"], 4)
+        for key in calibration_protocol.REFERENCE_KEYS:  # as scenarios.calibrate --write writes them
+            params["motivation"][key] = float(calibration_protocol.reference_text(calibration[key]))
         header += (f"# a_ref_E, a_ref_Ep measured by scenarios.calibrate on this variant's reference robot "
                    f"({plan['calibrate_seeds']} seeds from {calibration_protocol.SEED_OFFSET}, {plan['duration_s']:g} s)\n")
     write_parameters(params_path, params, header)
@@ -138,8 +139,10 @@ def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress:
     choice = []
     if name in plan["choice"]:
         for label in CHOICE_LABELS:
-            choice.append(choice_grid(folder / "choice", label, rho_for(label, str(params_path)), workers=workers,
-                                      parameters=str(params_path)))
+            choice.append(choice_grid(folder / "choice", label, rho_for(label, str(params_path)),
+                                      EXPERIMENT_GRID["step"], EXPERIMENT_GRID["seed"], "cbg",
+                                      EXPERIMENT_GRID["time_limit_s"], workers=workers, parameters=str(params_path),
+                                      experiment=choice_key(the_plan.settings)))
     build_report(folder, echo=lambda *_: None)
     return summarise_folder(folder, name, changes, calibration, counts)
 
