@@ -10,7 +10,14 @@ Every cell is run twice: in the arena as shipped (E on the left) and in its mirr
 (`robot.scenario.mirrored`: E on the right). The chosen resource type is what counts; a
 cell whose two answers differ is "split". Each run also reports ``co_selected``: whether
 ApproachE and ApproachEp were ever active in the same cycle (their summed commands then
-nearly cancel and the side can decide).
+nearly cancel and the side can decide), read from the approach channels of the arena's table.
+
+rho crosses by channel name (`arena_rho`): an arena with a channel table of its own (the
+packaged channels in another order, or others) gets each value on its own channel, and a
+rho without a value for one of its channels is refused naming it. A grid keeps each
+finished run as it finishes (`progress_file`, `scenarios.protocols.runs`) and resumes from
+them; its summary carries its fingerprint and, when made for an experiment, that
+experiment's key (`scenarios.report.choice_key`), so that a report uses its own maps only.
 """
 
 from __future__ import annotations
