@@ -6,7 +6,8 @@
 The command line of `scenarios.protocols.exposure` (what an exposure is, and how it is
 shipped, cached and fingerprinted, is described there). Each condition runs its own
 ``selector:`` (else the CBG) for its own ``duration_s:`` unless ``--selector`` / ``--duration`` say
-otherwise.
+otherwise. Each finished run is kept as it finishes: an interrupted exposure (Ctrl-C, exit
+130) resumes on the same command.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_conditions, check_parameters, run
 from .flags import check_selector_flags
 from .options import add_duration, add_seed_count
-from .protocols.exposure import DEFAULT_SEEDS, SHIPPED, compute, exposure_path, write_exposure
+from .protocols.exposure import DEFAULT_SEEDS, SHIPPED, compute, exposure_path, finished, write_exposure
 from .sweep import own_settings
 
 
@@ -50,6 +51,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         path = exposure_path(data, args.ship)
         if not write_exposure(data, path):
             return 1
+        finished(data)
         rho = ", ".join(f"{a} {v:.3f}" for a, v in data["rho"].items())
         print(f"{condition}: a_E {data['a_E']:.2f}, a_Ep {data['a_Ep']:.2f}; rho {rho} -> {path}")
     return 0
