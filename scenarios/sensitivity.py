@@ -39,7 +39,8 @@ from .cli import ArgumentParser, UsageError, check_plan_size, run
 from .files import repository_name, write_text
 from .options import add_integer, add_out, add_seed_count, add_seed_list, add_workers
 from .results import JsonlAppender
-from .protocols.study import check_plan, check_variant_folder, render_summary, run_variant, variant_parameters
+from .protocols.study import (check_plan, check_variant_folder, records_version, render_summary, run_variant,
+                              variant_parameters, with_versions)
 
 #: Discrete options and their values (section, key) -> values; the base's own value is skipped.
 DISCRETE = {
@@ -177,6 +178,7 @@ def analyse_morris(points: np.ndarray, rows: dict, levels: int) -> dict:
 
 def render(base_row: dict | None, oat_rows: list[dict], morris: dict | None, meta: dict) -> str:
     lines = ["# What the claims depend on (issue 9, item 4)", "",
+             *([f"Made by project version {meta['version']} (the points' records).", ""] if meta.get("version") else []),
              f"Around the base `{meta['base']}`; exploration seeds {meta['seeds'][0]}..{meta['seeds'][-1]} "
              f"({len(meta['seeds'])} environments per condition and model), 30-min trials, a_ref re-measured "
              f"for every point ({meta['calibrate_seeds']} calibration seeds); {meta['points']} points, "
@@ -257,7 +259,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--only", choices=("oat", "morris"), default=None)
     add_workers(parser)
     parser.add_argument("--quiet", action="store_true")
+    parser.add_argument("--report", action="store_true",
+                        help="run nothing: rebuild sensitivity.md from OUT/sensitivity.json and the points' records")
     args = parser.parse_args(argv)
+    if args.report:
+        return rebuild(Path(args.out))
     try:
         import SALib  # noqa: F401  (an optional extra)
     except ImportError:
@@ -303,9 +309,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         log.append({"argv": list(sys.argv[1:] if argv is None else argv), "trials_run": ran, "wall_s": wall,
                     "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
     runs = [json.loads(x) for x in (out / "runs.jsonl").read_text().splitlines() if x.strip()]
-    meta = {"base": repository_name(args.base), "seeds": seeds, "calibrate_seeds": args.calibrate_seeds, "points": len(variants),
-            "trials": trials, "wall_s": sum(r["wall_s"] for r in runs), "trials_run": sum(r["trials_run"] for r in runs),
-            "invocations": len(runs), "trajectories": args.trajectories, "levels": args.levels}
+    meta = {"base": repository_name(args.base), "seeds": seeds, "calibrate_seeds": args.calibrate_seeds,
+            "points": len(variants), "trials": trials, "wall_s": sum(r["wall_s"] for r in runs),
+            "trials_run": sum(r["trials_run"] for r in runs), "invocations": len(runs),
+            "trajectories": args.trajectories, "levels": args.levels,
+            "version": records_version([{"version": r.get("version")} for r in rows.values()])}
     oat_rows = [r for n, r in rows.items() if n.startswith("oat-")]
     write_text(out / "sensitivity.json", json.dumps({"meta": meta, "rows": rows, "morris": morris}, indent=1,
                                                     default=str) + "\n")
@@ -314,6 +322,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     if morris:
         figure(morris, out / "sensitivity.png")
     print(f"{out / 'sensitivity.md'} ({wall / 60:.1f} min, {trials} trials)")
+    return 0
+
+
+def rebuild(out: Path) -> int:
+    """sensitivity.md again from OUT/sensitivity.json (rows, Morris indices, meta), nothing run;
+    a meta made before it carried the version gets the points' records' version."""
+    try:
+        data = json.loads((out / "sensitivity.json").read_text(encoding="utf-8"))
+        rows, morris, meta = data["rows"], data["morris"], data["meta"]
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise UsageError(f"--report: {out / 'sensitivity.json'}: no study to rebuild ({err.__class__.__name__})") from None
+    if not meta.get("version"):
+        rows = dict(zip(rows, with_versions(list(rows.values()), out)))
+        meta = {**meta, "base": repository_name(meta["base"]),
+                "version": records_version([{"version": r["version"]} for r in rows.values()])}
+    write_text(out / "sensitivity.json", json.dumps({**data, "meta": meta, "rows": rows}, indent=1, default=str) + "\n")
+    oat_rows = [r for n, r in rows.items() if n.startswith("oat-")]
+    write_text(out / "sensitivity.md", render(rows.get("base"), oat_rows, morris, meta))
+    print(out / "sensitivity.md")
     return 0
 
 

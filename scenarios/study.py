@@ -47,7 +47,8 @@ from typing import Sequence
 from .cli import ArgumentParser, UsageError, check_plan_size, run
 from .files import write_text
 from .options import add_out, add_workers
-from .protocols.study import check_variant_folder, read_plan, render_summary, reused_row, run_variant, variant_fingerprint
+from .protocols.study import (check_variant_folder, read_plan, render_summary, reused_row, run_variant,
+                               variant_fingerprint, with_versions)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -57,8 +58,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_workers(parser)
     parser.add_argument("--only", nargs="+", default=None, metavar="VARIANT", help="run only these variants")
     parser.add_argument("--quiet", action="store_true")
+    parser.add_argument("--report", action="store_true",
+                        help="run nothing: rebuild summary.md from OUT/summary.json and the variants' records")
     args = parser.parse_args(argv)
     plan = read_plan(Path(args.plan))
+    if args.report:
+        return rebuild(plan, Path(args.out))
     names = list(plan["variants"])
     if args.only:
         missing = [n for n in args.only if n not in plan["variants"]]
@@ -95,6 +100,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     write_text(out / "summary.md", render_summary(plan, rows, left_out))
     print(render_summary(plan, rows, left_out))
     print(f"{out / 'summary.md'} ({wall:.0f} s)")
+    return 0
+
+
+def rebuild(plan: dict, out: Path) -> int:
+    """summary.md (and .json) again from the rows already in OUT/summary.json, nothing run."""
+    try:
+        data = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+        rows, left_out = data["rows"], data.get("left_out", [])
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise UsageError(f"--report: {out / 'summary.json'}: no summary to rebuild ({err.__class__.__name__})") from None
+    rows = with_versions(rows, out)
+    write_text(out / "summary.json", json.dumps({**data, "rows": rows}, indent=1, default=str) + "\n")
+    write_text(out / "summary.md", render_summary(plan, rows, left_out))
+    print(out / "summary.md")
     return 0
 
 

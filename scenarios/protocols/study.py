@@ -262,6 +262,17 @@ def summarise_folder(folder: Path, name: str, changes: Mapping, calibration=None
     return summarise_variant(name, changes, card, planned_records(folder)[1], calibration, counts or {})
 
 
+def records_version(records: Sequence[Mapping]) -> str:
+    """The project version(s) that made ``records`` ("0.3.0", or "0.2.0, 0.3.0" for a mixed folder)."""
+    return ", ".join(sorted({str(r.get("version", "?")) for r in records})) or "?"
+
+
+def with_versions(rows: Sequence[dict], out: Path) -> list[dict]:
+    """``rows`` of a summary made before rows carried the version, each given its folder's."""
+    return [row if row.get("version") else {**row, "version": records_version(planned_records(out / row["variant"])[1])}
+            for row in rows]
+
+
 def summarise_variant(name: str, changes: Mapping, card: dict, records: Sequence[dict], calibration, counts) -> dict:
     """One row of the study's summary: verdicts, survival, Sleep and idle shares, C_Ep."""
     g = groups(records)
@@ -270,7 +281,8 @@ def summarise_variant(name: str, changes: Mapping, card: dict, records: Sequence
                            "effect_sizes": {k: v["ours"] for k, v in card["effect_sizes"].items()},
                            "calibration": None if calibration is None else
                            {k: calibration[k] for k in ("a_ref_E", "a_ref_Ep", "periods")},
-                           "trials_run": counts.get("ran"), "wall_s": counts.get("wall_s")}
+                           "trials_run": counts.get("ran"), "wall_s": counts.get("wall_s"),
+                           "version": records_version(records)}
     for (condition, model), rs in sorted(g.items()):
         survivors = [r for r in rs if r["survived"]]
         row[f"{condition}_{model}"] = {
@@ -293,7 +305,9 @@ def _f(x, fmt="{:.1%}") -> str:
 def render_summary(plan: dict, rows: Sequence[dict], left_out: Sequence[str] = ()) -> str:
     """The summary's Markdown; ``left_out``: variants whose folders hold rows this plan did not make."""
     seeds = plan["seeds"]
+    made = records_version([{"version": v} for r in rows for v in str(r.get("version", "?")).split(", ")])
     lines = [f"# Study summary ({len(rows)} variants)", "",
+             f"Made by project version {made} (the variants' records).", "",
              f"Base {plan['base'].name}; conditions {', '.join(plan['conditions'])}; seeds {seeds[0]}..{seeds[-1]} "
              f"({len(seeds)}); {plan['duration_s']:g} s per trial; a_ref re-measured per variant: "
              f"{'yes, ' + str(plan['calibrate_seeds']) + ' seeds' if plan['calibrate_seeds'] else 'no'}.",
