@@ -8,14 +8,20 @@
   rest of the output goes to /dev/null and the exit code is 141 (`BROKEN_PIPE`,
   128 + SIGPIPE, what a shell reports for a writer killed by the pipe), so a pipeline
   under ``set -o pipefail`` still sees that the output was cut;
-- Ctrl-C: ``interrupted``, exit 130.
+- Ctrl-C: ``interrupted``, exit 130; SIGTERM or SIGHUP: ``terminated (SIGTERM)``, exit 128 +
+  the signal's number (143, 129). Both unwind like Ctrl-C (`Terminated` is a
+  KeyboardInterrupt), so every command's cleanup runs: worker processes are stopped, locks
+  freed, temporary files removed, and work finished before the signal is kept. Python's
+  default for SIGTERM and SIGHUP is to die on the spot, cleaning up nothing.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
 from typing import Callable, NoReturn, Sequence
 
 from robot.errors import ScenarioError
@@ -80,6 +86,45 @@ def check_output(path: str | None, flag: str, folder: bool = False) -> None:
         raise UsageError(str(err)) from None
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised where the main thread is, so that it unwinds like Ctrl-C."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+#: The signals turned into `Terminated` while a command runs (one left ignored, as by nohup, stays so).
+TERMINATING = (signal.SIGTERM, signal.SIGHUP)
+
+
+def _terminate(signum: int, frame) -> NoReturn:
+    for other in TERMINATING:  # once: a second signal must not break the cleanup the first started
+        signal.signal(other, signal.SIG_IGN)
+    raise Terminated(signum)
+
+
+def _catch_terminating() -> dict:
+    """Install `_terminate` for `TERMINATING`; return the handlers it replaced."""
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    replaced = {}
+    for signum in TERMINATING:
+        if signal.getsignal(signum) is not signal.SIG_IGN:
+            replaced[signum] = signal.signal(signum, _terminate)
+    return replaced
+
+
+def _interrupted(exc: KeyboardInterrupt) -> int:
+    """Print the one line of an interrupt; its exit code (128 + the signal's number)."""
+    signum = getattr(exc, "signum", signal.SIGINT)
+    if signum == signal.SIGINT:
+        print("interrupted", file=sys.stderr)
+    else:
+        print(f"terminated ({signal.Signals(signum).name})", file=sys.stderr)
+    return 128 + signum
+
+
 def _silence_stdout() -> None:
     """Point stdout at /dev/null, so the interpreter's final flush cannot fail again."""
     try:
@@ -92,6 +137,7 @@ def _silence_stdout() -> None:
 
 def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> NoReturn:
     """Call ``main(argv)``; turn a bad scenario or value into one line on stderr and exit 2."""
+    replaced = _catch_terminating()
     try:
         try:
             code = main(argv)
@@ -104,11 +150,13 @@ def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None 
             sys.stdout.flush()
             print(f"error: {err}", file=sys.stderr)
             code = OUTPUT_ERROR
-        except KeyboardInterrupt:
-            print("interrupted", file=sys.stderr)
-            code = 130
+        except KeyboardInterrupt as exc:  # Ctrl-C, or a `Terminated`
+            code = _interrupted(exc)
         sys.stdout.flush()  # here, not at exit, so a closed pipe is caught below
     except BrokenPipeError:
         _silence_stdout()
         code = BROKEN_PIPE
+    finally:
+        for signum, handler in replaced.items():  # a caller's own handlers (a test runner's) come back
+            signal.signal(signum, signal.SIG_DFL if handler is None else handler)  # None: set outside Python
     sys.exit(code)

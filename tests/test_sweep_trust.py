@@ -210,9 +210,9 @@ def test_workers_are_capped_at_the_trials_to_run(tmp_path, monkeypatch):
     made = []
     real = parallel.multiprocessing.Pool
 
-    def pool(n):
+    def pool(n, **kw):
         made.append(n)
-        return real(n)
+        return real(n, **kw)
 
     monkeypatch.setattr(parallel.multiprocessing, "Pool", pool)
     sweep(tmp_path, workers=64, progress=False, conditions=["1E1Ep"], environments=1, duration=5.0)
