@@ -89,8 +89,8 @@ def write_png(path: str | Path, rgb: np.ndarray) -> Path:
     beside it (the suffix tells OpenCV the format), then renamed; removed on any failure."""
     path = Path(path)
     fd, name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp.png", dir=path.parent)
-    os.close(fd)
     try:
+        os.close(fd)
         if not cv2.imwrite(name, cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
             raise OSError(f"could not write {path}")
         os.chmod(name, 0o666 & ~_UMASK)

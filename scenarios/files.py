@@ -56,9 +56,9 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     """
     path = Path(path)
     fd, name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=path.parent)
-    os.close(fd)
     tmp = Path(name)
-    try:
+    try:  # from the moment it exists: an interrupt (Ctrl-C, SIGTERM) at any point removes it
+        os.close(fd)
         yield tmp
         os.chmod(tmp, 0o666 & ~_UMASK)
         os.replace(tmp, path)

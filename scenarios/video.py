@@ -17,6 +17,7 @@ The module imports no simulator: a saved recording is all it needs.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import sys
 from pathlib import Path
@@ -300,7 +301,8 @@ def write_video(rec: Mapping, path: str | Path, speed: float = DEFAULT_SPEED, fp
     ``speed`` trial seconds per video second, ``fps`` frames per second; a tqdm bar on stderr
     unless ``progress`` is False. ``camera`` (optional) maps a recorded cycle to the robot's
     camera image then (or None): each frame gets a camera strip below (`with_camera_strip`).
-    The file appears whole or not at all."""
+    The file appears whole or not at all: an error or an interrupt (Ctrl-C, or SIGTERM through
+    `scenarios.cli.run`) stops the encoder and removes the temporary file."""
     import imageio.v2 as imageio  # noqa: PLC0415  (optional dependency, needed only here)
 
     check_video_options(speed, fps)
@@ -324,13 +326,22 @@ def write_video(rec: Mapping, path: str | Path, speed: float = DEFAULT_SPEED, fp
                                             output_params=["-preset", "ultrafast"])
             else:
                 writer = imageio.get_writer(tmp, format="GIF", mode="I", duration=1000.0 / fps, loop=0)
-            with writer, tqdm(total=n, desc=f"video {path.name}", unit="frame", disable=not progress,
-                              file=sys.stderr) as bar:
-                for k in range(n):
-                    row = renderer.row_at(k * step)
-                    image = renderer.frame(row)
-                    writer.append_data(image if camera is None else with_camera_strip(image, camera(row)))
-                    bar.update()
+            try:
+                with tqdm(total=n, desc=f"video {path.name}", unit="frame", disable=not progress,
+                          file=sys.stderr) as bar:
+                    for k in range(n):
+                        row = renderer.row_at(k * step)
+                        image = renderer.frame(row)
+                        writer.append_data(image if camera is None else with_camera_strip(image, camera(row)))
+                        bar.update()
+            except BaseException:
+                # imageio's own ``with writer`` does not close it on an error: ffmpeg would go on
+                # writing the temporary file (removed below, or left if the process ends first)
+                # until the writer is collected. Close it now, without hiding the first error.
+                with contextlib.suppress(Exception):
+                    writer.close()
+                raise
+            writer.close()
     finally:
         renderer.close()
     return path

@@ -235,3 +235,82 @@ def test_render_writes_a_trials_video_from_a_shipped_name(tmp_path):
     assert iio.imread(out).shape == (10, 544, 960, 3)  # 20 s at 10x and 5 fps: frames at 0, 2, ..., 18 s
     run = subprocess.run([sys.executable, "-m", "scenarios.render", "4E1Ep"], capture_output=True, text=True, cwd=REPO)
     assert run.returncode == 2 and "give --out FOLDER" in run.stderr
+
+
+# -- an interrupted or failed video leaves nothing behind ------------------------------------------
+
+def _hidden(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
+
+
+def _alive(procs) -> list[int]:
+    import psutil
+
+    out = []
+    for p in procs:
+        try:
+            if p.is_running() and p.status() != psutil.STATUS_ZOMBIE:
+                out.append(p.pid)
+        except psutil.NoSuchProcess:
+            pass
+    return out
+
+
+@pytest.mark.skipif(not video.ffmpeg_available(), reason="needs imageio's ffmpeg")
+@pytest.mark.parametrize("signum, group", [(15, False), (1, False), (2, True)], ids=["SIGTERM", "SIGHUP", "Ctrl-C"])
+def test_a_signal_during_a_video_leaves_no_temporary_file_and_no_encoder(recording, tmp_path, signum, group):
+    """``timeout``, a closed terminal or Ctrl-C (SIGINT to the whole process group) while ffmpeg
+    encodes: exit 128 + the signal, one line, no hidden file, no ffmpeg left encoding it."""
+    import os
+    import signal
+    import time
+
+    import psutil
+
+    folder = tmp_path / "v"
+    folder.mkdir()
+    proc = subprocess.Popen([sys.executable, "-m", "scenarios.figures", str(recording), "--video",
+                             str(folder / "v.mp4"), "--speed", "0.1", "--fps", "60"], cwd=REPO,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not (encoders := psutil.Process(proc.pid).children(recursive=True)):  # ffmpeg has started
+            assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+            time.sleep(0.05)
+        time.sleep(0.5)  # a few frames in
+        (os.killpg if group else os.kill)(proc.pid, signum)
+        proc.wait(timeout=30)
+        time.sleep(0.2)  # what a surviving encoder would write
+        assert _alive(encoders) == []
+        assert files(folder) == []
+        _, err = proc.communicate(timeout=30)
+        assert proc.returncode == 128 + signum, err
+        assert len(err.strip().splitlines()[-1:]) == 1 and "Traceback" not in err, err
+        assert err.strip().splitlines()[-1] in ("interrupted", f"terminated ({signal.Signals(signum).name})"), err
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, 9)
+        proc.communicate()
+
+
+@pytest.mark.parametrize("fmt", [".mp4", ".gif"])
+@pytest.mark.parametrize("error", [RuntimeError("a frame failed"), KeyboardInterrupt()], ids=["error", "Ctrl-C"])
+def test_a_video_that_fails_or_is_interrupted_midway_leaves_nothing(recording, tmp_path, monkeypatch, fmt, error):
+    import psutil
+
+    real = video.FrameRenderer.frame
+    calls = {"n": 0}
+
+    def frame(self, i):
+        calls["n"] += 1
+        if calls["n"] == 5:
+            raise error
+        return real(self, i)
+
+    monkeypatch.setattr(video.FrameRenderer, "frame", frame)
+    before = psutil.Process().children()
+    with pytest.raises(type(error)):
+        video.write_video(load_recording(recording), tmp_path / f"v{fmt}", speed=1, fps=10, progress=False)
+    assert files(tmp_path) == []
+    left = [p for p in psutil.Process().children() if p not in before]
+    assert _alive(left) == [], [(p.status(), p.ppid(), p.cmdline()[-3:]) for p in left]
