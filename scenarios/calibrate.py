@@ -17,7 +17,7 @@ from typing import Sequence
 from selection.parameters import resolve_parameter_set
 from selection.params_io import DEFAULT_PARAMETER_FILE
 
-from .cli import ArgumentParser, UsageError, check_duration, check_parameters, check_seed_count, run
+from .cli import ArgumentParser, UsageError, check_duration, check_output, check_parameters, check_seed_count, run
 from .checks import scenario_file
 from .flags import check_selector_flags
 from .protocols.calibration import REFERENCE, measure, write_references
@@ -47,12 +47,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.write and args.parameters is None and reference != REFERENCE:
         raise UsageError(f"--write with --reference writes the reference of a parameter set of your own: give "
                          f"--parameters FILE (the packaged defaults are calibrated on {REFERENCE})")
+    target = DEFAULT_PARAMETER_FILE if args.parameters is None else resolve_parameter_set(args.parameters)
+    if args.write:  # the file to rewrite must be writable before the hours of trials, not after
+        check_output(str(target), "--write")
     values = measure(args.seeds, args.duration, args.workers, parameters=args.parameters, reference=reference,
                      selector=args.selector)
     print(json.dumps(values if len(values["seeds"]) <= 5 else {**values, "seeds": "%d..%d" % (
         values["seeds"][0], values["seeds"][-1])}, indent=1))
     if args.write:
-        target = DEFAULT_PARAMETER_FILE if args.parameters is None else resolve_parameter_set(args.parameters)
         write_references(values, target)
         print(f"wrote a_ref_E = {values['a_ref_E']:.4f}, a_ref_Ep = {values['a_ref_Ep']:.4f} "
               f"into {target}", file=sys.stderr)

@@ -76,12 +76,16 @@ def check_seed_count(n: int, flag: str = "--seeds") -> None:
         raise UsageError(f"{flag}: must be an integer in [1, {MAX_SEEDS}] (got {n})")
 
 
-def check_output(path: str | None, flag: str, folder: bool = False) -> None:
-    """Refuse an output path given to ``flag`` before anything runs (see `scenarios.files`)."""
+def check_output(path: str | None, flag: str, folder: bool = False, suffixes: Sequence[str] | None = None) -> None:
+    """Refuse an output path given to ``flag`` before anything runs (see `scenarios.files`): a
+    folder (``folder``) or a file, ending in one of ``suffixes`` if given."""
     if path is None:
         return
     try:
-        (check_output_folder if folder else check_output_file)(path, flag)
+        if folder:
+            check_output_folder(path, flag)
+        else:
+            check_output_file(path, flag, suffixes)
     except OutputPathError as err:
         raise UsageError(str(err)) from None
 

@@ -23,6 +23,10 @@ from .recorder import load_recording  # noqa: E402
 from .results import MODELS  # noqa: E402
 from .video import DEFAULT_FPS, DEFAULT_SPEED, check_video_request, write_video  # noqa: E402
 
+#: What a figure can be written as (matplotlib picks the format from the suffix).
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+
+
 def save(fig, path: str | Path) -> Path:
     """Write a figure atomically (a temporary file, then renamed) and close it."""
     with atomic_path(path) as tmp:
@@ -220,14 +224,14 @@ def main(argv=None) -> int:
     arrays) is one line and exit 2, and nothing is written."""
     parser = ArgumentParser(prog="python -m scenarios.figures", description="time course or video of a recorded trial")
     parser.add_argument("recording")
-    parser.add_argument("--out", default=None, help="time-course PNG")
+    parser.add_argument("--out", default=None, help="time-course figure (.png, .pdf or .svg)")
     parser.add_argument("--video", default=None, help="video of the trial (.mp4, or .gif)")
     parser.add_argument("--speed", type=float, default=DEFAULT_SPEED, help="video speed-up (trial s per video s)")
     parser.add_argument("--fps", type=int, default=DEFAULT_FPS, help="video frames per second")
     args = parser.parse_args(argv)
     if args.out is None and args.video is None:
         raise UsageError("give --out PNG, --video MP4 or both")
-    check_output(args.out, "--out")
+    check_output(args.out, "--out", suffixes=FIGURE_SUFFIXES)
     try:
         check_video_request(args.video, args.speed, args.fps)
     except ValueError as err:

@@ -15,7 +15,7 @@ import os
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
+from typing import Iterator, Sequence
 
 from robot.errors import quote
 
@@ -88,11 +88,24 @@ def _probe(folder: Path, what: str, shown: str) -> None:
     os.unlink(name)
 
 
-def check_output_file(path: str | Path, what: str = "output") -> Path:
-    """Refuse ``path`` as an output file unless its folder exists and can be written and
-    ``path`` itself is not a folder. Returns the path; raises `OutputPathError`."""
+def check_suffix(path: str | Path, what: str, suffixes: Sequence[str]) -> None:
+    """Refuse ``path`` unless it ends in one of ``suffixes`` (any case): the writers pick the
+    format from it (matplotlib, imageio), and a wrong one fails only after the work is done."""
+    suffix = Path(path).suffix
+    if suffix.lower() not in suffixes:
+        allowed = ", ".join(suffixes[:-1]) + (" or " if len(suffixes) > 1 else "") + suffixes[-1]
+        raise OutputPathError(f"{what} {_shorten(path)}: must end in {allowed} "
+                              f"(got {_shorten(suffix) if suffix else 'no suffix'})")
+
+
+def check_output_file(path: str | Path, what: str = "output", suffixes: Sequence[str] | None = None) -> Path:
+    """Refuse ``path`` as an output file unless its folder exists and can be written,
+    ``path`` itself is not a folder and (if ``suffixes`` are given) it ends in one of them.
+    Returns the path; raises `OutputPathError`."""
     path = Path(path)
     shown = _shorten(path)
+    if suffixes is not None:
+        check_suffix(path, what, suffixes)
     if path.is_dir():
         raise OutputPathError(f"{what} {shown} is a folder, not a file")
     parent = path.parent

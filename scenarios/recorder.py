@@ -25,6 +25,8 @@ from selection import ACTIONS
 from .files import atomic_path
 
 N = len(ACTIONS)  # columns of the per-channel signals with the packaged table
+#: What a recording is written as (``np.load`` reads any name, but the commands look for this one).
+RECORDING_SUFFIXES = (".npz",)
 #: Rows allocated at first (6000 cycles = 10 min of 100 ms decision cycles, about 2.5 MB).
 INITIAL_ROWS = 6000
 #: name -> (columns or None for one value per row, dtype, fill value), in the saved order.

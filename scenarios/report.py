@@ -30,7 +30,7 @@ import numpy as np
 from scipy.stats import ks_2samp
 
 from . import CONDITIONS, in_paper_order
-from .cli import ArgumentParser, UsageError, run
+from .cli import ArgumentParser, UsageError, check_output, run
 from .files import atomic_path, write_text
 from .fingerprint import digest
 from . import claims, compare
@@ -276,6 +276,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args.dir)
     if not (out / RESULTS).is_file():
         raise UsageError(f"{out}: no results.jsonl here (run scenarios.experiment --out {out} first)")
+    check_output(args.dir, "the experiment folder", folder=True)  # the report is written into it
     try:
         paths = build_report(out)
     except ReportError as err:

@@ -38,7 +38,7 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from .cli import ArgumentParser, UsageError, run
+from .cli import ArgumentParser, UsageError, check_output, run
 from .files import write_text
 from .protocols.study import read_plan, render_summary, run_variant, summarise_folder, variant_parameters
 
@@ -51,6 +51,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--only", nargs="+", default=None, metavar="VARIANT", help="run only these variants")
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
+    check_output(args.out, "--out", folder=True)
     plan = read_plan(Path(args.plan))
     names = list(plan["variants"])
     if args.only:

@@ -30,8 +30,8 @@ from .cli import (ArgumentParser, OutputError, UsageError, check_duration, check
                   shorten)
 from .agent import scenario_channels, validate_scenario
 from .flags import check_selector_flags
-from .figures import time_course
-from .recorder import load_recording
+from .figures import FIGURE_SUFFIXES, time_course
+from .recorder import RECORDING_SUFFIXES, load_recording
 from .video import DEFAULT_FPS, DEFAULT_SPEED, check_video_request, write_video
 from .trial import RecordWriteError, TrialConfig, run_trial
 
@@ -47,7 +47,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--record", default=None, help="save every cycle's signals to this .npz")
     parser.add_argument("--frames", default=None, help="dump camera and overhead PNGs into this folder")
     parser.add_argument("--frame-every", type=int, default=1, help="decision cycles between frames")
-    parser.add_argument("--figure", default=None, help="time-course PNG (needs no --record)")
+    parser.add_argument("--figure", default=None, help="time-course figure, .png, .pdf or .svg (needs no --record)")
     parser.add_argument("--video", default=None, help="video of the trial, .mp4 or .gif (needs no --record)")
     parser.add_argument("--speed", type=float, default=DEFAULT_SPEED, help="video speed-up (trial s per video s)")
     parser.add_argument("--fps", type=int, default=DEFAULT_FPS, help="video frames per second")
@@ -68,8 +68,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.frame_every < 1:
         raise UsageError(f"--frame-every: must be an integer >= 1 (got {args.frame_every})")
     # every output is checked before anything is simulated
-    check_output(args.record, "--record")
-    check_output(args.figure, "--figure")
+    check_output(args.record, "--record", suffixes=RECORDING_SUFFIXES)
+    check_output(args.figure, "--figure", suffixes=FIGURE_SUFFIXES)
     try:
         check_video_request(args.video, args.speed, args.fps)
     except ValueError as err:

@@ -403,3 +403,103 @@ def test_render_refuses_a_bad_selector_or_selection_naming_file_and_key(extra, k
     # survival refuses the same file the same way, before any trial
     code, out, err = call(survival.main, ["--scenario", str(bad)], capsys)
     assert code == USAGE_ERROR and one_error_line(err) == line
+
+
+# -- every command that writes checks its output paths before anything runs -----------------------
+
+def _refuse_work(monkeypatch):
+    """Every procedure the writing commands start raises: a refusal must come before any of them."""
+    from scenarios import calibrate, migrate, report, sensitivity, study
+
+    no_simulation(monkeypatch)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("work started although an output path was bad")
+
+    monkeypatch.setattr(study, "run_variant", refuse)
+    monkeypatch.setattr(study, "read_plan", refuse)  # the output is checked first of all
+    monkeypatch.setattr(sensitivity, "run_variant", refuse)
+    monkeypatch.setattr(sensitivity, "read_plan", refuse)
+    monkeypatch.setattr(calibrate, "measure", refuse)
+    monkeypatch.setattr(report, "build_report", refuse)
+    monkeypatch.setattr(migrate, "stamp", refuse)
+
+
+def _bad_folders(tmp_path: Path) -> dict[str, str]:
+    (tmp_path / "a_file").write_text("keep me")
+    return {"a file": str(tmp_path / "a_file"), "under a file": str(tmp_path / "a_file" / "out"),
+            "unwritable (proc)": "/proc/out"}
+
+
+@pytest.mark.parametrize("command", ["study", "sensitivity"])
+def test_a_study_refuses_an_output_folder_that_is_a_file_or_unwritable_before_anything(command, tmp_path, capsys,
+                                                                                         monkeypatch):
+    from scenarios import sensitivity, study
+
+    _refuse_work(monkeypatch)
+    plan = tmp_path / "plan.yaml"
+    plan.write_text("base: v0.2-table1\nseeds: '1000'\nvariants: {a: {}}\n")
+    for why, path in _bad_folders(tmp_path).items():
+        before = tree(tmp_path)
+        argv = [str(plan), "--out", path] if command == "study" else ["--out", path]
+        code, out, err = call(study.main if command == "study" else sensitivity.main, argv, capsys)
+        assert code == USAGE_ERROR and "--out" in one_error_line(err) and out == "", (why, err)
+        assert tree(tmp_path) == before, why
+    assert (tmp_path / "a_file").read_text() == "keep me"
+
+
+@pytest.mark.parametrize("argv, flag, allowed", [
+    (["--figure", "{tmp}/x.npz"], "--figure", ".png, .pdf or .svg"),
+    (["--figure", "{tmp}/x"], "--figure", "no suffix"),
+    (["--record", "{tmp}/x.png"], "--record", ".npz"),
+])
+def test_survival_refuses_an_output_whose_suffix_names_no_format_it_writes(argv, flag, allowed, tmp_path, capsys,
+                                                                          monkeypatch):
+    """``--figure x.npz`` used to run the trial, then fail in matplotlib with a traceback."""
+    _refuse_work(monkeypatch)
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    code, out, err = call(survival.main, ["--scenario", str(LAYOUT), *argv], capsys)
+    assert code == USAGE_ERROR and out == ""
+    line = one_error_line(err)
+    assert flag in line and allowed in line, line
+    assert tree(tmp_path) == []
+
+
+def test_figures_refuses_a_time_course_whose_suffix_names_no_image_format(tmp_path, capsys):
+    rec = _recording(tmp_path / "ok.npz")
+    for name in ("x.npz", "x"):
+        code, out, err = call(figures.main, [str(rec), "--out", str(tmp_path / name)], capsys)
+        assert code == USAGE_ERROR and "--out" in one_error_line(err) and ".png" in err and out == ""
+    assert tree(tmp_path) == ["ok.npz"]
+
+
+def test_commands_writing_into_a_given_file_or_folder_refuse_an_unwritable_one_first(tmp_path, capsys,
+                                                                                     monkeypatch):
+    """calibrate --write (the parameter file), report, migrate and repath (the folder they read): a folder
+    that cannot be written is refused before the work, not after it (simulated with a probe
+    that fails there: root writes anywhere but on read-only mounts)."""
+    import tempfile
+
+    from scenarios import calibrate, migrate, repath, report
+
+    _refuse_work(monkeypatch)
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    (locked / "results.jsonl").write_text("")
+    (locked / "mine.yaml").write_text((REPO / "selection" / "parameters.yaml").read_text())
+    real = tempfile.mkstemp
+
+    def mkstemp(*args, dir=None, **kwargs):
+        if dir is not None and Path(dir).resolve() == locked.resolve():
+            raise PermissionError(13, "Permission denied")
+        return real(*args, dir=dir, **kwargs)
+
+    monkeypatch.setattr(tempfile, "mkstemp", mkstemp)
+    cases = [(calibrate.main, ["--parameters", str(locked / "mine.yaml"), "--write"], "--write"),
+             (report.main, [str(locked)], "cannot write"),
+             (migrate.main, [str(locked)], "cannot write"),
+             (repath.main, [str(locked)], "cannot write")]
+    for main, argv, word in cases:
+        code, out, err = call(main, argv, capsys)
+        assert code == USAGE_ERROR and word in one_error_line(err) and out == "", (main.__module__, err)
+    assert sorted(p.name for p in locked.iterdir()) == ["mine.yaml", "results.jsonl"]
