@@ -11,6 +11,12 @@ class InputError(ValueError):
     """Bad input found by a library layer (one line: file or value, key, allowed values)."""
 
 
+class ResultsFileError(InputError):
+    """A results file (results.jsonl, manifest.json, claims.json, a log, ...) that cannot be used:
+    a folder in its place, unreadable, not UTF-8, not JSON or cut short, or not of its shape.
+    One line naming the file and what is wrong: exit 2."""
+
+
 class SettingsMismatch(InputError):
     """A sweep folder holds another experiment (one line naming what differs): exit 2."""
 

@@ -26,10 +26,10 @@ from robot.body import BodyParams
 from robot.scenario import load_scenario
 
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, check_conditions, check_duration, run
+from .cli import ArgumentParser, UsageError, check_conditions, check_duration, check_output, run
 from .files import write_text
 from .fingerprint import describe_diff, diff
-from .results import MANIFEST, RESULTS, read_manifest
+from .results import MANIFEST, RESULTS, read_file_bytes, read_manifest
 from .seeding import streams
 from .sweep import Plan, condition_path, make_plan, write_manifest
 from .agent import selection_parameters
@@ -62,13 +62,50 @@ def _layout_of(condition: str, seed: int) -> dict:
             "robot": {"position": list(layout.robot_position), "yaw": layout.robot_yaw}}
 
 
+def read_lines(path: Path) -> list[dict]:
+    """Every non-blank line of an old results.jsonl as a JSON object; `MigrationError` naming
+    the first line that is not one (torn by a kill, not UTF-8, not JSON, a list...), so that
+    nothing is stamped from a damaged file."""
+    data = read_file_bytes(path, "a results file of one JSON record per line")
+    records = []
+    for n, line in enumerate(data.split(b"\n"), 1):
+        if not line.strip():
+            continue
+        try:
+            record = json.loads(line.decode("utf-8"))
+        except UnicodeDecodeError as err:
+            raise MigrationError(f"{path}: line {n} is not UTF-8 text (byte {err.start}); nothing changed") from None
+        except (ValueError, RecursionError):
+            raise MigrationError(f"{path}: line {n} is not JSON (torn by an interrupted write?); nothing "
+                                 "changed") from None
+        if not isinstance(record, dict):
+            raise MigrationError(f"{path}: line {n} holds a JSON {type(record).__name__}, not a trial record; "
+                                 "nothing changed")
+        records.append(record)
+    return records
+
+
+def _trial_key(record: dict, where: str) -> tuple:
+    """(condition, seed, model, selector, duration_s) of a record; MigrationError if one is not a
+    plain value (a list, a mapping, a duration that is no number)."""
+    key = [record.get(k) for k in ("condition", "seed", "model", "selector")]
+    duration = record.get("duration_s", -1)
+    if not all(v is None or isinstance(v, (str, int, float)) for v in key) \
+            or isinstance(duration, bool) or not isinstance(duration, (int, float)):
+        raise MigrationError(f"{where}: not a trial record (condition, seed, model, selector and duration_s "
+                             "must be plain values)")
+    if not isinstance(record.get("parameters", {}), dict):
+        raise MigrationError(f"{where}: not a trial record ('parameters' is not a mapping)")
+    return (*key, float(duration))
+
+
 def stamp(out: Path, the_plan: Plan) -> int:
     """Check every record of ``out`` against ``the_plan`` and stamp it; return how many."""
     out = Path(out)
     if read_manifest(out) is not None:
         raise MigrationError(f"{out}: already has a {MANIFEST}; nothing to migrate")
     path = out / RESULTS
-    lines = [json.loads(line) for line in path.read_text(encoding="utf-8").splitlines() if line.strip()]
+    lines = read_lines(path)
     by_key = {(k.condition, k.seed, k.model, k.selector, k.duration_s): k for k in the_plan.keys}
     expected = {}
     for c in the_plan.settings["conditions"]:
@@ -80,8 +117,7 @@ def stamp(out: Path, the_plan: Plan) -> int:
     seen = set()
     for n, record in enumerate(lines, 1):
         where = f"{path}: line {n}"
-        key = (record.get("condition"), record.get("seed"), record.get("model"), record.get("selector"),
-               float(record.get("duration_s", -1)))
+        key = _trial_key(record, where)
         if key not in by_key:
             raise MigrationError(f"{where}: trial {key} is not one of the planned trials")
         if key in seen:
@@ -123,6 +159,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args.dir)
     if not (out / RESULTS).is_file():
         raise UsageError(f"{out}: no {RESULTS} here")
+    check_output(args.dir, "the results folder", folder=True)  # its results.jsonl and manifest are rewritten
     the_plan = make_plan(args.conditions, range(args.environments), args.selector, args.duration)
     try:
         n = stamp(out, the_plan)

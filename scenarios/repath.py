@@ -19,7 +19,8 @@ import re
 from pathlib import Path
 from typing import Sequence
 
-from .cli import ArgumentParser, UsageError, run
+from .cli import ArgumentParser, UsageError, check_output, run
+from .errors import ResultsFileError
 from .files import write_text
 
 #: The repository's top-level folders that results name files in.
@@ -35,16 +36,24 @@ def relative_text(text: str) -> tuple[str, int]:
 
 
 def repath(folders: Sequence[Path], write: bool = True) -> dict[Path, int]:
-    """{file: paths rewritten} for the files under ``folders`` that held any."""
+    """{file: paths rewritten} for the files under ``folders`` that held any. Every file is read
+    before any is rewritten: a damaged one (not UTF-8) is `ResultsFileError` and changes nothing."""
     changed: dict[Path, int] = {}
+    new_texts: dict[Path, str] = {}
     for folder in folders:
         for path in sorted(p for p in Path(folder).rglob("*") if p.suffix in SUFFIXES and p.is_file()):
-            text = path.read_text(encoding="utf-8")
+            try:
+                text = path.read_text(encoding="utf-8")
+            except UnicodeDecodeError as err:  # a results file is UTF-8 text: this one is damaged
+                raise ResultsFileError(f"{path}: not UTF-8 text (byte {err.start}); nothing rewritten") from None
+            except OSError as err:
+                raise ResultsFileError(f"{path}: cannot be read ({err.strerror or err}); nothing rewritten") from None
             new, count = relative_text(text)
             if count:
-                changed[path] = count
-                if write:
-                    write_text(path, new)
+                changed[path], new_texts[path] = count, new
+    if write:
+        for path, new in new_texts.items():
+            write_text(path, new)
     return changed
 
 
@@ -56,6 +65,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     for folder in args.folders:
         if not folder.is_dir():
             raise UsageError(f"{folder}: not a folder")
+        if not args.check:  # its files are rewritten in place
+            check_output(str(folder), "folder", folder=True)
     changed = repath(args.folders, write=not args.check)
     for path, count in changed.items():
         print(f"{path}: {count} path(s) {'to rewrite' if args.check else 'rewritten'}")

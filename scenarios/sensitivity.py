@@ -23,6 +23,7 @@ factor; and the OAT table (each option's verdicts and outcomes beside the base's
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -31,10 +32,12 @@ from typing import Sequence
 import numpy as np
 import yaml
 
+from robot.params import is_real
+
 from . import CONDITIONS
-from .cli import ArgumentParser, UsageError, parse_seeds, run
+from .cli import ArgumentParser, UsageError, check_output, parse_seeds, run
 from .files import repository_name, write_text
-from .results import JsonlAppender
+from .results import JsonlAppender, read_log
 from .protocols.study import read_plan, render_summary, run_variant, variant_parameters
 
 #: Discrete options and their values (section, key) -> values; the base's own value is skipped.
@@ -256,6 +259,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError("--seeds: the sensitivity study runs on exploration seeds only (1000 and up)")
     if not 1 <= args.trajectories <= 100 or not 2 <= args.levels <= 20:
         raise UsageError("--trajectories must be in [1, 100] and --levels in [2, 20]")
+    check_output(args.out, "--out", folder=True)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seed_text = ",".join(str(s) for s in seeds)
@@ -285,7 +289,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     with JsonlAppender(out / "runs.jsonl") as log:  # one line per invocation: what ran, how long it took
         log.append({"argv": list(sys.argv[1:] if argv is None else argv), "trials_run": ran, "wall_s": wall,
                     "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
-    runs = [json.loads(x) for x in (out / "runs.jsonl").read_text().splitlines() if x.strip()]
+    runs = [r for r in read_log(out / "runs.jsonl")  # every invocation's line that holds both numbers
+            if all(is_real(r.get(k)) and math.isfinite(r[k]) for k in ("wall_s", "trials_run"))]
     meta = {"base": repository_name(args.base), "seeds": seeds, "calibrate_seeds": args.calibrate_seeds, "points": len(variants),
             "trials": trials, "wall_s": sum(r["wall_s"] for r in runs), "trials_run": sum(r["trials_run"] for r in runs),
             "invocations": len(runs), "trajectories": args.trajectories, "levels": args.levels}

@@ -276,7 +276,9 @@ def run_sweep(out: Path, the_plan: Plan, workers: int | None = None, scheduler: 
             bar = tqdm(total=len(todo), unit="trial", disable=not progress, file=sys.stderr, dynamic_ncols=True,
                        desc="trials")
             try:
-                with JsonlAppender(out / RESULTS) as results, JsonlAppender(out / ERRORS) as errors:
+                # errors.jsonl first: results.jsonl was read above, so a folder in either's place is
+                # refused (ResultsFileError) before anything is created
+                with JsonlAppender(out / ERRORS) as errors, JsonlAppender(out / RESULTS) as results:
                     for key, result in stream:
                         crashed = "error" in result
                         try:

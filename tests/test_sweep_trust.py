@@ -136,7 +136,7 @@ def test_the_report_counts_only_planned_trials_once_and_skips_bad_lines(tmp_path
 def test_report_of_a_corrupt_manifest_is_one_line(tmp_path):
     sweep(tmp_path, workers=1, progress=False, **TINY)
     (tmp_path / "manifest.json").write_text("{not json")
-    one_line_error(cli("scenarios.report", tmp_path), "manifest.json", "unreadable manifest")
+    one_line_error(cli("scenarios.report", tmp_path), "manifest.json", "not JSON", "--fresh")
 
 
 def test_a_folder_with_results_but_no_manifest_is_refused(tmp_path):

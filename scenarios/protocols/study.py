@@ -33,6 +33,7 @@ from .choice import choice_grid
 from .exposure import rho_for
 from ..files import write_text
 from ..report import build_report, planned_records
+from ..results import read_json_object
 from ..sweep import make_plan, run_sweep
 
 PLAN_KEYS = ("base", "conditions", "seeds", "duration_s", "calibrate_seeds", "choice", "variants", "note")
@@ -146,7 +147,8 @@ def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress:
 
 def summarise_folder(folder: Path, name: str, changes: Mapping, calibration=None, counts=None) -> dict:
     """`summarise_variant` of a variant folder's scorecard and planned records."""
-    card = json.loads((folder / "claims.json").read_text())
+    card = read_json_object(folder / "claims.json", "a claims scorecard", {"claims": list, "effect_sizes": dict},
+                            f"rebuild it: python -m scenarios.report {folder}")
     return summarise_variant(name, changes, card, planned_records(folder)[1], calibration, counts or {})
 
 
