@@ -29,7 +29,7 @@ def read_cached(path: Path, fp: str, problem: Callable[[dict], str | None] = lam
         data = json.loads(Path(path).read_text(encoding="utf-8"))
     except FileNotFoundError:
         return None
-    except (OSError, ValueError) as err:
+    except (OSError, ValueError, RecursionError) as err:  # RecursionError: JSON nested past the parser's depth
         print(f"warning: {path}: unreadable ({err.__class__.__name__}); ignored and recomputed", file=sys.stderr)
         return None
     if not isinstance(data, dict) or data.get("fingerprint") != fp:

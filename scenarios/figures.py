@@ -24,6 +24,10 @@ from .results import MODELS  # noqa: E402
 from .options import add_fps, add_out, add_speed  # noqa: E402
 from .video import check_video_frames, check_video_request, write_video  # noqa: E402
 
+#: What a figure can be written as (matplotlib picks the format from the suffix).
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+
+
 def save(fig, path: str | Path) -> Path:
     """Write a figure atomically (a temporary file, then renamed) and close it."""
     with atomic_path(path) as tmp:
@@ -228,6 +232,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.out is None and args.video is None:
         raise UsageError("give --out PNG, --video MP4 or both")
+    check_output(args.out, "--out", suffixes=FIGURE_SUFFIXES)
     try:
         check_video_request(args.video, args.speed, args.fps)
     except ValueError as err:

@@ -23,6 +23,7 @@ factor; and the OAT table (each option's verdicts and outcomes beside the base's
 from __future__ import annotations
 
 import json
+import math
 import os
 import sys
 import time
@@ -32,13 +33,14 @@ from typing import Sequence
 import numpy as np
 import yaml
 
+from robot.params import is_real
 from selection.parameters import PRESETS
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_plan_size, run
 from .files import repository_name, write_text
 from .options import add_integer, add_out, add_seed_count, add_seed_list, add_workers
-from .results import JsonlAppender
+from .results import JsonlAppender, read_json_object, read_log
 from .protocols.study import (check_plan, check_variant_folder, records_version, render_summary, run_variant,
                               variant_parameters, with_versions)
 
@@ -308,7 +310,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     with JsonlAppender(out / "runs.jsonl") as log:  # one line per invocation: what ran, how long it took
         log.append({"argv": list(sys.argv[1:] if argv is None else argv), "trials_run": ran, "wall_s": wall,
                     "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
-    runs = [json.loads(x) for x in (out / "runs.jsonl").read_text().splitlines() if x.strip()]
+    runs = [r for r in read_log(out / "runs.jsonl")  # every invocation's line that holds both numbers
+            if all(is_real(r.get(k)) and math.isfinite(r[k]) for k in ("wall_s", "trials_run"))]
     meta = {"base": repository_name(args.base), "seeds": seeds, "calibrate_seeds": args.calibrate_seeds,
             "points": len(variants), "trials": trials, "wall_s": sum(r["wall_s"] for r in runs),
             "trials_run": sum(r["trials_run"] for r in runs), "invocations": len(runs),
@@ -328,11 +331,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 def rebuild(out: Path) -> int:
     """sensitivity.md again from OUT/sensitivity.json (rows, Morris indices, meta), nothing run;
     a meta made before it carried the version gets the points' records' version."""
-    try:
-        data = json.loads((out / "sensitivity.json").read_text(encoding="utf-8"))
-        rows, morris, meta = data["rows"], data["morris"], data["meta"]
-    except (OSError, ValueError, KeyError, TypeError) as err:
-        raise UsageError(f"--report: {out / 'sensitivity.json'}: no study to rebuild ({err.__class__.__name__})") from None
+    data = read_json_object(out / "sensitivity.json", "a sensitivity study", {"rows": dict, "meta": dict},
+                            "no study to rebuild: run the sensitivity study")
+    rows, morris, meta = data["rows"], data.get("morris"), data["meta"]
     if not meta.get("version"):
         rows = dict(zip(rows, with_versions(list(rows.values()), out)))
         meta = {**meta, "base": repository_name(meta["base"]),

@@ -44,8 +44,9 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from .cli import ArgumentParser, UsageError, check_plan_size, run
+from .cli import ArgumentParser, UsageError, check_output, check_plan_size, run
 from .files import write_text
+from .results import read_json_object
 from .options import add_out, add_workers
 from .protocols.study import (check_variant_folder, read_plan, render_summary, reused_row, run_variant,
                                variant_fingerprint, with_versions)
@@ -61,6 +62,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--report", action="store_true",
                         help="run nothing: rebuild summary.md from OUT/summary.json and the variants' records")
     args = parser.parse_args(argv)
+    check_output(args.out, "--out", folder=True)
     plan = read_plan(Path(args.plan))
     if args.report:
         return rebuild(plan, Path(args.out))
@@ -105,11 +107,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def rebuild(plan: dict, out: Path) -> int:
     """summary.md (and .json) again from the rows already in OUT/summary.json, nothing run."""
-    try:
-        data = json.loads((out / "summary.json").read_text(encoding="utf-8"))
-        rows, left_out = data["rows"], data.get("left_out", [])
-    except (OSError, ValueError, KeyError, TypeError) as err:
-        raise UsageError(f"--report: {out / 'summary.json'}: no summary to rebuild ({err.__class__.__name__})") from None
+    data = read_json_object(out / "summary.json", "a study summary", {"rows": list},
+                            "no summary to rebuild: run the study")
+    rows, left_out = data["rows"], data.get("left_out", [])
     rows = with_versions(rows, out)
     write_text(out / "summary.json", json.dumps({**data, "rows": rows}, indent=1, default=str) + "\n")
     write_text(out / "summary.md", render_summary(plan, rows, left_out))

@@ -29,9 +29,9 @@ from .checks import scenario_file
 from .cli import ArgumentParser, OutputError, UsageError, check_output, check_parameters, run, shorten
 from .agent import scenario_channels, validate_scenario
 from .flags import check_selector_flags
-from .figures import time_course
+from .figures import FIGURE_SUFFIXES, time_course
 from .options import add_duration, add_fps, add_integer, add_seed, add_speed
-from .recorder import load_recording
+from .recorder import RECORDING_SUFFIXES, load_recording
 from .video import check_video_frames, check_video_request, write_video
 from .trial import RecordWriteError, TrialConfig, run_trial
 
@@ -51,7 +51,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--record", default=None, help="save every cycle's signals to this .npz")
     parser.add_argument("--frames", default=None, help="dump camera and overhead PNGs into this folder")
     add_integer(parser, "--frame-every", 1, MAX_FRAME_EVERY, 1, "decision cycles between frames (default 1)")
-    parser.add_argument("--figure", default=None, help="time-course PNG (needs no --record)")
+    parser.add_argument("--figure", default=None, help="time-course figure, .png, .pdf or .svg (needs no --record)")
     parser.add_argument("--video", default=None, help="video of the trial, .mp4 or .gif (needs no --record)")
     add_speed(parser)
     add_fps(parser)
@@ -67,8 +67,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     check_parameters(args.parameters)
     check_selector_flags([args.selector])
     # every output is checked before anything is simulated
-    check_output(args.record, "--record")
-    check_output(args.figure, "--figure")
+    check_output(args.record, "--record", suffixes=RECORDING_SUFFIXES)
+    check_output(args.figure, "--figure", suffixes=FIGURE_SUFFIXES)
     try:
         check_video_request(args.video, args.speed, args.fps)
     except ValueError as err:

@@ -138,7 +138,7 @@ def test_the_report_counts_only_planned_trials_once_and_skips_bad_lines(tmp_path
 def test_report_of_a_corrupt_manifest_is_one_line(tmp_path):
     sweep(tmp_path, workers=1, progress=False, **TINY)
     (tmp_path / "manifest.json").write_text("{not json")
-    one_line_error(cli("scenarios.report", tmp_path), "manifest.json", "unreadable manifest")
+    one_line_error(cli("scenarios.report", tmp_path), "manifest.json", "not JSON", "--fresh")
 
 
 def test_a_folder_with_results_but_no_manifest_is_refused(tmp_path):
@@ -212,9 +212,9 @@ def test_workers_are_capped_at_the_trials_to_run(tmp_path, monkeypatch):
     made = []
     real = parallel.multiprocessing.Pool
 
-    def pool(n):
+    def pool(n, **kw):
         made.append(n)
-        return real(n)
+        return real(n, **kw)
 
     monkeypatch.setattr(parallel.multiprocessing, "Pool", pool)
     sweep(tmp_path, workers=64, progress=False, conditions=["1E1Ep"], environments=1, duration=5.0)

@@ -36,7 +36,7 @@ from ..cache import read_cached
 from ..files import write_text
 from ..fingerprint import digest
 from ..report import EXPERIMENT_GRID, build_report, choice_key, planned_records
-from ..results import read_manifest
+from ..results import read_json_object, read_manifest
 from ..sweep import condition_path, condition_settings, make_plan, run_settings, run_sweep
 
 #: In each variant's folder: its row of the summary, and the fingerprint of what made it.
@@ -258,7 +258,8 @@ def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress:
 
 def summarise_folder(folder: Path, name: str, changes: Mapping, calibration=None, counts=None) -> dict:
     """`summarise_variant` of a variant folder's scorecard and planned records."""
-    card = json.loads((folder / "claims.json").read_text())
+    card = read_json_object(folder / "claims.json", "a claims scorecard", {"claims": list, "effect_sizes": dict},
+                            f"rebuild it: python -m scenarios.report {folder}")
     return summarise_variant(name, changes, card, planned_records(folder)[1], calibration, counts or {})
 
 
