@@ -421,7 +421,7 @@ def _refuse_work(monkeypatch):
     monkeypatch.setattr(study, "run_variant", refuse)
     monkeypatch.setattr(study, "read_plan", refuse)  # the output is checked first of all
     monkeypatch.setattr(sensitivity, "run_variant", refuse)
-    monkeypatch.setattr(sensitivity, "read_plan", refuse)
+    monkeypatch.setattr(sensitivity, "check_plan", refuse)  # the plan it would write, checked in memory
     monkeypatch.setattr(calibrate, "measure", refuse)
     monkeypatch.setattr(report, "build_report", refuse)
     monkeypatch.setattr(migrate, "stamp", refuse)

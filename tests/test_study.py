@@ -147,7 +147,8 @@ def test_sensitivity_names_its_flag_not_its_plan_file(tmp_path, capsys):
         with pytest.raises(SystemExit) as exit_:
             run(main, ["--out", str(out), "--seeds", "1030", *argv])
         err = capsys.readouterr().err.splitlines()
-        assert exit_.value.code == 2 and len(err) == 1 and err[0].startswith(f"error: {flag}: "), err
+        assert exit_.value.code == 2 and len(err) == 1, err
+        assert err[0].startswith(f"error: {flag}: ") or f": error: argument {flag}: " in err[0], err  # or argparse's
         assert "plan.yaml" not in err[0]
     assert not out.exists()  # nothing written
 
