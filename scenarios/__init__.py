@@ -1,9 +1,24 @@
 """Scenario files (``layouts/``) and the runnable entry points of the simulator."""
 
+import os as _os
+import signal as _signal
+
 from .portable import relaunch_portable, started_as_module_of
 
-if started_as_module_of(__name__):  # python -m scenarios.NAME: the same bits on every machine
-    relaunch_portable()
+
+def quit_while_starting(signum: int, frame) -> None:
+    """Ctrl-C (or SIGTERM, SIGHUP) while a command is still importing: nothing has been written
+    yet, so one line and 128 + the signal, no traceback. `scenarios.cli.run` takes over from here."""
+    name = _signal.Signals(signum).name
+    _os.write(2, b"interrupted\n" if signum == _signal.SIGINT else f"terminated ({name})\n".encode())
+    _os._exit(128 + signum)
+
+
+if started_as_module_of(__name__):  # python -m scenarios.NAME
+    relaunch_portable()  # the same bits on every machine
+    for _signum in (_signal.SIGINT, _signal.SIGTERM, _signal.SIGHUP):
+        if _signal.getsignal(_signum) is not _signal.SIG_IGN:  # one ignored (nohup) stays so
+            _signal.signal(_signum, quit_while_starting)
 
 from pathlib import Path  # noqa: E402
 from typing import Iterable

@@ -31,7 +31,7 @@ from robot.errors import ScenarioError
 from selection import ParameterError, load_parameters
 from selection.parameters import resolve_parameter_set
 
-from . import MAX_RUNS
+from . import MAX_RUNS, quit_while_starting
 from .errors import InputError, SweepFailed, SweepWriteError  # SettingsMismatch is an InputError
 from .files import OutputPathError, check_output_file, check_output_folder
 from .lock import FolderBusy
@@ -145,6 +145,8 @@ def _silence_stdout() -> None:
 
 def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> NoReturn:
     """Call ``main(argv)``; turn a bad scenario or value into one line on stderr and exit 2."""
+    if signal.getsignal(signal.SIGINT) is quit_while_starting:  # set by scenarios/__init__ for the imports
+        signal.signal(signal.SIGINT, signal.default_int_handler)  # from now on Ctrl-C unwinds and keeps work
     replaced = _catch_terminating()
     try:
         try:
