@@ -9,28 +9,12 @@ from pathlib import Path
 import pytest
 
 from robot.scenario import load_scenario
-from scenarios.cli import run
+from tests.helpers import refused
 from scenarios.errors import InputError
 from scenarios.sweep import make_plan, run_settings
 
 REPO = Path(__file__).resolve().parents[1]
 LAYOUT = REPO / "scenarios" / "layouts" / "1E1Ep.yaml"
-
-
-def run_cli(module: str, argv: list[str], capsys) -> tuple[int, list[str]]:
-    """Run an entry point in-process as ``python -m module argv``: (exit code, stderr lines)."""
-    main = __import__(f"scenarios.{module}", fromlist=["main"]).main
-    with pytest.raises(SystemExit) as exit_:
-        run(main, argv)
-    return exit_.value.code, capsys.readouterr().err.splitlines()
-
-
-def refused(module: str, argv: list[str], capsys, *words: str) -> str:
-    code, err = run_cli(module, argv, capsys)
-    assert code == 2 and len(err) == 1 and err[0].startswith("error:"), err
-    for word in words:
-        assert word in err[0], err[0]
-    return err[0]
 
 
 def own(tmp_path: Path, name: str = "mine", selector: str | None = "wta", duration: float = 7.0) -> Path:

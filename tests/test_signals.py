@@ -14,6 +14,7 @@ from pathlib import Path
 import psutil
 import pytest
 
+from tests.helpers import alive
 from scenarios.lock import FolderLock
 from scenarios.results import read_records
 
@@ -42,17 +43,6 @@ def _first_result(proc: subprocess.Popen, out: Path, timeout: float = 120) -> li
     return workers
 
 
-def _alive(procs: list[psutil.Process]) -> list[int]:
-    out = []
-    for p in procs:
-        try:
-            if p.is_running() and p.status() != psutil.STATUS_ZOMBIE:
-                out.append(p.pid)
-        except psutil.NoSuchProcess:
-            pass
-    return out
-
-
 def _check_left_clean(out: Path, workers: list[psutil.Process], grace: float = 0.0) -> None:
     """Right after the sweep's process ended: the lock is free (a rerun starts at once), no
     worker is left (``grace``: the moment the kernel takes to deliver a parent-death signal, far
@@ -60,9 +50,9 @@ def _check_left_clean(out: Path, workers: list[psutil.Process], grace: float = 0
     with FolderLock(out):  # raises FolderBusy if anything still holds it
         pass
     deadline = time.monotonic() + grace
-    while _alive(workers) and time.monotonic() < deadline:
+    while alive(workers) and time.monotonic() < deadline:
         time.sleep(0.01)
-    assert _alive(workers) == [], "workers outlived the sweep"
+    assert alive(workers) == [], "workers outlived the sweep"
     reading = read_records(out / "results.jsonl")
     assert reading.records and not reading.skipped and not reading.torn_tail
 

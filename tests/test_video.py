@@ -14,6 +14,7 @@ import pytest
 
 iio = pytest.importorskip("imageio.v3")
 
+from tests.helpers import alive
 from scenarios import figures, survival, video  # noqa: E402
 from scenarios.cli import OUTPUT_ERROR, USAGE_ERROR, run  # noqa: E402
 from scenarios.recorder import load_recording  # noqa: E402
@@ -246,19 +247,6 @@ def _hidden(folder: Path) -> list[str]:
     return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
 
 
-def _alive(procs) -> list[int]:
-    import psutil
-
-    out = []
-    for p in procs:
-        try:
-            if p.is_running() and p.status() != psutil.STATUS_ZOMBIE:
-                out.append(p.pid)
-        except psutil.NoSuchProcess:
-            pass
-    return out
-
-
 @pytest.mark.skipif(not video.ffmpeg_available(), reason="needs imageio's ffmpeg")
 @pytest.mark.parametrize("signum, group", [(15, False), (1, False), (2, True)], ids=["SIGTERM", "SIGHUP", "Ctrl-C"])
 def test_a_signal_during_a_video_leaves_no_temporary_file_and_no_encoder(recording, tmp_path, signum, group):
@@ -284,7 +272,7 @@ def test_a_signal_during_a_video_leaves_no_temporary_file_and_no_encoder(recordi
         (os.killpg if group else os.kill)(proc.pid, signum)
         proc.wait(timeout=30)
         time.sleep(0.2)  # what a surviving encoder would write
-        assert _alive(encoders) == []
+        assert alive(encoders) == []
         assert files(folder) == []
         _, err = proc.communicate(timeout=30)
         assert proc.returncode == 128 + signum, err
@@ -316,4 +304,4 @@ def test_a_video_that_fails_or_is_interrupted_midway_leaves_nothing(recording, t
         video.write_video(load_recording(recording), tmp_path / f"v{fmt}", speed=1, fps=10, progress=False)
     assert files(tmp_path) == []
     left = [p for p in psutil.Process().children() if p not in before]
-    assert _alive(left) == [], [(p.status(), p.ppid(), p.cmdline()[-3:]) for p in left]
+    assert alive(left) == [], [(p.status(), p.ppid(), p.cmdline()[-3:]) for p in left]

@@ -1,0 +1,38 @@
+"""Small helpers several test modules share (not tests themselves)."""
+
+from __future__ import annotations
+
+import pytest
+
+from scenarios.cli import run
+
+
+def run_cli(module: str, argv: list[str], capsys) -> tuple[int, list[str]]:
+    """Run an entry point in-process as ``python -m scenarios.module argv``: (exit code, stderr lines)."""
+    main = __import__(f"scenarios.{module}", fromlist=["main"]).main
+    with pytest.raises(SystemExit) as exit_:
+        run(main, argv)
+    return exit_.value.code, capsys.readouterr().err.splitlines()
+
+
+def refused(module: str, argv: list[str], capsys, *words: str) -> str:
+    """The one ``error:`` line (exit 2) with which ``module`` refuses ``argv``; it holds every word."""
+    code, err = run_cli(module, argv, capsys)
+    assert code == 2 and len(err) == 1 and err[0].startswith("error:"), err
+    for word in words:
+        assert word in err[0], err[0]
+    return err[0]
+
+
+def alive(procs) -> list[int]:
+    """The pids of the psutil processes ``procs`` still running (zombies count as ended)."""
+    import psutil
+
+    out = []
+    for p in procs:
+        try:
+            if p.is_running() and p.status() != psutil.STATUS_ZOMBIE:
+                out.append(p.pid)
+        except psutil.NoSuchProcess:
+            pass
+    return out
