@@ -36,3 +36,13 @@ def alive(procs) -> list[int]:
         except psutil.NoSuchProcess:
             pass
     return out
+
+
+def default_signals() -> None:
+    """``preexec_fn`` for a child that a test signals: SIGINT, SIGTERM and SIGHUP at their defaults,
+    whatever this process inherited (under nohup, as CI may run, SIGHUP is ignored, and an ignored
+    signal stays ignored in every command: `scenarios.cli`)."""
+    import signal
+
+    for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(signum, signal.SIG_DFL)

@@ -14,7 +14,7 @@ from pathlib import Path
 import psutil
 import pytest
 
-from tests.helpers import alive
+from tests.helpers import alive, default_signals
 from scenarios.lock import FolderLock
 from scenarios.results import read_records
 
@@ -27,7 +27,7 @@ def _start(out: Path) -> subprocess.Popen:
     cmd = [sys.executable, "-m", "scenarios.experiment", "--conditions", "1E1Ep", "--seeds", "0-3",
            "--duration", "20", "--workers", "2", "--out", str(out), "--quiet", "--no-report"]
     return subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=default_signals)
 
 
 def _first_result(proc: subprocess.Popen, out: Path, timeout: float = 120) -> list[psutil.Process]:

@@ -14,7 +14,7 @@ import pytest
 
 iio = pytest.importorskip("imageio.v3")
 
-from tests.helpers import alive
+from tests.helpers import alive, default_signals
 from scenarios import figures, survival, video  # noqa: E402
 from scenarios.cli import OUTPUT_ERROR, USAGE_ERROR, run  # noqa: E402
 from scenarios.recorder import load_recording  # noqa: E402
@@ -262,7 +262,8 @@ def test_a_signal_during_a_video_leaves_no_temporary_file_and_no_encoder(recordi
     folder.mkdir()
     proc = subprocess.Popen([sys.executable, "-m", "scenarios.figures", str(recording), "--video",
                              str(folder / "v.mp4"), "--speed", "0.1", "--fps", "60"], cwd=REPO,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=default_signals)
     try:
         deadline = time.monotonic() + 120
         while not (encoders := psutil.Process(proc.pid).children(recursive=True)):  # ffmpeg has started
@@ -270,7 +271,7 @@ def test_a_signal_during_a_video_leaves_no_temporary_file_and_no_encoder(recordi
             time.sleep(0.05)
         time.sleep(0.5)  # a few frames in
         (os.killpg if group else os.kill)(proc.pid, signum)
-        proc.wait(timeout=30)
+        proc.wait(timeout=120)  # seconds on an idle machine; generous for a loaded CI one
         time.sleep(0.2)  # what a surviving encoder would write
         assert alive(encoders) == []
         assert files(folder) == []
