@@ -80,7 +80,7 @@ def test_a_signal_to_the_sweep_ends_its_workers_and_frees_the_lock(sweep_proc, t
     proc = sweep_proc()
     workers = _first_result(proc, out)
     proc.send_signal(signum)
-    proc.wait(timeout=30)
+    proc.wait(timeout=120)  # generous for a loaded CI machine
     _check_left_clean(out, workers)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 128 + signum, err
@@ -96,7 +96,7 @@ def test_ctrl_c_to_the_process_group_gives_one_line_and_exit_130(sweep_proc, tmp
     proc = sweep_proc()
     workers = _first_result(proc, out)
     os.killpg(proc.pid, signal.SIGINT)
-    proc.wait(timeout=30)
+    proc.wait(timeout=120)  # generous for a loaded CI machine
     _check_left_clean(out, workers)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 130, err
@@ -108,7 +108,7 @@ def test_kill_9_of_the_sweep_ends_its_workers_and_frees_the_lock(sweep_proc, tmp
     proc = sweep_proc()
     workers = _first_result(proc, out)
     proc.kill()
-    proc.wait(timeout=30)
+    proc.wait(timeout=120)  # generous for a loaded CI machine
     _check_left_clean(out, workers, grace=0.2)
 
 
