@@ -38,7 +38,7 @@ from selection.parameters import PRESETS
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_plan_size, run
-from .files import repository_name, write_text
+from .files import atomic_path, repository_name, write_text
 from .options import add_integer, add_out, add_seed_count, add_seed_list, add_workers
 from .results import JsonlAppender, read_json_object, read_log
 from .protocols.study import (check_plan, check_variant_folder, records_version, render_summary, run_variant,
@@ -244,7 +244,8 @@ def figure(morris: dict, path: Path) -> Path:
     for extra in axes[n + 1:]:
         extra.axis("off")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    with atomic_path(path) as tmp:  # an interrupt leaves the old figure or none, never half of one
+        fig.savefig(tmp, dpi=110)
     plt.close(fig)
     return path
 
