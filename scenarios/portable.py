@@ -30,6 +30,7 @@ functions are unchanged since 2.28 except ``atan``/``atan2``/``tan``'s rare slow
 
 from __future__ import annotations
 
+import functools
 import os
 import platform
 import sys
@@ -98,8 +99,9 @@ def _tunable_active(env: dict[str, str]) -> bool:
     return ("-FMA" in caps or "-FMA_Usable" in caps) and ("-FMA4" in caps or "-FMA4_Usable" in caps)
 
 
+@functools.lru_cache(maxsize=None)
 def numerics() -> str:
-    """How this process's results compare across machines:
+    """How this process's results compare across machines (fixed when the process started):
 
     - ``"portable"``: libm's SSE2 variants (the tunable was set when the process started, or
       the CPU has no FMA): the same bits as every other portable process;
