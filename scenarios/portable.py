@@ -78,24 +78,25 @@ def _cpu_has_fma() -> bool:
     return True
 
 
+def _hwcaps(tunables: str) -> tuple[list[str], int | None]:
+    """The items of a ``GLIBC_TUNABLES`` value and the index of its ``glibc.cpu.hwcaps=`` item (or None)."""
+    items = tunables.split(":") if tunables else []
+    return items, next((i for i, item in enumerate(items) if item.startswith("glibc.cpu.hwcaps=")), None)
+
+
 def tunable_value(existing: str | None) -> str:
     """``GLIBC_TUNABLES`` with libm's FMA variants switched off, keeping any tunable already set."""
-    off = ",".join(HWCAPS_OFF)
-    if not existing:
-        return f"glibc.cpu.hwcaps={off}"
-    items = existing.split(":")
-    for i, item in enumerate(items):
-        if item.startswith("glibc.cpu.hwcaps="):
-            have = item.split("=", 1)[1].split(",")
-            items[i] = "glibc.cpu.hwcaps=" + ",".join([h for h in have if h] + [h for h in HWCAPS_OFF if h not in have])
-            return ":".join(items)
-    return existing + f":glibc.cpu.hwcaps={off}"
+    items, at = _hwcaps(existing or "")
+    if at is None:
+        return ":".join([*items, "glibc.cpu.hwcaps=" + ",".join(HWCAPS_OFF)])
+    have = [h for h in items[at].split("=", 1)[1].split(",") if h]
+    items[at] = "glibc.cpu.hwcaps=" + ",".join(have + [h for h in HWCAPS_OFF if h not in have])
+    return ":".join(items)
 
 
 def _tunable_active(env: dict[str, str]) -> bool:
-    value = env.get("GLIBC_TUNABLES", "")
-    caps = next((item.split("=", 1)[1].split(",") for item in value.split(":")
-                 if item.startswith("glibc.cpu.hwcaps=")), [])
+    items, at = _hwcaps(env.get("GLIBC_TUNABLES", ""))
+    caps = [] if at is None else items[at].split("=", 1)[1].split(",")
     return ("-FMA" in caps or "-FMA_Usable" in caps) and ("-FMA4" in caps or "-FMA4_Usable" in caps)
 
 
@@ -155,7 +156,6 @@ def started_as_module_of(package: str) -> bool:
             target = arg[2:] or (orig[i + 1] if i + 1 < len(orig) else "")
             return target == package or target.startswith(package + ".")
     return False
-
 
 
 def environment() -> dict:

@@ -82,8 +82,7 @@ def first_difference(got: Mapping, want: Mapping) -> Difference | None:
         return None
     window = got["window"]
     marks = {g: (_marks(got, g), _marks(want, g)) for g in got["digests"]}
-    count = min(len(a) for a, _ in marks.values()) if marks else 0
-    count = min([count] + [len(b) for _, b in marks.values()])
+    count = min((min(len(a), len(b)) for a, b in marks.values()), default=0)
     for w in range(count):
         groups = tuple(g for g, (a, b) in marks.items() if a[w] != b[w])
         if groups:

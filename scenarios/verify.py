@@ -36,11 +36,6 @@ from .version import __version__
 MAX_SAMPLE = 10_000
 
 
-def comparable(record: dict) -> dict:
-    """What two runs of one trial must agree on: everything but the wall-clock fields."""
-    return without_wall_fields(record)
-
-
 def _trial_name(record: dict) -> str:
     return f"{record['condition']}:{record['seed']}:{record['model']}"
 
@@ -121,11 +116,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if isinstance(got, BaseException):
             print(f"{_trial_name(want)}: the rerun failed: {got.__class__.__name__}: {got}")
             continue
-        if comparable(got) == comparable(want):
+        if without_wall_fields(got) == without_wall_fields(want):
             same += 1
             print(f"{_trial_name(want)}: identical")
         else:
-            print(f"{_trial_name(want)}: DIFFERS: {describe(comparable(got), comparable(want))}")
+            print(f"{_trial_name(want)}: DIFFERS: {describe(without_wall_fields(got), without_wall_fields(want))}")
     print(f"{same} of {len(chosen)} identical")
     return 0 if same == len(chosen) else 1
 

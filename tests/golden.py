@@ -48,9 +48,6 @@ CASES: dict[str, list[str]] = {
     "choice-arena": ["--scenario", str(LAYOUTS / "choice.yaml"), "--seed", "0", "--duration", "60"],
 }
 
-#: (condition, seed, model) of committed table-1 trials rerun in full.
-COMMITTED = (("4E1Ep", 0, "A"), ("1E4Ep", 1, "NA"))
-TABLE1 = ROOT / "results" / "table1" / "results.jsonl"
 
 
 def _digest(array: np.ndarray) -> str:
@@ -100,23 +97,6 @@ def read_head(path: Path = HEAD) -> dict[str, dict[str, np.ndarray]]:
             case, signal = key.split("/")
             out.setdefault(case, {})[signal] = data[key]
     return out
-
-
-def committed_record(condition: str, seed: int, model: str) -> dict:
-    for line in TABLE1.read_text().splitlines():
-        r = json.loads(line)
-        if (r["condition"], r["seed"], r["model"]) == (condition, seed, model):
-            return r
-    raise KeyError((condition, seed, model))
-
-
-def rerun_committed(condition: str, seed: int, model: str) -> dict:
-    from scenarios.sweep import make_plan, run_one
-
-    committed = committed_record(condition, seed, model)
-    key = next(k for k in make_plan([condition], [seed], parameters=committed.get("parameter_set")).keys
-               if k.model == model)
-    return run_one(key)
 
 
 def comparable(record: dict) -> dict:
