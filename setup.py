@@ -22,7 +22,7 @@ setup(
     package_data={
         "urdf": ["*.urdf"],
         "selection": ["*.yaml", "presets/*.yaml"],
-        "scenarios": ["layouts/*.yaml", "layouts/tables/*.yaml", "rho/*.json"],
+        "scenarios": ["layouts/*.yaml", "layouts/kinematic/*.yaml", "layouts/tables/*.yaml", "rho/*.json"],
     },
     install_requires=[
         "pybullet>=3.2.5",

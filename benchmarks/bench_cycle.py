@@ -2,13 +2,15 @@
 and the mind with the loop's Python, measured in one run on whole trials.
 
     python benchmarks/bench_cycle.py [--seconds 300] [--repeat 3] [--json] [--profile] [--no-skip | --compare]
+        [--drives dynamic kinematic]
 
 Each case is one survival trial (`scenarios.trial.run_trial`, model A, CBG, a fixed seed) in
 1E1Ep, 4E1Ep, 1E4Ep and a sparse arena (one E and one Ep in a 30 x 30 m arena, where the
 resources are out of view most of the time). The trial itself is not touched: the body's
 methods are wrapped from outside, at class level, for the duration of a run:
 
-- physics: `robot.world.World.step` (5 physics steps of 20 ms);
+- physics: `robot.world.World.step` (5 physics steps of 20 ms: Bullet's for the dynamic drive,
+  `robot.kinematic`'s arcs and collision queries for the kinematic one);
 - perceive: `robot.senses.Senses.perceive`, and inside it
   render (`robot.camera.Camera.render`), vision (`robot.vision.BlobDetector.detect`) and
   rays (`robot.rangefinder.RangeRing.read`); "rest of perceive" is perceive minus those three
@@ -24,7 +26,8 @@ Skipped renders: the share of perceives that did not call the render (the frustu
 (`Senses.frustum_skip = False`); ``--compare`` runs every case both ways, interleaved, and
 prints both tables and the ratio of their cycles (a fair comparison on a noisy machine).
 
-Each case is run ``--repeat`` times, interleaved, and the median of each column is shown
+Every case runs with each drive model of ``--drives`` (default both, side by side in one run,
+with the ratio of their cycles). Each case is run ``--repeat`` times, interleaved, and the median of each column is shown
 (the machine is shared). Times are wall times (`time.perf_counter`); ``--cpu`` takes this
 process's CPU time instead (`time.process_time`, about 0.3 us a reading against 0.07, so
 each part reads about 0.5 us more), which other processes on the machine disturb less. ``--profile`` adds a cProfile top 20 of the mind side of one 4E1Ep
@@ -37,6 +40,7 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+import dataclasses
 import json
 import pstats
 import statistics
@@ -48,6 +52,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from robot.body_params import DRIVE_MODELS  # noqa: E402
 from robot.camera import Camera  # noqa: E402
 from robot.rangefinder import RangeRing  # noqa: E402
 from robot.scenario import load_scenario, scenario_from_dict  # noqa: E402
@@ -71,8 +76,12 @@ PARTS = ("physics", "render", "vision", "rays", "perceive_rest", "mind")
 COLUMNS = ("cycle", *PARTS)
 
 
-def scenario_of(spec):
-    return scenario_from_dict(spec, source="<bench sparse>") if isinstance(spec, dict) else load_scenario(spec)
+def scenario_of(spec, drive: str = "dynamic"):
+    """The case's scenario with the drive model ``drive`` (`robot.body_params.DriveParams.model`)."""
+    scenario = scenario_from_dict(spec, source="<bench sparse>") if isinstance(spec, dict) else load_scenario(spec)
+    body = scenario.body
+    return dataclasses.replace(scenario, body=dataclasses.replace(body, drive=dataclasses.replace(body.drive,
+                                                                                                    model=drive)))
 
 
 CLOCK = time.perf_counter
@@ -109,9 +118,9 @@ def instrumented():
             setattr(cls, name, originals[key])
 
 
-def run_case(spec, seed: int, seconds: float, skip: bool = True) -> dict[str, float]:
+def run_case(spec, seed: int, seconds: float, skip: bool = True, drive: str = "dynamic") -> dict[str, float]:
     """One instrumented trial: ms per cycle of each part, and the share of skipped renders."""
-    scenario = scenario_of(spec)
+    scenario = scenario_of(spec, drive)
     default = Senses.frustum_skip
     Senses.frustum_skip = skip
     try:
@@ -172,6 +181,8 @@ def main() -> int:
     modes.add_argument("--no-skip", action="store_true", help="render every cycle (frustum test off)")
     modes.add_argument("--compare", action="store_true", help="every case with the frustum skip on and off")
     parser.add_argument("--cpu", action="store_true", help="this process's CPU time instead of wall time")
+    parser.add_argument("--drives", nargs="+", default=list(DRIVE_MODELS), choices=DRIVE_MODELS,
+                        help="the drive models to run, side by side (default: both)")
     args = parser.parse_args()
     relaunch_portable()  # measure what `python -m scenarios.NAME` runs (ADAPTIVE_MOTIVATION_NATIVE=1: native)
     global CLOCK
@@ -179,22 +190,26 @@ def main() -> int:
         CLOCK = time.process_time
     skips = (True, False) if args.compare else (not args.no_skip,)
     run_trial(TrialConfig(load_scenario(LAYOUTS / "4E1Ep.yaml"), seed=1, duration_s=5.0))  # numba cache, warm-up
-    runs: dict[tuple[bool, str], list[dict]] = {(skip, name): [] for skip in skips for name in CASES}
-    for _ in range(args.repeat):
+    drives = list(dict.fromkeys(args.drives))
+    variants = [(skip, drive) for drive in drives for skip in skips]
+    runs: dict[tuple[bool, str, str], list[dict]] = {(*v, name): [] for v in variants for name in CASES}
+    for _ in range(args.repeat):  # interleaved: every case and variant once per round
         for name, (spec, seed) in CASES.items():
-            for skip in skips:
-                runs[skip, name].append(run_case(spec, seed, args.seconds, skip))
+            for skip, drive in variants:
+                runs[skip, drive, name].append(run_case(spec, seed, args.seconds, skip, drive))
     medians = {key: {k: statistics.median(r[k] for r in rs) for k in rs[0]} for key, rs in runs.items()}
-    tables = {skip: {name: medians[skip, name] for name in CASES} for skip in skips}
+    tables = {v: {name: medians[(*v, name)] for name in CASES} for v in variants}
     profile = mind_profile(min(args.seconds, 120.0)) if args.profile else None
     if args.json:
         print(json.dumps({"seconds": args.seconds, "repeat": args.repeat,
-                          "ms_per_cycle": {("skip_on" if skip else "skip_off"): t for skip, t in tables.items()},
+                          "ms_per_cycle": {f"{drive}_{'skip_on' if skip else 'skip_off'}": t
+                                           for (skip, drive), t in tables.items()},
                           "mind_profile": profile}, indent=1))
         return 0
-    for skip, table in tables.items():
-        print(f"ms per decision cycle ({'CPU' if args.cpu else 'wall'} time), median of {args.repeat} runs; "
-              f"model A, CBG, up to {args.seconds:g} simulated s per trial; frustum skip {'on' if skip else 'off'}")
+    for (skip, drive), table in tables.items():
+        print(f"{drive} drive: ms per decision cycle ({'CPU' if args.cpu else 'wall'} time), median of "
+              f"{args.repeat} runs; model A, CBG, up to {args.seconds:g} simulated s per trial; frustum skip "
+              f"{'on' if skip else 'off'}")
         print(f"| case | cycles | {' | '.join(COLUMNS)} | senses+physics | renders skipped |")
         print("|---" * (len(COLUMNS) + 4) + "|")
         for name, r in table.items():
@@ -203,9 +218,16 @@ def main() -> int:
             print(f"| {name} | {r['cycles']:.0f} | {cols} | {bare:.4f} | {r['skipped'] * 100:.1f} % |")
         print()
     if args.compare:
-        print("cycle with the skip / cycle without: "
-              + ", ".join(f"{name} {tables[True][name]['cycle'] / tables[False][name]['cycle']:.3f}"
-                          for name in CASES))
+        for drive in drives:
+            print(f"{drive}: cycle with the skip / cycle without: "
+                  + ", ".join(f"{name} {tables[True, drive][name]['cycle'] / tables[False, drive][name]['cycle']:.3f}"
+                              for name in CASES))
+    if len(drives) == 2:
+        for skip in skips:
+            k, d = tables[skip, "kinematic"], tables[skip, "dynamic"]
+            print(f"kinematic cycle / dynamic cycle (frustum skip {'on' if skip else 'off'}, same run): "
+                  + ", ".join(f"{name} {k[name]['cycle'] / d[name]['cycle']:.3f}" for name in CASES)
+                  + f"; all cases {sum(k[n]['cycle'] for n in CASES) / sum(d[n]['cycle'] for n in CASES):.3f}")
     if profile is not None:
         print("\nmind side, cProfile of one 4E1Ep trial (seed 1): own time per cycle, top 20")
         print("| function | calls/cycle | own us/cycle | cum us/cycle |")

@@ -47,6 +47,11 @@ class Body:
         return self.senses.last_image
 
     @property
+    def stalled(self) -> bool:
+        """Whether the last `live` refused a move (a kinematic drive, `robot.kinematic`; never the wheeled one)."""
+        return getattr(self.world.robot, "stalled", False)
+
+    @property
     def alive(self) -> bool:
         return self.metabolism.alive
 

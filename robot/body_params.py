@@ -20,11 +20,29 @@ from .on_resource import ON_WIDTH_DEG
 from .params import ParameterError, Params, param
 
 
+#: The drive models (`DriveParams.model`): the wheeled Bullet multibody, and Stage's kinematic position model.
+DRIVE_MODELS = ("dynamic", "kinematic")
+#: The values only the kinematic drive reads (left out of the plain data of a dynamic one).
+KINEMATIC_ONLY = frozenset({"model", "max_accel", "max_turn_accel"})
+
+
 @dataclass(frozen=True)
 class DriveParams(Params):
-    """The drive's geometry, motors and friction (the URDF's wheel and track are the Pioneer's)."""
+    """The drive's model, geometry, motors and friction (the URDF's wheel and track are the Pioneer's).
+
+    ``model``: ``dynamic`` is the URDF as a Bullet multibody rolling on two friction wheels
+    and a castor (`robot.drive`); ``kinematic`` is Stage's position model (`robot.kinematic`):
+    the commanded (v, omega) moves the body exactly and a move into a wall or obstacle is
+    refused. The motors and friction are the dynamic drive's; ``max_accel`` and
+    ``max_turn_accel`` the kinematic one's. A dynamic drive's plain data (fingerprints,
+    records) leaves out the kinematic values (`KINEMATIC_ONLY`), as before they existed.
+    """
 
     group = "drive"
+
+    model: str = param("dynamic", choices=DRIVE_MODELS, source="ours",
+                       doc="dynamic: wheels, friction and a solver (robot/drive.py); kinematic: Stage's position "
+                           "model, exact arcs and stalls (robot/kinematic.py)")
 
     wheel_radius: float = param(0.0975, gt=0, le=1, source="pioneer", doc="m, as in urdf/pioneer.urdf")
     track: float = param(0.33, gt=0, le=2, source="pioneer", doc="m, wheel separation")
@@ -34,6 +52,15 @@ class DriveParams(Params):
     tyre_friction: float = param(1.0, ge=0, le=10, source="ours", doc="lateral friction of the tyres")
     castor_friction: float = param(0.0, ge=0, le=10, source="ours",
                                    doc="a swivel castor resists nothing sideways")
+    max_accel: float = param(2.75, gt=0, le=100, source="measured",
+                             doc="m/s^2, kinematic drive: the wheeled body's traction-limited response from rest "
+                                 "(0.055 m/s per 20 ms step); Stage has no limit, a Pioneer's firmware 0.3")
+    max_turn_accel: float = param(26.5, gt=0, le=1000, source="measured",
+                                  doc="rad/s^2, kinematic drive: the wheeled body's response from rest (0.53 rad/s "
+                                      "per 20 ms step); Stage has no limit, a Pioneer's firmware 1.75 (100 deg/s^2)")
+
+    def plain_omitted(self) -> frozenset[str]:
+        return KINEMATIC_ONLY if self.model == "dynamic" else frozenset()
 
 
 @dataclass(frozen=True)

@@ -4,6 +4,7 @@ Kinematics of a differential drive with wheel radius r and track b:
 ``v_left = v - omega * b / 2``, ``v_right = v + omega * b / 2`` (m/s at the tyre),
 each wheel joint driven by Bullet's velocity motor at ``v_wheel / r`` rad/s with a
 bounded torque. The Pioneer 2-DX's wheel and track are in ``urdf/pioneer.urdf``.
+This is ``body.drive.model: dynamic``; `robot.kinematic` is the Stage-like one.
 """
 
 from __future__ import annotations
@@ -16,6 +17,17 @@ from .body_params import DriveParams
 from urdf import PIONEER_URDF
 
 LEFT_WHEEL, RIGHT_WHEEL, CASTOR, CAMERA_LINK = 0, 1, 2, 3
+
+
+def wheel_speeds(v: float, omega: float, params: DriveParams) -> tuple[float, float]:
+    """(left, right) tyre speeds (m/s) of the command (v, omega), both scaled down so that
+    the faster is at most ``params.max_speed`` (the curvature kept)."""
+    half = omega * params.track / 2.0
+    left, right = v - half, v + half
+    peak = max(abs(left), abs(right))
+    if peak > params.max_speed:
+        left, right = left * params.max_speed / peak, right * params.max_speed / peak
+    return left, right
 
 
 class DifferentialDrive:
@@ -35,21 +47,23 @@ class DifferentialDrive:
         # PyBullet reports the base's centre of mass; keep the offset to recover the link frame.
         self._com_offset = pb.getDynamicsInfo(self.body, -1, physicsClientId=client)[3]
         self.command = (0.0, 0.0)
+        self.drawn = True  # whether anything draws the links (the GUI, a camera that sees them)
         self.set_velocity(0.0, 0.0)
 
     def set_velocity(self, v: float, omega: float) -> None:
         """Command a forward speed ``v`` (m/s) and a turn rate ``omega`` (rad/s, left positive)."""
         p = self.params
-        half = omega * p.track / 2.0
-        left, right = v - half, v + half
-        peak = max(abs(left), abs(right))
-        if peak > p.max_speed:  # scale both wheels, keeping the curvature
-            left, right = left * p.max_speed / peak, right * p.max_speed / peak
+        left, right = wheel_speeds(v, omega, p)
         self.command = (v, omega)
         pb.setJointMotorControlArray(self.body, (LEFT_WHEEL, RIGHT_WHEEL), pb.VELOCITY_CONTROL,
                                      targetVelocities=(left / p.wheel_radius, right / p.wheel_radius),
                                      forces=(p.max_wheel_torque, p.max_wheel_torque),
                                      physicsClientId=self.client)
+
+    def advance(self, steps: int, dt: float) -> None:
+        """``steps`` physics steps (Bullet's, of its fixed ``dt``: the only moving body is this one)."""
+        for _ in range(steps):
+            pb.stepSimulation(physicsClientId=self.client)
 
     def pose(self) -> tuple[float, float, float]:
         """(x, y, yaw) of the axle midpoint, in the world frame."""

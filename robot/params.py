@@ -248,6 +248,13 @@ class Params:
     def _check(self) -> None:
         """Cross-field rules of the subclass (none by default)."""
 
+    def plain_omitted(self) -> frozenset[str]:
+        """Fields left out of this group's plain data (`scenarios.fingerprint.plain`: the
+        fingerprints and the records) because they cannot change a result as set. A value
+        added after results were committed is left out while it is inert, so that those
+        results keep their fingerprints (`robot.body_params.DriveParams`). None by default."""
+        return frozenset()
+
     @classmethod
     def settable(cls) -> list[str]:
         """The keys a mapping may give, in declaration order."""

@@ -333,9 +333,60 @@ TOP_KEYS = ("name", "arena", "obstacles", "resources", "robot", "duration_s", "m
             "selector", "selectors", "body", "behaviour", "channels")
 
 
+#: How many files deep ``extends:`` may chain.
+MAX_EXTENDS = 8
+
+
 def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario file; raise :class:`ScenarioError` on any problem."""
+    """Read and validate a scenario file; raise :class:`ScenarioError` on any problem.
+
+    A file may start from another: ``extends: OTHER.yaml`` (a path relative to this file's
+    folder) takes every key of that scenario, and this file's keys replace them, mappings
+    merged key by key (``body: {drive: {model: kinematic}}`` changes that value only), lists
+    and other values replaced whole; the name is this file's own (``name:``, else its file
+    name). Up to `MAX_EXTENDS` files deep, without cycles."""
     path = Path(path)
+    return scenario_from_dict(_read_extended(path, ()), source=str(path), default_name=path.stem)
+
+
+def _read_extended(path: Path, chain: tuple[Path, ...]) -> Any:
+    """The mapping of a scenario file with its ``extends:`` resolved (see `load_scenario`)."""
+    data = _read_data(path)
+    source = str(chain[0] if chain else path)
+    if not isinstance(data, dict) or "extends" not in data:
+        return data
+    base = data.pop("extends")
+    if not isinstance(base, str) or not base.endswith((".yaml", ".yml")):
+        raise ScenarioError(str(path), "extends", f"must name a scenario file (.yaml), relative to this file's "
+                                                  f"folder, got {quote(base)}")
+    base_path = Path(base) if Path(base).is_absolute() else path.parent / base
+    resolved = base_path.resolve()
+    if resolved in (p.resolve() for p in (*chain, path)):
+        raise ScenarioError(source, "extends", f"{base} extends itself (a cycle of extends:)")
+    if len(chain) + 1 >= MAX_EXTENDS:
+        raise ScenarioError(source, "extends", f"more than {MAX_EXTENDS} files deep")
+    if not base_path.is_file():
+        raise ScenarioError(str(path), "extends", f"{base}: no such file")
+    parent = _read_extended(base_path, (*chain, path))
+    if not isinstance(parent, dict):
+        raise ScenarioError(str(base_path), "", "must be a mapping of scenario keys")
+    parent = dict(parent)
+    parent.pop("name", None)  # the name is the extending file's own
+    channels = parent.get("channels")
+    if isinstance(channels, str) and not Path(channels).is_absolute():  # a table file, relative to its own file
+        parent["channels"] = str(base_path.parent / channels)
+    return _merged(parent, data)
+
+
+def _merged(base: dict, top: dict) -> dict:
+    """``top``'s keys over ``base``'s, mappings merged key by key."""
+    out = dict(base)
+    for key, value in top.items():
+        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
+
+
+def _read_data(path: Path) -> Any:
     source = str(path)
     try:
         text = strict_yaml.read_text(path)
@@ -350,7 +401,7 @@ def load_scenario(path: str | Path) -> Scenario:
         data = strict_yaml.load(text)
     except yaml.YAMLError as err:
         raise ScenarioError(source, "", f"is not valid YAML{strict_yaml.one_line(err)}") from None
-    return scenario_from_dict(data, source=source, default_name=path.stem)
+    return data
 
 
 def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str = "scenario") -> Scenario:

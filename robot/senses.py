@@ -4,6 +4,8 @@ The render and the vision are skipped when the frustum test of `robot.frustum` p
 no resource can appear in the image; the views are then the blob vision's result for an
 image with nothing coloured in it (`BlobDetector.empty`), so the Percept is the same bit
 for bit. ``Senses.frustum_skip`` (a class default, or per instance) turns the skip off.
+The robot's own links are kept out of the render when the camera cannot see them
+(`robot.frustum.body_out_of_view`, checked once: the camera is fixed to the robot).
 ``last_image`` is still the camera image of the last perceive: a skipped one is rendered
 when it is first asked for (frame dumps), from the camera pose of that perceive.
 """
@@ -14,7 +16,7 @@ import numpy as np
 
 from .body_params import SensesParams
 from .camera import Camera
-from .frustum import ViewFrustum, resource_boxes
+from .frustum import ViewFrustum, body_out_of_view, resource_boxes
 from .metabolism import Metabolism
 from .percept import Percept
 from .rangefinder import RangeRing
@@ -35,6 +37,11 @@ class Senses:
         if frustum_skip is not None:
             self.frustum_skip = frustum_skip
         self.frustum = ViewFrustum(p.camera)
+        # The camera is fixed to the robot: if it cannot see the robot's links now, it never can.
+        self.robot_hidden = (not world.gui and body_out_of_view(self.frustum, *world.robot.camera_pose(),
+                                                                 world.robot_links()))
+        if self.robot_hidden:
+            world.hide_robot()
         spec = world.scenario.resources
         self._boxes = resource_boxes([r.position for r in world.layout.resources], spec.size, spec.height)
         self._nothing = self.detector.empty()  # the views of an image without colour (frozen values)

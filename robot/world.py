@@ -18,6 +18,12 @@ would end the interpreter; and a world that fails while being built frees its cl
   GUI): they fill a band across every frame and cost TinyRenderer about 40 % of the
   frame, yet the colour vision ignores grey and a boundary wall can never hide a
   resource (all resources are inside it). Obstacles, which can hide one, are drawn.
+- The robot: the URDF, moved by its drive model (``body.drive.model``): Bullet's physics
+  on its wheels (`robot.drive`, the default) or Stage's kinematic position model
+  (`robot.kinematic`), which never steps the simulation.
+- The robot's own links are left out of the offscreen render when the camera provably
+  cannot see any of them (`robot.senses`): TinyRenderer then skips them, the same image for
+  about 40 us less a frame (its cylinder and sphere meshes were a third of the render).
 - Resources: visual-only coloured boxes (no collision shape: rays and wheels pass
   through them, "as if suspended" in Girard et al. 2008).
 """
@@ -31,6 +37,7 @@ from .bullet import pb
 from .clocks import Clocks
 from .display import display_problem
 from .drive import DifferentialDrive, DriveParams
+from .kinematic import KinematicDrive
 from .scenario import RESOURCE_COLOURS, Layout, Scenario
 
 WALL_RGBA = (0.6, 0.6, 0.6, 1.0)
@@ -43,6 +50,7 @@ class World:
                  render_walls: bool = False):
         self.scenario, self.layout = scenario, layout
         self.clocks = clocks or Clocks()
+        self.gui = gui
         self.client = -1
         if gui and (problem := display_problem()) is not None:  # PyBullet would end the interpreter
             raise RuntimeError(f"PyBullet's window cannot open: {problem}")
@@ -80,7 +88,10 @@ class World:
         self.resources = [self._box(r.position, (spec.size / 2, spec.size / 2, spec.height / 2), 0.0,
                                     RESOURCE_COLOURS[r.type], collide=False)
                           for r in layout.resources]
-        self.robot = DifferentialDrive(c, layout.robot_position, layout.robot_yaw, drive)
+        if drive is not None and drive.model == "kinematic":
+            self.robot = KinematicDrive(c, layout.robot_position, layout.robot_yaw, drive, floor=self.floor)
+        else:
+            self.robot = DifferentialDrive(c, layout.robot_position, layout.robot_yaw, drive)
 
     def _box(self, xy, half, yaw, rgba, collide: bool, visible: bool = True) -> int:
         c = self.client
@@ -100,11 +111,28 @@ class World:
                  ((0.0, -h - t / 2), (long, t / 2, a.wall_height / 2))]
         return [self._box(xy, half, 0.0, WALL_RGBA, collide=True, visible=visible) for xy, half in specs]
 
+    def robot_links(self) -> list[tuple[tuple[float, ...], tuple[float, ...]]]:
+        """The (lower, upper) world corners of the collision box of each of the robot's drawn
+        links (in urdf/pioneer.urdf every visual lies inside its link's collision shape)."""
+        c, body = self.client, self.robot.body
+        drawn = {row[1] for row in pb.getVisualShapeData(body, physicsClientId=c)}
+        return [pb.getAABB(body, link, physicsClientId=c) for link in sorted(drawn)]
+
+    def hide_robot(self) -> None:
+        """Take the robot's links out of the offscreen render (TinyRenderer skips transparent
+        shapes; the rays and collisions do not use visuals). Only without the GUI, whose window
+        should show the robot, and only for a robot the camera cannot see (`robot.senses`)."""
+        if self.gui:
+            raise RuntimeError("the robot stays visible in the GUI")
+        c, body = self.client, self.robot.body
+        for link in range(-1, pb.getNumJoints(body, physicsClientId=c)):
+            pb.changeVisualShape(body, link, rgbaColor=(0.0, 0.0, 0.0, 0.0), physicsClientId=c)
+        self.robot.drawn = False  # a kinematic drive then need not turn the wheel joints
+
     def step(self, n: int | None = None) -> None:
         """Advance the physics by ``n`` steps (default: one decision cycle)."""
         n = self.clocks.physics_steps_per_decision if n is None else n
-        for _ in range(n):
-            pb.stepSimulation(physicsClientId=self.client)
+        self.robot.advance(n, self.clocks.physics_dt)
         self.time_s += n * self.clocks.physics_dt
 
     def close(self) -> None:

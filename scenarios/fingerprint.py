@@ -30,9 +30,12 @@ DIGITS = 20
 
 
 def plain(value: Any) -> Any:
-    """``value`` as JSON-able plain data: dataclasses and mappings to dicts, tuples to lists."""
+    """``value`` as JSON-able plain data: dataclasses and mappings to dicts, tuples to lists.
+    A dataclass's fields named by its ``plain_omitted()`` (`robot.params.Params.plain_omitted`:
+    values that are inert as set) are left out."""
     if is_dataclass(value) and not isinstance(value, type):
-        return {f.name: plain(getattr(value, f.name)) for f in fields(value)}
+        omitted = value.plain_omitted() if hasattr(value, "plain_omitted") else ()
+        return {f.name: plain(getattr(value, f.name)) for f in fields(value) if f.name not in omitted}
     if isinstance(value, Mapping):
         return {str(k): plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):

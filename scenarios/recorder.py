@@ -3,8 +3,9 @@
 Arrays (one row per cycle): ``time_s``, ``pose`` (x, y, yaw), ``E``, ``Ep``,
 ``saliences`` (one column per channel: 8 for the packaged table), ``gpi`` (per channel; NaN for
 selectors without one), ``efficiencies`` (per channel), ``active`` (per channel, bool), ``command`` (v m/s, omega rad/s sent to the wheels), ``effect`` (index in ``actions`` of the action that took effect,
--1 for none), ``a_E``, ``a_Ep``, ``rho`` (per channel). ``actions`` names the channels and
-``meta`` is the JSON of the trial's parameters and seed.
+-1 for none), ``a_E``, ``a_Ep``, ``rho`` (per channel), and with ``stalls=True`` (a kinematic drive, `robot.kinematic`)
+``stalled`` (bool: the cycle's move was refused at least once). ``actions`` names the
+channels and ``meta`` is the JSON of the trial's parameters and seed.
 
 The arrays start at :data:`INITIAL_ROWS` rows (fewer when ``max_cycles`` is smaller) and
 double when full, never beyond ``max_cycles``: a trial that asks for an absurd duration
@@ -44,7 +45,10 @@ FIELDS = {
     "a_E": (None, np.float64, 0.0),
     "a_Ep": (None, np.float64, 0.0),
     "rho": ("channels", np.float64, 0.0),
+    "stalled": (None, np.bool_, False),  # only with ``stalls=True``
 }
+#: The signals recorded only when asked for (recordings without them keep their form).
+OPTIONAL = ("stalled",)
 
 
 #: The buffers in the order `Recorder.record` fills them.
@@ -68,7 +72,7 @@ class Recorder:
     ``arrays()`` gives the recorded rows; ``save(path, meta)`` writes them.
     """
 
-    def __init__(self, max_cycles: int, actions: tuple[str, ...] = ACTIONS):
+    def __init__(self, max_cycles: int, actions: tuple[str, ...] = ACTIONS, stalls: bool = False):
         try:
             max_cycles = operator.index(max_cycles)
         except TypeError:
@@ -78,7 +82,8 @@ class Recorder:
         self.max_cycles = max_cycles
         self.actions = tuple(actions)
         self.n = 0
-        self._arrays = {name: self._allocate(name, min(max_cycles, INITIAL_ROWS)) for name in FIELDS}
+        self.names = tuple(name for name in FIELDS if name not in OPTIONAL or (name == "stalled" and stalls))
+        self._arrays = {name: self._allocate(name, min(max_cycles, INITIAL_ROWS)) for name in self.names}
         self._rows = tuple(self._arrays[name] for name in _RECORD_ORDER)
 
     def _allocate(self, name: str, rows: int) -> np.ndarray:
@@ -123,11 +128,15 @@ class Recorder:
         command_[i] = command
         self.n = i + 1
 
+    def record_stall(self, stalled: bool) -> None:
+        """Whether the last recorded cycle's move was refused (a recorder made with ``stalls=True``)."""
+        self._arrays["stalled"][self.n - 1] = stalled
+
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded rows of every signal (views, in the saved order)."""
         n = self.n
         names = ("time_s", "pose", "E", "Ep", "saliences", "gpi", "efficiencies", "active", "effect",
-                 "command", "a_E", "a_Ep", "rho")
+                 "command", "a_E", "a_Ep", "rho", *(k for k in OPTIONAL if k in self._arrays))
         return {k: self._arrays[k][:n] for k in names}
 
     def save(self, path: str | Path, meta: dict) -> Path:

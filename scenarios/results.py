@@ -85,11 +85,14 @@ class TrialResult:
     #: trace of the trial's path (`scenarios.trace`); None in records made before version 0.4.0
     numerics: str | None = None
     trace: Mapping[str, Any] | None = None
+    #: the share of cycles whose move was refused (a kinematic drive's stalls, `robot.kinematic`);
+    #: None for the wheeled drive
+    stall_share: float | None = None
 
     def to_record(self) -> dict[str, Any]:
         """The JSON-able mapping written to results.jsonl and printed by ``--json``."""
         out = {f.name: getattr(self, f.name) for f in fields(self)}
-        for name in ("selection_stats", "numerics", "trace"):  # a record made before them keeps its form
+        for name in ("selection_stats", "numerics", "trace", "stall_share"):  # records without them keep their form
             if out[name] is None:
                 del out[name]
         return out

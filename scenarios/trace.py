@@ -29,6 +29,7 @@ GROUPS = {
     "selection": ("gpi", "efficiencies", "active", "effect"),
     "command": ("command",),
     "motivation": ("a_E", "a_Ep", "rho"),
+    "stalls": ("stalled",),  # a kinematic drive's only (`scenarios.recorder.OPTIONAL`)
 }
 
 
@@ -43,6 +44,8 @@ def trace_of(arrays: Mapping[str, np.ndarray], window: int = WINDOW) -> dict:
     n = len(arrays["time_s"])
     digests, windows = {}, {}
     for group, names in GROUPS.items():
+        if not all(k in arrays for k in names):  # an optional signal not recorded
+            continue
         rows = _rows(arrays, names, n)
         digests[group] = hashlib.sha256(rows.tobytes()).hexdigest()
         marks = bytearray()

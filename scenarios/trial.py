@@ -38,6 +38,7 @@ from selection.plugins import is_plugin, plugin_identity
 from .agent import BODY_RESOURCES, Agent, check_disabled, scenario_channels, selection_parameters, selector_of, selector_overrides
 from .arbitration import NONE, Outcome
 from .files import repository_name
+from .fingerprint import plain
 from .metrics import selection_stats
 from .portable import numerics
 from .recorder import Recorder
@@ -113,6 +114,7 @@ class Trial:
         self.cycle = 0
         self.reason: str | None = None
         self._dt = body.params.clocks.decision_dt
+        self._stalls = "stalled" in recorder.names  # a kinematic drive's refused moves
 
     def step(self) -> bool:
         """One decision cycle (module docstring); False once a stop condition ended the trial."""
@@ -143,6 +145,8 @@ class Trial:
         self.recorder.record(percept.time_s, pose, percept.E, percept.Ep, agent.last_saliences, agent.last_decision,
                              outcome.effect, agent.motivation.availability, agent.last_rho, (command.v, command.omega))
         body.live(outcome.activity)
+        if self._stalls:
+            self.recorder.record_stall(body.stalled)
         agent.observe(percept, outcome, self._dt)
         self.cycle += 1
         for after in self._after:
@@ -251,7 +255,7 @@ def build(cfg: TrialConfig, extra_stops: Sequence[Stop] = ()) -> TrialParts:
     settings = selector_overrides(scenario, selector)
     agent = Agent.build(params, selector, clocks, rng.behaviour, cfg.behaviour, cfg.adaptive, cfg.rho, cfg.disabled,
                         settings)
-    recorder = Recorder(length.cycles, params.channels.names)
+    recorder = Recorder(length.cycles, params.channels.names, stalls=cfg.body.drive.model == "kinematic")
     stops = (length, EnergyOut(), *extra_stops)
     body = Body(scenario, layout, cfg.body, gui=cfg.gui, E=cfg.E, Ep=cfg.Ep)
     try:
@@ -297,7 +301,7 @@ def _result(cfg: TrialConfig, parts: TrialParts, final_pose, wall: float) -> Tri
     a_E, a_Ep = motivation.availability
     dt = cfg.body.clocks.decision_dt
     parameters = {"selection": params.to_dict(), "behaviour": asdict(cfg.behaviour),
-                  "body": _jsonable(asdict(cfg.body)),
+                  "body": plain(cfg.body),
                   "fixed_rho": ({n: float(v) for n, v in zip(names, params.channels.by_name(cfg.rho))}
                                 if cfg.rho is not None else None)}
     if is_plugin(selector):  # which code made the decisions (only for plug-ins: built-in records keep their form)
@@ -332,6 +336,8 @@ def _result(cfg: TrialConfig, parts: TrialParts, final_pose, wall: float) -> Tri
         selection_stats=stats,
         numerics=numerics(),
         trace=trace_of(recorder.arrays()),
+        stall_share=(float(np.count_nonzero(recorder.stalled[:n])) / max(1, n) if "stalled" in recorder.names
+                     else None),
         wall_time_s=wall,
         wall_rtf=(n * dt) / wall if wall > 0 else float("inf"),
     )
