@@ -25,7 +25,7 @@ def wheel_speeds(v: float, omega: float, params: DriveParams) -> tuple[float, fl
     half = omega * params.track / 2.0
     left, right = v - half, v + half
     peak = max(abs(left), abs(right))
-    if peak > params.max_speed:
+    if peak > params.max_speed:  # the left / right ratio (the curvature) kept
         left, right = left * params.max_speed / peak, right * params.max_speed / peak
     return left, right
 

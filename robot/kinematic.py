@@ -14,8 +14,9 @@ Per physics step of length dt (`robot.clocks.Clocks.physics_dt`):
 1. The goal velocity is the command with the wheeled drive's speed limit (both wheel speeds
    scaled so that the faster is at most ``max_speed``, keeping the curvature).
 2. The velocity moves towards the goal by at most ``max_accel * dt`` (m/s) and
-   ``max_turn_accel * dt`` (rad/s), and is then held for the step (a velocity per step,
-   as Stage's position model holds one per update).
+   ``max_turn_accel * dt`` (rad/s), is scaled to the speed limit again (a ramp between
+   two commands may pass outside it), and is then held for the step (a velocity per
+   step, as Stage's position model holds one per update).
 3. The pose moves along the exact arc of that constant (v, omega):
    ``theta' = theta + omega dt`` and the axle midpoint by the chord
    ``v dt sinc(omega dt / 2)`` in the direction ``theta + omega dt / 2``, which is the
@@ -62,6 +63,16 @@ def arc(x: float, y: float, theta: float, v: float, omega: float, dt: float) -> 
 def _towards(current: float, goal: float, step: float) -> float:
     """``current`` moved towards ``goal`` by at most ``step``."""
     return current + max(-step, min(step, goal - current))
+
+
+def _ramp(v: float, w: float, goal: tuple[float, float], dv: float, dw: float, params: DriveParams
+          ) -> tuple[float, float]:
+    """The next step's velocity: (v, w) towards ``goal`` by at most (dv, dw), then, as the
+    wheeled drive's motors, both tyre speeds scaled so that the faster is at most
+    ``max_speed`` (a ramp between two commands within the limit may pass outside it)."""
+    v, w = _towards(v, goal[0], dv), _towards(w, goal[1], dw)
+    left, right = wheel_speeds(v, w, params)
+    return 0.5 * (left + right), (right - left) / params.track
 
 
 class KinematicDrive:
@@ -159,11 +170,10 @@ class KinematicDrive:
         """``steps`` physics steps of ``dt`` s (module docstring); ``stalled`` says whether one was refused."""
         p = self.params
         dv, dw = p.max_accel * dt, p.max_turn_accel * dt
-        gv, gw = self._goal
         x, y, yaw, v, w = self.x, self.y, self.yaw, self.v, self.omega
         poses = []
         for _ in range(steps):  # the cycle's poses if nothing is in the way
-            v, w = _towards(v, gv, dv), _towards(w, gw, dw)
+            v, w = _ramp(v, w, self._goal, dv, dw, p)
             x, y, yaw = arc(x, y, yaw, v, w, dt)
             yaw = math.remainder(yaw, math.tau)
             poses.append((x, y, yaw, v, w))
@@ -178,7 +188,7 @@ class KinematicDrive:
             self._place(self.x, self.y, self.yaw)
             return
         for _ in range(steps):  # something is within reach: every pose is checked before it is taken
-            v, w = _towards(self.v, gv, dv), _towards(self.omega, gw, dw)
+            v, w = _ramp(self.v, self.omega, self._goal, dv, dw, p)
             x, y, yaw = arc(self.x, self.y, self.yaw, v, w, dt)
             yaw = math.remainder(yaw, math.tau)
             self._place(x, y, yaw)

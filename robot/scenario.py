@@ -329,6 +329,14 @@ def mirrored(scenario: Scenario) -> Scenario:
         robot=replace(start, position=(start.position[0], -start.position[1]), yaw_deg=-start.yaw_deg))
 
 
+def with_drive(scenario: Scenario, model: str | None) -> Scenario:
+    """``scenario`` with the drive model ``model`` (`robot.body_params.DRIVE_MODELS`; None: as it is)."""
+    if model is None or model == scenario.body.drive.model:
+        return scenario
+    body = scenario.body
+    return replace(scenario, body=replace(body, drive=replace(body.drive, model=model)))
+
+
 TOP_KEYS = ("name", "arena", "obstacles", "resources", "robot", "duration_s", "metabolism", "selection",
             "selector", "selectors", "body", "behaviour", "channels")
 

@@ -3,7 +3,7 @@
     python -m scenarios.survival --scenario scenarios/layouts/4E1Ep.yaml --seed 3 \\
         [--adaptive] [--selector cbg|gpr|wta|ite] [--duration 1800] [--record trial.npz] \\
         [--frames DIR] [--frame-every 10] [--figure trial.png] [--video trial.mp4 [--speed 10] [--fps 5] [--camera-strip]] \\
-        [--disable ReloadE] [--json]
+        [--disable ReloadE] [--body dynamic|kinematic] [--json]
 
 Stops at E = 0 or at the duration. ``--json`` prints one JSON object (survived,
 survival_time_s, ep_consumption_rate, action_share, seed, adaptive, scenario, the
@@ -22,7 +22,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Sequence
 
-from robot.scenario import load_scenario
+from robot.body_params import DRIVE_MODELS
+from robot.scenario import load_scenario, with_drive
 from selection import ACTIONS
 
 from .checks import scenario_file
@@ -62,6 +63,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help=f"force a channel off (repeatable): {', '.join(ACTIONS)}, or a channel of the scenario's table")
     parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
                         help="parameter set under the scenario's own overrides (a preset name or a YAML file)")
+    parser.add_argument("--body", default=None, choices=DRIVE_MODELS,
+                        help="the drive model: dynamic (wheels in Bullet) or kinematic (Stage's position model); "
+                             "default: the scenario's body.drive.model, else dynamic")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
     check_parameters(args.parameters)
@@ -75,7 +79,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError(str(err)) from None
     check_output(args.video, "--video")
     check_output(args.frames, "--frames", folder=True)
-    scenario = load_scenario(scenario_file(args.scenario))
+    scenario = with_drive(load_scenario(scenario_file(args.scenario)), args.body)
     validate_scenario(scenario)
     names = scenario_channels(scenario).names  # the scenario's own table may have other channels
     for action in args.disable:
@@ -147,6 +151,8 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"real-time factor {result['wall_rtf']:.0f}")
         shares = ", ".join(f"{k} {v:.1%}" for k, v in result["action_share"].items() if v > 0)
         print(f"  time share: {shares}")
+        if result.get("stall_share") is not None:  # the kinematic drive
+            print(f"  kinematic drive: a move was refused (a stall) in {result['stall_share']:.1%} of the cycles")
     if failures:
         raise OutputError("; ".join(failures))
     return 0

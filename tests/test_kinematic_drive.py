@@ -1,0 +1,250 @@
+"""The kinematic, Stage-like drive (robot/kinematic.py): exact arcs, stalls at walls and
+obstacles, no tunnelling, the same links for the camera and the rays, determinism, and the
+wheeled drive's fingerprints untouched."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from robot.body import Body
+from robot.body_params import BodyParams, DriveParams
+from robot.bullet import pb
+from robot.kinematic import KinematicDrive, arc
+from robot.scenario import load_scenario, scenario_from_dict
+from scenarios import LAYOUTS
+from scenarios.fingerprint import plain
+from scenarios.sweep import condition_settings
+
+KINEMATIC = BodyParams(drive=DriveParams(model="kinematic"))
+#: acceleration limits that never bind within one 20 ms step (the command is taken at once)
+INSTANT = BodyParams(drive=DriveParams(model="kinematic", max_accel=100.0, max_turn_accel=1000.0))
+
+
+def make(position=(0.0, 0.0), yaw_deg=0.0, obstacles=(), body=KINEMATIC, size=15.0):
+    data = {"name": "test", "arena": {"size": size}, "resources": {"placed": [{"type": "E", "position": [5.0, 5.0]}]},
+            "robot": {"position": list(position), "yaw_deg": yaw_deg}, "obstacles": [dict(o) for o in obstacles]}
+    scenario = scenario_from_dict(data, source="test.yaml")
+    return Body(scenario, scenario.layout(np.random.default_rng(0)), body)
+
+
+@pytest.fixture
+def bodies():
+    made = []
+
+    def factory(**kw):
+        made.append(make(**kw))
+        return made[-1]
+
+    yield factory
+    for b in made:
+        b.close()
+
+
+def drive(body, v, omega, cycles):
+    body.drive(v, omega)
+    poses = []
+    for _ in range(cycles):
+        body.world.step()
+        poses.append(body.robot.pose())
+    return poses
+
+
+def nearest(body, other) -> float:
+    """The signed distance between the robot's collision shapes and ``other`` (m; < 0: overlap)."""
+    points = pb.getClosestPoints(body.robot.body, other, 1.0, physicsClientId=body.world.client)
+    return min((p[8] for p in points), default=1.0)
+
+
+def test_five_metres_straight_without_heading_drift(bodies):
+    body = bodies(position=(-6.0, 0.3), yaw_deg=0.0)
+    while body.robot.pose()[0] < -1.0:
+        drive(body, 0.4, 0.0, 1)
+        assert body.world.time_s < 30.0
+    x, y, yaw = body.robot.pose()
+    assert yaw == 0.0 and y == 0.3  # exactly: no drift at all
+    dt, step = 0.02, 2.75 * 0.02  # the speed grows by max_accel * dt a physics step until it is 0.4
+    lag = dt * sum(0.4 - k * step for k in range(1, 8))  # what the ramp's 7 steps below 0.4 lose
+    assert x == pytest.approx(-6.0 + 0.4 * body.world.time_s - lag, abs=1e-9)
+
+
+@pytest.mark.parametrize("v, omega, yaw_deg", [(0.4, 0.3, 0.0), (0.3, -1.2, 75.0), (0.1, 2.0, -140.0),
+                                               (0.0, 1.5, 10.0), (-0.2, 0.4, 180.0)])
+def test_arcs_match_the_closed_form(bodies, v, omega, yaw_deg):
+    body = bodies(position=(0.0, 0.0), yaw_deg=yaw_deg, body=INSTANT)
+    theta0 = math.radians(yaw_deg)
+    for k, (x, y, yaw) in enumerate(drive(body, v, omega, 30), start=1):
+        t = k * 0.1
+        if omega == 0.0:
+            want = (v * t * math.cos(theta0), v * t * math.sin(theta0))
+        else:
+            want = ((v / omega) * (math.sin(theta0 + omega * t) - math.sin(theta0)),
+                    -(v / omega) * (math.cos(theta0 + omega * t) - math.cos(theta0)))
+        assert x == pytest.approx(want[0], abs=1e-9) and y == pytest.approx(want[1], abs=1e-9)
+        assert math.remainder(yaw - theta0 - omega * t, math.tau) == pytest.approx(0.0, abs=1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(-2, 2), st.floats(-10, 10), st.floats(-math.pi, math.pi), st.floats(1e-4, 0.5))
+def test_one_arc_is_two_half_arcs(v, omega, theta, dt):
+    whole = arc(0.0, 0.0, theta, v, omega, dt)
+    half = arc(*arc(0.0, 0.0, theta, v, omega, dt / 2), v, omega, dt / 2)
+    assert whole == pytest.approx(half, abs=1e-12)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(st.tuples(st.floats(-1.5, 1.5), st.floats(-8, 8)), min_size=1, max_size=6))
+def test_speed_and_acceleration_limits(commands):
+    body = make(position=(0.0, 0.0))
+    try:
+        p = body.params.drive
+        dt = body.world.clocks.physics_dt
+        v0, w0 = body.robot.velocity()
+        for v, omega in commands:
+            body.drive(v, omega)
+            for _ in range(5):
+                body.world.step(1)
+                v1, w1 = body.robot.velocity()
+                # the faster tyre within max_speed, as the wheeled drive's motors
+                tyre = max(abs(v1 - w1 * p.track / 2), abs(v1 + w1 * p.track / 2))
+                assert tyre <= p.max_speed + 1e-9
+                # the acceleration limits hold, unless the tyre limit (the motors) cut the ramp
+                assert tyre >= p.max_speed - 1e-9 or (abs(v1 - v0) <= p.max_accel * dt + 1e-12
+                                                      and abs(w1 - w0) <= p.max_turn_accel * dt + 1e-12)
+                v0, w0 = v1, w1
+    finally:
+        body.close()
+
+
+def test_the_command_is_reached(bodies):
+    body = bodies()
+    drive(body, 0.3, -0.8, 10)
+    assert body.robot.velocity() == (0.3, -0.8)
+
+
+def test_a_stall_at_a_wall(bodies):
+    body = bodies(position=(6.0, 0.0), yaw_deg=0.0)
+    wall = body.world.walls[0]  # +x
+    stalled = []
+    for _ in range(40):
+        drive(body, 0.4, 0.0, 1)
+        stalled.append(body.stalled)
+        assert nearest(body, wall) >= 0.0  # never an overlap
+    assert any(stalled) and stalled[-1]
+    x, y, yaw = body.robot.pose()
+    assert (x, y, yaw) == drive(body, 0.4, 0.0, 3)[-1]  # pressed against it, the pose stays
+    assert body.robot.velocity() == (0.0, 0.0)  # a refused move drops the velocity to zero (Stage)
+    assert 0.0 <= nearest(body, wall) < 0.01  # it came to within a centimetre
+    # a command away from the wall is taken at once
+    drive(body, -0.2, 0.0, 3)
+    assert not body.stalled and body.robot.pose()[0] < x
+
+
+def test_a_stall_at_an_obstacles_corner(bodies):
+    # a box turned 45 degrees, its corner in the robot's path half a body-width off its axis
+    obstacle = {"position": [2.0, 0.45], "size": [0.6, 0.6], "yaw_deg": 45.0}
+    body = bodies(position=(0.0, 0.0), yaw_deg=0.0, obstacles=[obstacle])
+    block = body.world.obstacles[0]
+    for _ in range(60):
+        drive(body, 0.4, 0.0, 1)
+        assert nearest(body, block) >= 0.0
+    assert body.stalled and body.robot.pose()[0] < 2.0 and nearest(body, block) < 0.01
+    # turning on the spot into the corner is refused as well, and away from it allowed
+    yaw = body.robot.pose()[2]
+    drive(body, 0.0, 1.0, 5)
+    assert nearest(body, block) >= 0.0
+    drive(body, 0.0, -1.0, 5)
+    assert body.robot.pose()[2] < yaw
+
+
+@pytest.mark.parametrize("thickness", [0.01, 0.05])
+def test_no_tunnelling_at_the_top_speed(bodies, thickness):
+    fast = BodyParams(drive=DriveParams(model="kinematic", max_speed=5.0, max_accel=100.0))
+    wall = {"position": [0.0, 0.0], "size": [thickness, 4.0], "yaw_deg": 0.0}
+    body = bodies(position=(-3.0, 0.0), yaw_deg=0.0, obstacles=[wall], body=fast)
+    block = body.world.obstacles[0]
+    for _ in range(30):  # 5 m/s, 10 cm a physics step: far more than the thin wall
+        drive(body, 5.0, 0.0, 1)
+        assert nearest(body, block) >= 0.0
+    assert body.robot.pose()[0] < 0.0 and body.stalled
+
+
+def test_the_same_commands_give_the_same_path():
+    paths = []
+    for _ in range(2):
+        body = make(position=(1.0, -2.0), yaw_deg=30.0, obstacles=[{"position": [3.0, 0.0], "size": [1.0, 1.0]}])
+        try:
+            path = []
+            for k in range(80):
+                path += drive(body, 0.5, math.sin(k / 7.0), 1)
+            paths.append(path)
+        finally:
+            body.close()
+    assert paths[0] == paths[1]
+
+
+def test_the_camera_and_the_rays_read_the_moved_links(bodies):
+    body = bodies(position=(0.0, 0.0), yaw_deg=0.0)
+    drive(body, 0.4, 0.7, 12)
+    x, y, yaw = body.robot.pose()
+    position, orientation = body.robot.camera_pose()
+    c, s = math.cos(yaw), math.sin(yaw)
+    assert position == pytest.approx((x + 0.17 * c, y + 0.17 * s, 0.0975 + 0.22), abs=1e-6)  # urdf camera_joint
+    assert pb.getEulerFromQuaternion(orientation)[2] == pytest.approx(yaw, abs=1e-6)
+    percept = body.perceive()
+    assert body.pose == (x, y, yaw)  # the rays were cast from the drive's pose
+    assert len(percept.ranges) == 16
+
+
+def test_the_wheel_joints_turn_with_the_motion(bodies):
+    body = bodies()
+    body.robot.drawn = True  # as for the GUI
+    drive(body, 0.39, 0.0, 10)  # 0.39 m/s after the ramp: the tyres roll
+    left = pb.getJointState(body.robot.body, 0, physicsClientId=body.world.client)[0]
+    right = pb.getJointState(body.robot.body, 1, physicsClientId=body.world.client)[0]
+    distance = body.robot.pose()[0]
+    assert left == pytest.approx(distance / 0.0975, rel=1e-9) and right == pytest.approx(left, rel=1e-9)
+
+
+def test_a_trial_records_its_stalls():
+    from scenarios.trial import TrialConfig, execute
+
+    scenario = load_scenario(LAYOUTS / "kinematic" / "1E1Ep.yaml")
+    run = execute(TrialConfig(scenario, seed=1, duration_s=60.0))
+    arrays = run.recorder.arrays()
+    assert arrays["stalled"].dtype == bool and len(arrays["stalled"]) == run.result.cycles
+    assert run.result.stall_share == pytest.approx(arrays["stalled"].mean())
+    assert "stalls" in run.result.trace["digests"]
+    assert run.result.parameters["body"]["drive"]["model"] == "kinematic"
+    wheeled = execute(TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), seed=1, duration_s=5.0))
+    assert "stalled" not in wheeled.recorder.arrays() and wheeled.result.stall_share is None
+    assert "stalls" not in wheeled.result.trace["digests"] and "stall_share" not in wheeled.result.to_record()
+
+
+def test_the_wheeled_drive_keeps_its_plain_data_and_fingerprints():
+    shipped = load_scenario(LAYOUTS / "1E1Ep.yaml")
+    drive_data = plain(shipped.body)["drive"]
+    assert set(drive_data) == {"wheel_radius", "track", "max_wheel_torque", "max_speed", "tyre_friction",
+                               "castor_friction"}  # as before the kinematic drive existed
+    # an inert kinematic value does not change a wheeled trial either
+    inert = dataclasses.replace(shipped, body=BodyParams(drive=DriveParams(max_accel=1.0)))
+    assert condition_settings(inert, "cbg", 1800.0) == condition_settings(shipped, "cbg", 1800.0)
+    kinematic = load_scenario(LAYOUTS / "kinematic" / "1E1Ep.yaml")
+    settings_k = condition_settings(kinematic, "cbg", 1800.0)
+    assert settings_k["body"]["drive"]["model"] == "kinematic" and settings_k["body"]["drive"]["max_accel"] == 2.75
+    assert {k: v for k, v in settings_k.items() if k != "body"} == {
+        k: v for k, v in condition_settings(shipped, "cbg", 1800.0).items() if k != "body"}
+
+
+def test_an_unknown_drive_model_is_refused():
+    from robot.scenario import ScenarioError
+
+    with pytest.raises(ScenarioError, match=r"body\.drive\.model.*'dynamic', 'kinematic'"):
+        scenario_from_dict({"resources": {"random": {"E": 1}}, "body": {"drive": {"model": "stage"}}},
+                           source="x.yaml")
+
+
+def test_kinematic_robot_in_the_drive_class(bodies):
+    assert isinstance(bodies().robot, KinematicDrive)
