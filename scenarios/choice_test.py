@@ -1,7 +1,7 @@
 """The behavioural choice test (Coninx et al., Figs. 5-6).
 
     python -m scenarios.choice_test --E 0.4 --Ep 0.7 [--exposure 1E1Ep|4E1Ep|1E4Ep] [--rho FILE]
-        [--seed 0] [--selector NAME] [--time-limit S] [--json]
+        [--seed 0] [--selector NAME] [--time-limit S] [--body dynamic|kinematic] [--json]
     python -m scenarios.choice_test --grid --exposure 4E1Ep [--step 0.1] [--out results/choice]
 
 The command line of `scenarios.protocols.choice` (the procedure is described there).
@@ -18,7 +18,9 @@ on one resource (blob width 45 degrees) or until the time limit (default: the ar
 the arena's own ``selector:`` (else the CBG) unless ``--selector`` says otherwise. ``--grid``
 runs every (E, Ep) cell of a grid and writes the Fig. 6 style map (PNG) and its data (CSV);
 each finished run is kept as it finishes (``OUT/choice_<label>.<fingerprint>.runs.jsonl``),
-so that an interrupted grid (Ctrl-C, exit 130) resumes on the same command.
+so that an interrupted grid (Ctrl-C, exit 130) resumes on the same command. ``--body``
+imposes a drive model on the arena and on the exposure that gives rho (``kinematic``: Stage's
+position model, `robot.kinematic`).
 
 Every cell is run twice: in the arena as shipped (E on the left) and in its mirror image
 (`robot.scenario.mirrored`: E on the right). The chosen resource type is what counts; a
@@ -44,7 +46,7 @@ from .cli import ArgumentParser, UsageError, check_output, check_parameters, run
 from .agent import scenario_channels, selector_of, validate_scenario
 from .checks import scenario_file
 from .flags import check_selector_flags
-from .options import add_duration, add_grid_step, add_number, add_out, add_seed, add_workers
+from .options import add_body, add_duration, add_grid_step, add_number, add_out, add_seed, add_workers
 from .protocols.choice import ARENA, CellSetting, arena_rho, choice_grid, run_cell
 from .protocols.exposure import load_rho_file, rho_for
 
@@ -71,6 +73,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_workers(parser)
     parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
                         help="parameter set (a preset name or a YAML file); the exposure is that of this set")
+    add_body(parser)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     check_parameters(args.parameters)
@@ -98,12 +101,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         rho, label = load_rho_file(args.rho, table), Path(args.rho).stem
     else:
         label = args.exposure or "rho0"
-        rho = arena_rho(rho_for(label, args.parameters, arena), arena_file,
+        rho = arena_rho(rho_for(label, args.parameters, arena, drive=args.body), arena_file,
                         "rho0 (the initial rho)" if label == "rho0" else f"--exposure {label}")
 
     if args.grid:
         summary = choice_grid(Path(out), label, rho, args.step, args.seed, selector, time_limit,
-                              args.workers, parameters=args.parameters, arena=arena_file)
+                              args.workers, parameters=args.parameters, arena=arena_file, drive=args.body)
         if args.json:
             print(json.dumps(summary))
         else:
@@ -116,7 +119,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
 
     cell = run_cell(CellSetting(args.E, args.Ep, rho, args.seed, selector, time_limit,
-                                args.parameters, str(arena_file))).to_record()
+                                args.parameters, str(arena_file), args.body)).to_record()
     cell["exposure"] = label
     if args.json:
         print(json.dumps(cell))

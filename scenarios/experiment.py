@@ -2,7 +2,8 @@
 
     python -m scenarios.experiment --conditions 1E1Ep 4E1Ep 1E4Ep --environments 50 \\
         --out results/table1 [--seeds 1000-1019 ...] [--parameters PRESET|FILE] [--workers N] \\
-        [--duration S] [--selector NAME] [--scheduler tcp://HOST:PORT] [--choice] [--no-report]
+        [--duration S] [--selector NAME] [--scheduler tcp://HOST:PORT] [--body dynamic|kinematic] [--choice] \\
+        [--no-report]
     python -m scenarios.experiment --conditions 1E1Ep 4E1Ep 1E4Ep --environments 50 --models NA \
         --selectors cbg gpr wta ite --out results/compare      (selectors side by side: compare.md)
 
@@ -12,7 +13,9 @@ their own ``selector:`` (else the CBG) unless ``--duration`` / ``--selector`` se
 whose own settings differ are refused, as is a condition given twice (by two spellings of one file, or two
 files of the same content: the same trials). One process per trial (``--workers``,
 default: every core), or the workers of a Dask distributed cluster (``--scheduler``,
-needs ``pip install .[distributed]``). A progress bar shows the time left.
+needs ``pip install .[distributed]``). A progress bar shows the time left. ``--body`` imposes a
+drive model on every scenario the command runs, the exposures and the choice maps included:
+``kinematic`` for Stage's position model (`robot.kinematic`), ``dynamic`` for the wheeled robot.
 
 Every finished trial is appended at once, as one line, to ``OUT/results.jsonl``, with
 its parameters and seed; a trial that raises is appended to ``OUT/errors.jsonl`` and the
@@ -46,7 +49,7 @@ from .checks import layout_names
 from .errors import ConditionsError
 from .cli import ArgumentParser, UsageError, check_conditions, check_parameters, check_plan_size, run
 from .flags import check_selector_flags
-from .options import add_duration, add_environments, add_out, add_seed_list, add_workers
+from .options import add_body, add_duration, add_environments, add_out, add_seed_list, add_workers
 from .protocols.choice import choice_grid
 from .protocols.exposure import rho_for
 from .report import EXPERIMENT_GRID, build_report, choice_key
@@ -74,6 +77,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--models", nargs="+", default=None, metavar="MODEL", choices=list(MODELS),
                         help="NA (rho frozen), A (rho adapts); default both")
     parser.add_argument("--scheduler", default=None, help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
+    add_body(parser)
     parser.add_argument("--choice", action="store_true", help="also write the choice maps after each exposure")
     parser.add_argument("--no-report", action="store_true", help="skip the report at the end")
     parser.add_argument("--fresh", action="store_true",
@@ -115,7 +119,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     f"{len(selectors)} selectors")
     try:
         the_plan = make_plan(args.conditions, seeds, selectors if len(selectors) > 1 else selectors[0],
-                             args.duration, args.parameters, models)
+                             args.duration, args.parameters, models, drive=args.body)
     except ConditionsError as err:
         flag = {"selector": "; --selector sets one for all", "duration_s": "; --duration sets one for all"}
         raise UsageError(f"--conditions: {err.detail}{flag.get(err.setting, '')}") from None
@@ -134,9 +138,10 @@ def main(argv: Sequence[str] | None = None) -> int:
           f"{counts['crashed']} crashed (see {out / 'errors.jsonl'}); {counts['wall_s']:.0f} s")
     if args.choice:
         for label in ("rho0", *CONDITIONS):
-            s = choice_grid(out / "choice", label, rho_for(label, args.parameters), EXPERIMENT_GRID["step"],
-                            EXPERIMENT_GRID["seed"], the_plan.settings["selector"], EXPERIMENT_GRID["time_limit_s"],
-                            workers=args.workers, parameters=args.parameters, experiment=choice_key(the_plan.settings))
+            s = choice_grid(out / "choice", label, rho_for(label, args.parameters, drive=args.body),
+                            EXPERIMENT_GRID["step"], EXPERIMENT_GRID["seed"], the_plan.settings["selector"],
+                            EXPERIMENT_GRID["time_limit_s"], workers=args.workers, parameters=args.parameters,
+                            experiment=choice_key(the_plan.settings), drive=args.body)
             reused = " (reused: same fingerprint)" if s.get("reused") else ""
             print(f"choice after {label}: E chosen in {s['share_E']:.0%} of cells, Ep in {s['share_Ep']:.0%}{reused}")
     wall = time.time() - started

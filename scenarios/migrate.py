@@ -28,7 +28,7 @@ from robot.scenario import load_scenario
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_conditions, check_output, run
 from .files import write_text
-from .fingerprint import describe_diff, diff
+from .fingerprint import describe_diff, diff, plain
 from .options import add_duration, add_environments
 from .results import MANIFEST, RESULTS, read_file_bytes, read_manifest
 from .seeding import streams
@@ -113,7 +113,7 @@ def stamp(out: Path, the_plan: Plan) -> int:
         scenario = load_scenario(condition_path(c))
         # as scenarios.trial records them, through JSON (tuples become lists)
         expected[c] = json.loads(json.dumps({"selection": selection_parameters(scenario).to_dict(),
-                                             "behaviour": asdict(BehaviourParams()), "body": asdict(BodyParams())}))
+                                             "behaviour": asdict(BehaviourParams()), "body": plain(BodyParams())}))
     layouts: dict = {}
     seen = set()
     for n, record in enumerate(lines, 1):

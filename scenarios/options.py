@@ -25,6 +25,8 @@ before any work: the size of a whole plan (`scenarios.cli.check_plan_size`, at m
 ``--step X``             the choice grid's step: divides 1, at most 0.5, a grid of at most
                          `scenarios.MAX_RUNS` runs
 ``--out PATH``           an output folder (or file) that can be written; nothing is created
+``--body MODEL``         the drive model imposed on every scenario the command runs:
+                         dynamic or kinematic (`robot.body_params.DRIVE_MODELS`)
 =======================  =====================================================================
 
 `add_integer` and `add_number` define the flags only one command has (``--frame-every``,
@@ -37,6 +39,7 @@ import argparse
 import math
 from typing import Any, Callable, Sequence
 
+from robot.body_params import DRIVE_MODELS
 from robot.scenario import MAX_DURATION_S
 
 from . import MAX_RUNS, MAX_SEEDS
@@ -222,3 +225,12 @@ def add_integer(parser: argparse.ArgumentParser, flag: str, lo: int, hi: int, de
 def add_number(parser: argparse.ArgumentParser, flag: str, lo: float, hi: float, default: float | None,
                help: str, above: bool = False) -> None:
     parser.add_argument(flag, type=number(lo, hi, above), default=default, metavar="X", help=help)
+
+
+def add_body(parser: argparse.ArgumentParser) -> None:
+    """``--body dynamic|kinematic``: the drive model of every scenario the command runs (default:
+    each scenario's own ``body.drive.model``, dynamic unless it says otherwise)."""
+    parser.add_argument("--body", default=None, choices=DRIVE_MODELS,
+                        help="the drive model: dynamic (wheels in Bullet) or kinematic (Stage's position model, "
+                             "robot/kinematic.py); default: the scenario's body.drive.model, else dynamic")
+

@@ -222,13 +222,16 @@ def choice_key(settings: Mapping) -> str:
     experiment whose planned settings (its manifest's) are ``settings`` to use it: the
     fingerprint of what makes the experiment's maps, i.e. its selector, its parameters (each
     condition's selection parameters, which hold the parameter set's content, and the
-    parameter set's name), the project version and the grid (`EXPERIMENT_GRID`)."""
+    parameter set's name), the project version, the grid (`EXPERIMENT_GRID`) and a drive model
+    imposed on it (``--body``)."""
     conditions = settings.get("conditions") or {}
-    return digest({"kind": "choice-maps-of-an-experiment", "selector": settings.get("selector"),
-                   "selectors": settings.get("selectors"), "parameter_set": settings.get("parameter_set"),
-                   "selection": {c: v.get("selection") if isinstance(v, Mapping) else None
-                                 for c, v in conditions.items()},
-                   "version": settings.get("version"), "grid": EXPERIMENT_GRID})
+    key = {"kind": "choice-maps-of-an-experiment", "selector": settings.get("selector"),
+           "selectors": settings.get("selectors"), "parameter_set": settings.get("parameter_set"),
+           "selection": {c: v.get("selection") if isinstance(v, Mapping) else None for c, v in conditions.items()},
+           "version": settings.get("version"), "grid": EXPERIMENT_GRID}
+    if settings.get("drive") is not None:  # a drive model imposed (``--body``): its maps are made with it
+        key["drive"] = settings["drive"]
+    return digest(key)
 
 
 class ReportError(ValueError):

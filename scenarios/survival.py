@@ -22,7 +22,6 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Sequence
 
-from robot.body_params import DRIVE_MODELS
 from robot.scenario import load_scenario, with_drive
 from selection import ACTIONS
 
@@ -31,7 +30,7 @@ from .cli import ArgumentParser, OutputError, UsageError, check_output, check_pa
 from .agent import scenario_channels, validate_scenario
 from .flags import check_selector_flags
 from .figures import FIGURE_SUFFIXES, time_course
-from .options import add_duration, add_fps, add_integer, add_seed, add_speed
+from .options import add_body, add_duration, add_fps, add_integer, add_seed, add_speed
 from .recorder import RECORDING_SUFFIXES, load_recording
 from .video import check_video_frames, check_video_request, write_video
 from .trial import RecordWriteError, TrialConfig, run_trial
@@ -63,9 +62,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help=f"force a channel off (repeatable): {', '.join(ACTIONS)}, or a channel of the scenario's table")
     parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
                         help="parameter set under the scenario's own overrides (a preset name or a YAML file)")
-    parser.add_argument("--body", default=None, choices=DRIVE_MODELS,
-                        help="the drive model: dynamic (wheels in Bullet) or kinematic (Stage's position model); "
-                             "default: the scenario's body.drive.model, else dynamic")
+    add_body(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
     check_parameters(args.parameters)

@@ -36,7 +36,7 @@ from tqdm import tqdm
 
 from robot.errors import ScenarioError
 from robot.params import ParameterError
-from robot.scenario import Scenario, load_scenario
+from robot.scenario import Scenario, load_scenario, with_drive
 from selection.plugins import is_plugin, plugin_identity
 
 from . import LAYOUTS
@@ -67,11 +67,13 @@ class TrialKey:
     duration_s: float
     fingerprint: str = ""
     parameters: str | None = None  # the parameter set (preset name or YAML file), if any
+    drive: str | None = None  # a drive model imposed on the condition's scenario (`with_drive`), if any
 
     @classmethod
     def of(cls, record: dict) -> "TrialKey":
+        drive = (((record.get("parameters") or {}).get("body") or {}).get("drive") or {}).get("model")
         return cls(record["condition"], int(record["seed"]), record["model"], record["selector"],
-                   float(record["duration_s"]), record.get("fingerprint", ""), record.get("parameter_set"))
+                   float(record["duration_s"]), record.get("fingerprint", ""), record.get("parameter_set"), drive)
 
 
 def scenario_content(scenario: Scenario) -> dict:
@@ -167,7 +169,7 @@ def _default_duration() -> float:
 
 def run_one(key: TrialKey) -> dict:
     """One trial of the sweep, as the line written to results.jsonl."""
-    scenario = load_scenario(condition_path(key.condition))
+    scenario = with_drive(load_scenario(condition_path(key.condition)), key.drive)
     result = run_trial(TrialConfig(scenario, seed=key.seed, adaptive=MODELS[key.model], selector=key.selector,
                                    duration_s=key.duration_s, parameters=key.parameters))
     return TrialRecord(key.condition, key.model, key.fingerprint, __version__, result).to_json()
@@ -210,7 +212,7 @@ class Plan:
 
 def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str | Sequence[str] | None = None,
               duration: float | None = None, parameters: str | None = None,
-              models: Sequence[str] = tuple(MODELS)) -> Plan:
+              models: Sequence[str] = tuple(MODELS), drive: str | None = None) -> Plan:
     """The trials of ``conditions`` x ``seeds`` x selectors x ``models`` (default NA and A),
     each with its fingerprint, under the parameter set ``parameters`` (a preset name or YAML
     file; None: the packaged defaults). ``selector``: one name, or several to run every
@@ -219,10 +221,13 @@ def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str | S
     scenarios' own ``duration_s:`` (`run_settings`). The conditions must be distinct
     scenarios (`check_distinct`); `ConditionsError` otherwise.
 
+    ``drive``: a drive model imposed on every condition's scenario (`robot.scenario.with_drive`;
+    None: each scenario's own ``body.drive.model``).
+
     One selector and both models give the settings an experiment has always had, so the
     fingerprints of folders made before comparisons existed still match."""
     conditions = list(conditions)
-    scenarios = {c: load_scenario(condition_path(c)) for c in conditions}
+    scenarios = {c: with_drive(load_scenario(condition_path(c)), drive) for c in conditions}
     selector, duration = run_settings(scenarios, selector, duration)
     selectors = [selector] if isinstance(selector, str) else list(selector)
     unknown = [m for m in models if m not in MODELS]
@@ -238,7 +243,7 @@ def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str | S
     for c in conditions:
         for sel in selectors:
             fp = digest(per_selector[sel][c])
-            keys += [TrialKey(c, int(s), m, sel, float(duration), trial_fingerprint(fp, s, m), parameters)
+            keys += [TrialKey(c, int(s), m, sel, float(duration), trial_fingerprint(fp, s, m), parameters, drive)
                      for s in seeds for m in ordered_models]
     settings = {"conditions": per_selector[selectors[0]], "seeds": [int(s) for s in seeds],
                 "models": ordered_models, "selector": selectors[0], "duration_s": float(duration),
@@ -249,6 +254,8 @@ def make_plan(conditions: Sequence[str], seeds: Sequence[int], selector: str | S
         settings.pop("selector")
     if parameters is not None:
         settings["parameter_set"] = str(parameters)
+    if drive is not None:  # only when imposed: the settings of other folders keep their form
+        settings["drive"] = drive
     return Plan(settings, tuple(keys))
 
 

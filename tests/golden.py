@@ -46,6 +46,13 @@ CASES: dict[str, list[str]] = {
     "1E1Ep-A-v0.2": ["--scenario", str(LAYOUTS / "1E1Ep.yaml"), "--seed", "4", "--adaptive", "--parameters",
                      "v0.2-table1", "--duration", "150"],
     "choice-arena": ["--scenario", str(LAYOUTS / "choice.yaml"), "--seed", "0", "--duration", "60"],
+    # the kinematic drive (robot/kinematic.py): the flag, and a layout that extends a shipped one
+    "4E1Ep-A-cbg-kinematic": ["--scenario", str(LAYOUTS / "4E1Ep.yaml"), "--seed", "5", "--adaptive", "--body",
+                              "kinematic", "--duration", "200"],
+    "1E1Ep-NA-cbg-kinematic": ["--scenario", str(LAYOUTS / "kinematic" / "1E1Ep.yaml"), "--seed", "3",
+                               "--duration", "150"],
+    "1E1Ep-NA-noavoid-kinematic": ["--scenario", str(LAYOUTS / "1E1Ep.yaml"), "--seed", "4", "--disable",
+                                   "AvoidObstacle", "--body", "kinematic", "--duration", "120"],  # stalls
 }
 
 

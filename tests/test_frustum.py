@@ -203,3 +203,51 @@ def test_a_trial_records_the_same_with_the_skip_on_and_off(tmp_path, monkeypatch
     assert frames_on == sorted(p.name for p in (tmp_path / "off").iterdir()) and len(frames_on) > 4
     for name in frames_on:
         assert (tmp_path / "on" / name).read_bytes() == (tmp_path / "off" / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("model", ["dynamic", "kinematic"])
+def test_the_robot_kept_out_of_the_render_changes_no_image(model):
+    """The robot's own links are left out of the offscreen render (robot.frustum.body_out_of_view):
+    along a real trial's path, with the robot tilted by the physics, every image is the same as
+    with the links drawn."""
+    from robot.body_params import DriveParams
+
+    scenario = load_scenario(LAYOUTS / "4E1Ep.yaml")
+    params = BodyParams(drive=DriveParams(model=model), render_walls=True)
+    hidden = Body(scenario, scenario.layout(np.random.default_rng(3)), params)
+    drawn = Body(scenario, scenario.layout(np.random.default_rng(3)), params)
+    try:
+        assert hidden.senses.robot_hidden
+        c = drawn.world.client
+        for link in range(-1, pb.getNumJoints(drawn.robot.body, physicsClientId=c)):  # drawn again, opaque
+            pb.changeVisualShape(drawn.robot.body, link, rgbaColor=(0.2, 0.2, 0.2, 1.0), physicsClientId=c)
+        rng = np.random.default_rng(5)
+        for k in range(150):
+            if k % 10 == 0:
+                v, w = float(rng.uniform(0.0, 0.8)), float(rng.uniform(-2.0, 2.0))
+                for body in (hidden, drawn):
+                    body.drive(v, w)
+            for body in (hidden, drawn):
+                body.world.step()
+            pose = hidden.robot.camera_pose()
+            assert pose == drawn.robot.camera_pose()
+            assert np.array_equal(hidden.senses.camera.render(*pose), drawn.senses.camera.render(*pose))
+        # a camera 1.5 m ahead looking back at the robot sees the difference: the check above can fail
+        back = pb.getQuaternionFromEuler((0.0, 0.0, hidden.robot.pose()[2] + math.pi))
+        x, y, yaw = drawn.robot.pose()
+        eye = (x + 1.5 * math.cos(yaw), y + 1.5 * math.sin(yaw), 0.3)
+        assert not np.array_equal(hidden.senses.camera.render(eye, back), drawn.senses.camera.render(eye, back))
+    finally:
+        hidden.close()
+        drawn.close()
+
+
+def test_a_camera_that_sees_its_robot_keeps_it_drawn():
+    """A camera whose field reaches down over its own body (a tall image, a wide field) keeps the robot."""
+    scenario = load_scenario(LAYOUTS / "4E1Ep.yaml")
+    wide = BodyParams.from_mapping({"senses": {"camera": {"width": 40, "height": 80, "hfov_deg": 60}}})
+    body = Body(scenario, scenario.layout(np.random.default_rng(0)), wide)
+    try:
+        assert not body.senses.robot_hidden and body.robot.drawn
+    finally:
+        body.close()

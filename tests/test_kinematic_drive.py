@@ -248,3 +248,81 @@ def test_an_unknown_drive_model_is_refused():
 
 def test_kinematic_robot_in_the_drive_class(bodies):
     assert isinstance(bodies().robot, KinematicDrive)
+
+
+def test_the_choice_test_answers_the_same_in_both_mirror_images_with_both_drives():
+    import json
+    import subprocess
+    import sys
+
+    answers = {}
+    for arena in ("choice", str(LAYOUTS / "kinematic" / "choice.yaml")):
+        out = subprocess.run([sys.executable, "-m", "scenarios.choice_test", "--scenario", arena, "--E", "0.4",
+                              "--Ep", "0.7", "--json"], capture_output=True, text=True, check=True).stdout
+        cell = json.loads(out)
+        assert cell["same_in_mirror"] and cell["chosen"] == cell["mirror"]["chosen"] != "none"
+        answers[arena] = cell["chosen"]
+    assert len(set(answers.values())) == 1  # and the two bodies choose alike here
+
+
+def test_the_survival_command_takes_the_drive_model():
+    import json
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario", "4E1Ep", "--body", "kinematic",
+                          "--duration", "5", "--json"], capture_output=True, text=True, check=True)
+    record = json.loads(run.stdout)
+    assert record["parameters"]["body"]["drive"]["model"] == "kinematic" and "stall_share" in record
+    bad = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario", "4E1Ep", "--body", "wheeled"],
+                         capture_output=True, text=True)
+    lines = bad.stderr.splitlines()
+    assert bad.returncode == 2 and len(lines) == 1 and "--body" in lines[0] and "'kinematic'" in lines[0]
+
+
+def test_the_acceleration_defaults_are_the_wheeled_bodys_response(body_factory):  # conftest's: wheeled
+    """max_accel and max_turn_accel are "measured": what the wheeled robot does in its first
+    physics step from rest (traction-limited), within 15 %."""
+    p = DriveParams()
+    for v, omega, want_v, want_w in ((0.4, 0.0, p.max_accel * 0.02, 0.0), (0.0, 1.2, 0.0, p.max_turn_accel * 0.02)):
+        body = body_factory(position=(0.0, 0.0), yaw_deg=0.0)
+        body.world.step(50)  # settled on its wheels
+        body.robot.set_velocity(v, omega)
+        body.world.step(1)
+        got_v, got_w = body.robot.velocity()
+        assert got_v == pytest.approx(want_v, rel=0.15, abs=0.01) and got_w == pytest.approx(want_w, rel=0.15, abs=0.02)
+
+
+def test_an_imposed_drive_reaches_every_trial_map_and_exposure():
+    from scenarios.protocols import choice, exposure
+    from scenarios.report import choice_key
+    from scenarios.sweep import TrialKey, make_plan, run_one
+
+    plain_plan = make_plan(["1E1Ep"], [3], duration=2.0)
+    plan = make_plan(["1E1Ep"], [3], duration=2.0, drive="kinematic")
+    assert plan.settings["drive"] == "kinematic" and "drive" not in plain_plan.settings
+    assert set(plan.fingerprints).isdisjoint(plain_plan.fingerprints)
+    assert make_plan(["1E1Ep"], [3], duration=2.0, drive="dynamic").fingerprints == plain_plan.fingerprints
+    key = plan.keys[0]
+    record = run_one(key)
+    assert record["parameters"]["body"]["drive"]["model"] == "kinematic" and "stall_share" in record
+    assert TrialKey.of(record) == key  # what scenarios.verify reruns
+    assert choice_key(plan.settings) != choice_key(plain_plan.settings)
+    assert exposure.fingerprint("1E1Ep", 6, drive="kinematic") != exposure.fingerprint("1E1Ep", 6)
+    rho = exposure.rho_for("rho0")
+    assert choice.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0, drive="kinematic") != \
+        choice.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0)
+    cell = choice.CellSetting(0.4, 0.7, rho, time_limit=1.0, drive="kinematic")
+    assert choice.cell_config(cell).body.drive.model == "kinematic" and cell.describe()["drive"] == "kinematic"
+    assert "drive" not in choice.CellSetting(0.4, 0.7, rho).describe()
+
+
+def test_a_bad_body_flag_is_refused_in_every_command():
+    import subprocess
+    import sys
+
+    for module, extra in (("experiment", ["--out", "/tmp/never-made"]), ("choice_test", ["--E", "0.4", "--Ep", "0.7"])):
+        bad = subprocess.run([sys.executable, "-m", f"scenarios.{module}", *extra, "--body", "stage"],
+                             capture_output=True, text=True)
+        lines = bad.stderr.splitlines()
+        assert bad.returncode == 2 and len(lines) == 1 and "--body" in lines[0], (module, bad.stderr)

@@ -177,7 +177,7 @@ def test_a_declaration_names_a_known_provenance_tag():
 
 
 def test_unknown_and_missing_keys():
-    with pytest.raises(ParameterError, match=r"^body.drive.speed: unknown key; allowed: wheel_radius, track"):
+    with pytest.raises(ParameterError, match=r"^body.drive.speed: unknown key; allowed: model, wheel_radius, track"):
         BodyParams.from_mapping({"drive": {"speed": 1}})
     with pytest.raises(ParameterError, match=r"^body.senses.vision.on_width_deg: unknown key"):
         BodyParams.from_mapping({"senses": {"vision": {"on_width_deg": 30}}})  # recorded, not settable
@@ -224,7 +224,10 @@ def test_a_scenario_without_overrides_has_the_default_groups_and_the_same_finger
     content = scenario_content(scenario)
     assert "body" not in content and "behaviour" not in content
     settings_ = condition_settings(scenario, "cbg", 10.0)
-    assert settings_["body"] == dataclasses.asdict(BodyParams())
+    body = dataclasses.asdict(BodyParams())
+    for key in ("model", "max_accel", "max_turn_accel"):  # the kinematic drive's: left out of a wheeled one's settings
+        del body["drive"][key]
+    assert settings_["body"] == body
     assert settings_["behaviour"] == dataclasses.asdict(BehaviourParams())
 
 

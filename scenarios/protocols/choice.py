@@ -32,7 +32,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from robot.params import is_real
-from robot.scenario import Scenario, load_scenario, mirrored
+from robot.scenario import Scenario, load_scenario, mirrored, with_drive
 from selection.channels import ChannelTable
 
 from .. import LAYOUTS
@@ -95,6 +95,7 @@ class CellSetting:
     time_limit: float = 60.0
     parameters: str | None = None
     arena: str = str(ARENA)
+    drive: str | None = None  # a drive model imposed on the arena (`robot.scenario.with_drive`), if any
 
     def __post_init__(self) -> None:
         rho = self.rho
@@ -110,13 +111,17 @@ class CellSetting:
         return dict(self.rho)
 
     def describe(self) -> dict[str, Any]:
-        return {"E": self.E, "Ep": self.Ep, "seed": self.seed, "selector": self.selector,
-                "parameter_set": self.parameters, "rho": self.rho_by_name, "time_limit_s": self.time_limit}
+        out = {"E": self.E, "Ep": self.Ep, "seed": self.seed, "selector": self.selector,
+               "parameter_set": self.parameters, "rho": self.rho_by_name, "time_limit_s": self.time_limit}
+        if self.drive is not None:  # only when imposed: other cells keep their form
+            out["drive"] = self.drive
+        return out
 
 
 def cell_config(setting: CellSetting, mirror: bool = False) -> TrialConfig:
     """The trial of one choice run, in the arena or (``mirror``) its mirror image."""
-    return TrialConfig(choice_arena(mirror, setting.arena), seed=setting.seed, selector=setting.selector,
+    return TrialConfig(with_drive(choice_arena(mirror, setting.arena), setting.drive), seed=setting.seed,
+                       selector=setting.selector,
                        duration_s=setting.time_limit, E=setting.E, Ep=setting.Ep, rho=setting.rho_by_name,
                        parameters=setting.parameters)
 
@@ -199,27 +204,28 @@ def _decode(key: str, data: Any) -> ChoiceResult:
 
 def run_grid(rho: Mapping[str, float], step: float, seed: int, selector: str, time_limit: float,
              workers: int | None = None, parameters: str | None = None, arena: str | Path = ARENA,
-             keep: Path | None = None) -> tuple[list[float], list[float], list[ChoiceCell]]:
+             keep: Path | None = None, drive: str | None = None) -> tuple[list[float], list[float], list[ChoiceCell]]:
     """Every cell of the grid, each in both images (runs spread over ``workers`` processes).
     With ``keep`` (a progress file), each finished run is appended there as it finishes and
     the runs already there are not run again (`scenarios.protocols.runs`)."""
     Es = Eps = grid_values(step)
-    settings = [CellSetting(E, Ep, rho, seed, selector, time_limit, parameters, str(arena))
+    settings = [CellSetting(E, Ep, rho, seed, selector, time_limit, parameters, str(arena), drive)
                 for Ep in Eps for E in Es]
-    fp = grid_fingerprint(rho, step, seed, selector, time_limit, parameters, arena)
+    fp = grid_fingerprint(rho, step, seed, selector, time_limit, parameters, arena, drive)
     jobs = [(run_key(fp, s.E, s.Ep, mirror), (s, mirror)) for s in settings for mirror in (False, True)]
     runs = run_kept(_run, jobs, keep, _encode, _decode, workers)
     return Es, Eps, [ChoiceCell(s, runs[2 * i], runs[2 * i + 1]) for i, s in enumerate(settings)]
 
 
 def grid_fingerprint(rho: Mapping[str, float], step: float, seed: int, selector: str, time_limit: float,
-                     parameters: str | None = None, arena: str | Path = ARENA) -> str:
+                     parameters: str | None = None, arena: str | Path = ARENA, drive: str | None = None) -> str:
     """Digest of everything that decides a choice map: the arena (its channel table included),
     every parameter (see `scenarios.sweep.condition_settings`), the frozen rho (in the arena's
     channel order, taken by name), the grid step, seed and time limit; ``"mirrored": True``
     since every cell is run in both images, so a map made before that (one image only) is
-    never reused as a mirrored one."""
-    scenario = load_scenario(arena)
+    never reused as a mirrored one. ``drive``: a drive model imposed on the arena (its body
+    settings then differ; None: the arena's own)."""
+    scenario = with_drive(load_scenario(arena), drive)
     values = scenario_channels(scenario).by_name(rho, "rho")
     return digest({"kind": "choice-grid",
                    "arena": condition_settings(scenario, selector, time_limit, parameters),
@@ -238,7 +244,7 @@ def progress_file(out: Path, label: str, fp: str) -> Path:
 def choice_grid(out: Path, label: str, rho: Mapping[str, float], step: float = 0.1, seed: int = 0,
                 selector: str | None = None, time_limit: float | None = None, workers: int | None = None,
                 reuse: bool = True, parameters: str | None = None, arena: str | Path = ARENA,
-                experiment: str | None = None) -> dict:
+                experiment: str | None = None, drive: str | None = None) -> dict:
     """Run the grid for ``rho`` (by channel name, `arena_rho`) and write its map (PNG), data
     (CSV) and summary (JSON) into ``out`` as ``choice_<label>.*``; return the summary (shares
     of each choice, files). ``selector`` and ``time_limit``: None for the arena's own
@@ -251,7 +257,7 @@ def choice_grid(out: Path, label: str, rho: Mapping[str, float], step: float = 0
     written resumes from its finished runs (`progress_file`)."""
     selector, time_limit = run_settings({str(arena): load_scenario(arena)}, selector, time_limit)
     rho = arena_rho(rho, arena, f"rho {label}")
-    fp = grid_fingerprint(rho, step, seed, selector, time_limit, parameters, arena)
+    fp = grid_fingerprint(rho, step, seed, selector, time_limit, parameters, arena, drive)
     csv_path, png, meta_path = _files(Path(out), label)
     files = [str(p) for p in (csv_path, png, meta_path)]
     if reuse and csv_path.exists() and png.exists():
@@ -262,13 +268,16 @@ def choice_grid(out: Path, label: str, rho: Mapping[str, float], step: float = 0
                 write_text(meta_path, json.dumps(summary, indent=1) + "\n")
             return {**summary, "reused": True, "files": files}
     keep = progress_file(Path(out), label, fp) if reuse else None
-    Es, Eps, cells = run_grid(rho, step, seed, selector, time_limit, workers, parameters, arena, keep=keep)
+    Es, Eps, cells = run_grid(rho, step, seed, selector, time_limit, workers, parameters, arena, keep=keep,
+                              drive=drive)
     meta = {"seed": seed, "selector": selector, "time_limit_s": time_limit, "rho": rho,
             "step": step, "parameter_set": parameters, "fingerprint": fp}
     if Path(arena) != ARENA:
         meta["arena"] = repository_name(arena)
     if experiment is not None:
         meta["experiment"] = experiment
+    if drive is not None:
+        meta["drive"] = drive
     summary = write_grid(Path(out), label, Es, Eps, cells, meta)
     discard(keep)
     return summary

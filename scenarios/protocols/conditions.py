@@ -16,13 +16,15 @@ from .runs import run_kept
 
 def run_condition(condition: str, seeds: Sequence[int], model: str, duration: float | None = None,
                   parameters: str | None = None, selector: str | None = None, workers: int | None = None,
-                  keep: Path | None = None) -> list[TrialResult]:
+                  keep: Path | None = None, drive: str | None = None) -> list[TrialResult]:
     """The results of model ``model`` ("NA" or "A") in ``condition`` for each environment
     seed (in seed order), under the parameter set ``parameters``; ``selector`` and
     ``duration``: None for the scenario's own (`scenarios.sweep.own_settings`). With ``keep``
     (a progress file, `scenarios.protocols.runs`), each finished trial is appended there as its
-    sweep record, keyed by its trial fingerprint, and the trials already there are not run again."""
-    keys = [k for k in make_plan([condition], list(seeds), selector, duration, parameters).keys if k.model == model]
+    sweep record, keyed by its trial fingerprint, and the trials already there are not run again.
+    ``drive``: a drive model imposed on the condition's scenario (None: its own)."""
+    keys = [k for k in make_plan([condition], list(seeds), selector, duration, parameters, drive=drive).keys
+            if k.model == model]
     records = run_kept(run_one, [(k.fingerprint, k) for k in keys], keep, lambda record: record, _record, workers)
     return [TrialRecord.from_json(r).result for r in records]
 

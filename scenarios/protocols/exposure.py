@@ -36,7 +36,7 @@ import numpy as np
 
 from robot.errors import quote
 from robot.params import is_real
-from robot.scenario import Scenario, load_scenario
+from robot.scenario import Scenario, load_scenario, with_drive
 from selection.channels import DEFAULT_CHANNELS, ChannelTable
 from selection.motivation import MotivationParams, rho_bounds
 
@@ -59,17 +59,19 @@ def seeds_of(n: int) -> list[int]:
 
 
 def settings(condition: str, seeds: int, duration: float | None = None, parameters: str | None = None,
-             selector: str | None = None) -> dict:
+             selector: str | None = None, drive: str | None = None) -> dict:
     """Everything that decides an exposure's rho (its fingerprint is the digest of this);
-    ``duration`` and ``selector``: None for the condition's own (`own_settings`)."""
+    ``duration`` and ``selector``: None for the condition's own (`own_settings`); ``drive``: a
+    drive model imposed on the condition (`robot.scenario.with_drive`; None: its own)."""
     selector, duration = own_settings(condition, selector, duration)
+    scenario = with_drive(load_scenario(condition_path(condition)), drive)
     return {"kind": "exposure", "model": "A", "seeds": seeds_of(seeds),
-            "condition": condition_settings(load_scenario(condition_path(condition)), selector, duration, parameters)}
+            "condition": condition_settings(scenario, selector, duration, parameters)}
 
 
 def fingerprint(condition: str, seeds: int, duration: float | None = None, parameters: str | None = None,
-                selector: str | None = None) -> str:
-    return digest(settings(condition, seeds, duration, parameters, selector))
+                selector: str | None = None, drive: str | None = None) -> str:
+    return digest(settings(condition, seeds, duration, parameters, selector, drive))
 
 
 def progress_file(condition: str, fp: str) -> Path:
@@ -78,16 +80,17 @@ def progress_file(condition: str, fp: str) -> Path:
 
 
 def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float | None = None,
-            workers: int | None = None, parameters: str | None = None, selector: str | None = None) -> dict:
+            workers: int | None = None, parameters: str | None = None, selector: str | None = None,
+            drive: str | None = None) -> dict:
     """Run the exposure: model A in ``seeds`` environments (the ``selector`` robot; default:
     the condition's own ``selector:``, else the CBG) for ``duration`` s (default: the
     condition's own ``duration_s:``); the mean final rho and a_E, a_Ep. Each finished run is
     kept as it finishes (`progress_file`), so that an interrupted exposure resumes; `finished`
     removes them once the exposure is stored."""
     selector, duration = own_settings(condition, selector, duration)
-    fp = fingerprint(condition, seeds, duration, parameters, selector)
+    fp = fingerprint(condition, seeds, duration, parameters, selector, drive)
     results = run_condition(condition, seeds_of(seeds), "A", duration, parameters, selector, workers,
-                            keep=progress_file(condition, fp))
+                            keep=progress_file(condition, fp), drive=drive)
     names = list(results[0].final["rho"])  # the condition's channels, by name
     rho = np.mean([[r.final["rho"][a] for a in names] for r in results], axis=0)
     return {
@@ -101,6 +104,7 @@ def compute(condition: str, seeds: int = DEFAULT_SEEDS, duration: float | None =
         "parameter_set": parameters,
         "fingerprint": fp,
         **({"selector": selector} if selector != "cbg" else {}),
+        **({"drive": drive} if drive is not None else {}),
     }
 
 
@@ -147,13 +151,14 @@ def stored_problem(data: dict, motivation: MotivationParams | None = None) -> st
 
 
 def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float | None = None,
-                 quiet: bool = False, parameters: str | None = None) -> dict:
+                 quiet: bool = False, parameters: str | None = None, drive: str | None = None) -> dict:
     """The stored or cached exposure for ``condition`` under the parameter set
-    ``parameters``, computed (and cached) if need be (``duration``: None for the condition's own)."""
+    ``parameters``, computed (and cached) if need be (``duration``: None for the condition's own;
+    ``drive``: a drive model imposed on it, None for its own)."""
     if condition not in CONDITIONS:
         raise InputError(f"unknown condition {condition!r}; allowed: {', '.join(CONDITIONS)}")
     _, duration = own_settings(condition, None, duration)
-    fp = fingerprint(condition, seeds, duration, parameters)
+    fp = fingerprint(condition, seeds, duration, parameters, drive=drive)
     cached = cache_dir() / f"rho-{condition}-{fp}.json"
     motivation = motivation_of(parameters)
     for path in (SHIPPED / f"{condition}.json", cached):
@@ -161,23 +166,26 @@ def exposure_rho(condition: str, seeds: int = DEFAULT_SEEDS, duration: float | N
         if data is not None:
             return data
     if not quiet:
-        print(f"exposure to {condition}: running model A in {seeds} environments of {duration:g} s "
+        body = "" if drive is None else f", {drive} drive"
+        print(f"exposure to {condition}{body}: running model A in {seeds} environments of {duration:g} s "
               f"(once; cached in {cache_dir()})", file=sys.stderr)
-    data = compute(condition, seeds, duration, parameters=parameters)
+    data = compute(condition, seeds, duration, parameters=parameters, drive=drive)
     if write_cached(cached, data):  # a read-only home still gets its answer
         finished(data)
     return data
 
 
-def rho_for(label: str, parameters: str | None = None, scenario: Scenario | None = None) -> dict[str, float]:
+def rho_for(label: str, parameters: str | None = None, scenario: Scenario | None = None,
+            drive: str | None = None) -> dict[str, float]:
     """rho by channel name: "rho0" (the initial rho, no exposure: that of ``scenario``'s own
     parameters and channel table when given, else of the parameter set ``parameters``) or a
-    condition's exposure under the parameter set ``parameters``."""
+    condition's exposure under the parameter set ``parameters`` (``drive``: with that drive model
+    imposed on the condition; None: its own)."""
     if label == "rho0":
         motivation = motivation_of(parameters) if scenario is None else \
             selection_parameters(scenario, parameters).motivation
         return {n: float(v) for n, v in zip(motivation.channels.names, motivation.rho0)}
-    return {a: float(v) for a, v in exposure_rho(label, parameters=parameters)["rho"].items()}
+    return {a: float(v) for a, v in exposure_rho(label, parameters=parameters, drive=drive)["rho"].items()}
 
 
 def load_rho_file(path: str | Path, channels: ChannelTable = DEFAULT_CHANNELS) -> dict[str, float]:
