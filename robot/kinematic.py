@@ -170,13 +170,7 @@ class KinematicDrive:
         """``steps`` physics steps of ``dt`` s (module docstring); ``stalled`` says whether one was refused."""
         p = self.params
         dv, dw = p.max_accel * dt, p.max_turn_accel * dt
-        x, y, yaw, v, w = self.x, self.y, self.yaw, self.v, self.omega
-        poses = []
-        for _ in range(steps):  # the cycle's poses if nothing is in the way
-            v, w = _ramp(v, w, self._goal, dv, dw, p)
-            x, y, yaw = arc(x, y, yaw, v, w, dt)
-            yaw = math.remainder(yaw, math.tau)
-            poses.append((x, y, yaw, v, w))
+        poses = self._free_poses(steps, dt, dv, dw)
         blockers = self._near(poses)
         self.stalled = False
         if blockers:  # no point of the robot moves farther than `sweep` this cycle
@@ -199,6 +193,34 @@ class KinematicDrive:
             else:
                 self.x, self.y, self.yaw, self.v, self.omega = x, y, yaw, v, w
                 self._roll([(x, y, yaw, v, w)], dt)
+
+    def _free_poses(self, steps: int, dt: float, dv: float, dw: float) -> list[tuple[float, float, float, float, float]]:
+        """The cycle's (x, y, yaw, v, omega) after each step if nothing is in the way: `_ramp`
+        and `arc` written out in one loop (the same operations in the same order, so the same
+        bits; the loop runs every cycle)."""
+        p = self.params
+        gv, gw = self._goal
+        track, vmax = p.track, p.max_speed
+        sin, cos, remainder, tau = math.sin, math.cos, math.remainder, math.tau
+        x, y, yaw, v, w = self.x, self.y, self.yaw, self.v, self.omega
+        poses = []
+        for _ in range(steps):
+            v = v + max(-dv, min(dv, gv - v))
+            w = w + max(-dw, min(dw, gw - w))
+            half = w * track / 2.0
+            left, right = v - half, v + half
+            peak = max(abs(left), abs(right))
+            if peak > vmax:
+                left, right = left * vmax / peak, right * vmax / peak
+            v, w = 0.5 * (left + right), (right - left) / track
+            half = 0.5 * w * dt
+            sinc = 1.0 - half * half / 6.0 if abs(half) < 1e-4 else sin(half) / half
+            chord = v * dt * sinc
+            heading = yaw + half
+            x, y, yaw = x + chord * cos(heading), y + chord * sin(heading), yaw + w * dt
+            yaw = remainder(yaw, tau)
+            poses.append((x, y, yaw, v, w))
+        return poses
 
     def _near(self, poses: list[tuple[float, ...]]) -> set[int]:
         """The bodies (other than the robot and the floor) whose bounding boxes come within

@@ -326,3 +326,43 @@ def test_a_bad_body_flag_is_refused_in_every_command():
                              capture_output=True, text=True)
         lines = bad.stderr.splitlines()
         assert bad.returncode == 2 and len(lines) == 1 and "--body" in lines[0], (module, bad.stderr)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.floats(-1.2, 1.2), st.floats(-7, 7), st.floats(-1.2, 1.2), st.floats(-7, 7), st.floats(-math.pi, math.pi))
+def test_the_written_out_loop_is_the_ramp_and_the_arc(v0, w0, gv, gw, yaw):
+    """`KinematicDrive._free_poses` gives the same bits as `_ramp` then `arc`, step by step."""
+    from robot.kinematic import _ramp
+
+    robot = object.__new__(KinematicDrive)  # the arithmetic only: no Bullet body needed
+    robot.params = p = DriveParams(model="kinematic")
+    robot.x, robot.y, robot.yaw, robot.v, robot.omega, robot._goal = 1.0, -2.0, yaw, v0, w0, (gv, gw)
+    dt = 0.02
+    dv, dw = p.max_accel * dt, p.max_turn_accel * dt
+    x, y, th, v, w, want = 1.0, -2.0, yaw, v0, w0, []
+    for _ in range(5):
+        v, w = _ramp(v, w, (gv, gw), dv, dw, p)
+        x, y, th = arc(x, y, th, v, w, dt)
+        th = math.remainder(th, math.tau)
+        want.append((x, y, th, v, w))
+    assert robot._free_poses(5, dt, dv, dw) == want
+
+
+@pytest.mark.parametrize("layout", ["kinematic/4E1Ep.yaml", "4E1Ep.yaml"])
+def test_reusing_a_still_robots_senses_changes_no_recording(layout):
+    """Senses.still_reuse: when the robot has not moved, the last views and ranges are reused;
+    a trial records the same bits with it off. It fires for the kinematic robot (it stands
+    still while it sleeps and reloads), never here for the wheeled one (Bullet keeps it jittering)."""
+    from robot.senses import Senses
+    from scenarios.trial import TrialConfig, Trial, build
+
+    recordings, reused = {}, {}
+    for reuse in (True, False):
+        parts = build(TrialConfig(load_scenario(LAYOUTS / layout), seed=1, adaptive=True, duration_s=200.0))
+        with parts.body as body:
+            body.senses.still_reuse = reuse
+            Trial(body, parts.agent, parts.recorder, parts.stops).run()
+            recordings[reuse], reused[reuse] = parts.recorder.arrays(), body.senses.still_reused
+    assert reused[False] == 0 and (reused[True] > 100 if "kinematic" in layout else reused[True] == 0)
+    for key, array in recordings[True].items():
+        assert np.array_equal(array, recordings[False][key], equal_nan=True), key
