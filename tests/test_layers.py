@@ -19,7 +19,7 @@ LAYERS = {
     "base": ("__init__", "errors", "checks", "cli", "files", "fingerprint", "lock", "cache", "seeding", "parallel",
              "version", "published", "colours", "options", "portable"),
     "results and analysis": ("results", "recorder", "metrics", "claims", "figures", "compare", "report", "video",
-                             "trace"),
+                             "trace", "drives"),
     "mind": ("arbitration", "agent"),
     "trial": ("trial", "gym_env"),
     "sweep": ("sweep",),
@@ -30,7 +30,7 @@ LAYERS = {
 }
 RANK = {module: rank for rank, modules in enumerate(LAYERS.values()) for module in modules}
 #: Modules with a ``main`` below the command-line layer: their ``main`` (only) may raise UsageError.
-MAINS_BELOW = ("report", "figures")
+MAINS_BELOW = ("report", "figures", "drives")
 
 
 def _module_name(path: Path) -> str:
