@@ -16,6 +16,9 @@ when it is first asked for (frame dumps), from the camera pose of that perceive.
 
 from __future__ import annotations
 
+import math
+from types import SimpleNamespace
+
 import numpy as np
 
 from .body_params import SensesParams
@@ -67,6 +70,27 @@ class Senses:
             self._image = self.camera.render(*self._image_pose)
             self._image_pose = None
         return self._image
+
+    def still(self, position, orientation, width: int, height: int) -> np.ndarray:
+        """A camera image of another size (a figure's still, `scenarios.render`), with the
+        robot's links drawn if a frustum of that shape could see them (a taller image sees
+        farther down)."""
+        hidden = self.robot_hidden
+        if hidden:
+            cam = self.params.camera
+            vfov = math.degrees(2.0 * math.atan(math.tan(math.radians(cam.hfov_deg) / 2.0) * height / width))
+            shape = SimpleNamespace(hfov_deg=cam.hfov_deg, vfov_deg=vfov, near=cam.near, far=cam.far)
+            try:
+                hidden = body_out_of_view(ViewFrustum(shape), position, orientation, self.world.robot_links())
+            except ValueError:  # a field too wide for the frustum test: it may see anything
+                hidden = False
+        if hidden or not self.robot_hidden:
+            return self.camera.render(position, orientation, width, height)
+        self.world.show_robot()
+        try:
+            return self.camera.render(position, orientation, width, height)
+        finally:
+            self.world.hide_robot()
 
     def perceive(self, metabolism: Metabolism) -> Percept:
         robot = self.world.robot

@@ -125,9 +125,18 @@ class World:
         if self.gui:
             raise RuntimeError("the robot stays visible in the GUI")
         c, body = self.client, self.robot.body
-        for link in range(-1, pb.getNumJoints(body, physicsClientId=c)):
+        if not hasattr(self, "_robot_colours"):  # link -> its drawn colour, for `show_robot`
+            self._robot_colours = {row[1]: row[7] for row in pb.getVisualShapeData(body, physicsClientId=c)}
+        for link in self._robot_colours:
             pb.changeVisualShape(body, link, rgbaColor=(0.0, 0.0, 0.0, 0.0), physicsClientId=c)
         self.robot.drawn = False  # a kinematic drive then need not turn the wheel joints
+
+    def show_robot(self) -> None:
+        """Draw the robot's links again, in their colours (after `hide_robot`)."""
+        c, body = self.client, self.robot.body
+        for link, rgba in getattr(self, "_robot_colours", {}).items():
+            pb.changeVisualShape(body, link, rgbaColor=rgba, physicsClientId=c)
+        self.robot.drawn = True
 
     def step(self, n: int | None = None) -> None:
         """Advance the physics by ``n`` steps (default: one decision cycle)."""

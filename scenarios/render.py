@@ -42,7 +42,7 @@ def render_frames(scenario: Scenario, seed: int, out_dir: str | Path, hires: tup
         writer = FrameWriter(out_dir, scenario, layout, hfov_deg=params.senses.camera.hfov_deg)
         pose = body.robot.camera_pose()
         sensor = body.senses.camera.render(*pose)
-        still = body.senses.camera.render(*pose, width=hires[0], height=hires[1])
+        still = body.senses.still(*pose, width=hires[0], height=hires[1])
         return writer.write(sensor, body.robot.pose(), extra=[("camera_hires", still)])
 
 

@@ -251,3 +251,25 @@ def test_a_camera_that_sees_its_robot_keeps_it_drawn():
         assert not body.senses.robot_hidden and body.robot.drawn
     finally:
         body.close()
+
+
+def test_a_still_of_another_shape_draws_the_robot_where_it_can_see_it():
+    """Senses.still: a tall still (a field reaching down over the body) shows the robot, as an
+    unhidden world's render does; a still of the sensor's shape equals the hidden render. (The
+    body reaches only 1 cm ahead of the camera: a near plane of 1 mm lets a camera see it.)"""
+    scenario = load_scenario(LAYOUTS / "4E1Ep.yaml")
+    near = BodyParams.from_mapping({"senses": {"camera": {"near": 0.001}}})
+    body = Body(scenario, scenario.layout(np.random.default_rng(1)), near)
+    try:
+        assert body.senses.robot_hidden
+        pose = body.robot.camera_pose()
+        tall = body.senses.still(*pose, width=40, height=400)
+        body.world.show_robot()
+        assert np.array_equal(tall, body.senses.camera.render(*pose, width=40, height=400))
+        drawn_wide = body.senses.camera.render(*pose, width=640, height=128)
+        body.world.hide_robot()
+        assert not np.array_equal(tall, body.senses.camera.render(*pose, width=40, height=400))  # it shows the robot
+        assert np.array_equal(body.senses.still(*pose, width=640, height=128), drawn_wide)
+        assert not body.robot.drawn
+    finally:
+        body.close()
