@@ -204,12 +204,14 @@ class KinematicDrive:
         sin, cos, remainder, tau = math.sin, math.cos, math.remainder, math.tau
         x, y, yaw, v, w = self.x, self.y, self.yaw, self.v, self.omega
         poses = []
-        for _ in range(steps):
-            v = v + max(-dv, min(dv, gv - v))
-            w = w + max(-dw, min(dw, gw - w))
+        for _ in range(steps):  # max / min written as comparisons: they return one of their operands
+            d = gv - v
+            v = v + (d if -dv <= d <= dv else (dv if d > dv else -dv))
+            d = gw - w
+            w = w + (d if -dw <= d <= dw else (dw if d > dw else -dw))
             half = w * track / 2.0
             left, right = v - half, v + half
-            peak = max(abs(left), abs(right))
+            peak = abs(left) if abs(left) >= abs(right) else abs(right)
             if peak > vmax:
                 left, right = left * vmax / peak, right * vmax / peak
             v, w = 0.5 * (left + right), (right - left) / track
