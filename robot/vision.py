@@ -90,7 +90,8 @@ class BlobDetector:
         focal = (width / 2.0) / math.tan(math.radians(hfov_deg) / 2.0)
         # Angle of every column *edge* (width + 1 of them), left edge of column 0 first.
         # math.atan, not np.arctan: NumPy's SIMD dispatch would make the angles CPU-dependent.
-        self._edge_angle = np.array([math.atan((width / 2.0 - k) / focal) for k in range(width + 1)])
+        self._edge_list = [math.atan((width / 2.0 - k) / focal) for k in range(width + 1)]
+        self._edge_angle = np.array(self._edge_list)
         self._on_width = math.radians(p.on_width_deg)
 
     def masks(self, rgb: np.ndarray) -> dict[str, np.ndarray]:
@@ -111,18 +112,25 @@ class BlobDetector:
 
     def detect(self, rgb: np.ndarray) -> dict[str, ColourView]:
         views = {}
+        angles, smallest, n = self._edge_list, self.params.min_blob_px, len(self._edge_list) - 1
         for name, mask in self.masks(rgb).items():
             blobs = []
             if cv2.countNonZero(mask):
-                column_pixels = cv2.reduce(mask, 0, cv2.REDUCE_SUM, dtype=cv2.CV_32S)[0] // 255
-                present = np.concatenate(([0], (column_pixels > 0).view(np.int8), [0]))
-                edges = np.flatnonzero(np.diff(present))
-                for x0, x1 in zip(edges[::2], edges[1::2]):  # columns x0 .. x1 - 1
-                    area = int(column_pixels[x0:x1].sum())
-                    if area < self.params.min_blob_px:
+                # pixels per column, then the runs of columns with any: a plain loop over a list
+                # (80 columns) costs less than NumPy's calls on arrays this small
+                columns = (cv2.reduce(mask, 0, cv2.REDUCE_SUM, dtype=cv2.CV_32S)[0] // 255).tolist()
+                x = 0
+                while x < n:
+                    if not columns[x]:
+                        x += 1
                         continue
-                    left, right = self._edge_angle[x0], self._edge_angle[x1]
-                    blobs.append(Blob(bearing=0.5 * (left + right), width=left - right, pixels=area))
+                    x0 = x
+                    while x < n and columns[x]:
+                        x += 1
+                    area = sum(columns[x0:x])  # columns x0 .. x - 1
+                    if area >= smallest:
+                        left, right = angles[x0], angles[x]
+                        blobs.append(Blob(bearing=0.5 * (left + right), width=left - right, pixels=area))
             on = any(b.width >= self._on_width for b in blobs)
             views[name] = ColourView(tuple(blobs), on)
         return views

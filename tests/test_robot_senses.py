@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from robot.vision import BlobDetector
 
@@ -133,3 +134,39 @@ def test_blob_width_uses_the_pinhole_model():
     assert blob.bearing < 0  # right is negative
     edge = math.degrees(math.atan(20 / 40 * math.tan(math.radians(30))))
     assert math.degrees(blob.width) == pytest.approx(30.0 - edge, abs=1e-9)
+
+
+def _runs_with_numpy(detector, rgb):
+    """The blob vision as written before its list loop: NumPy's diff finds the runs of columns."""
+    import cv2
+
+    from robot.vision import Blob, ColourView
+
+    views = {}
+    for name, mask in detector.masks(rgb).items():
+        blobs = []
+        if cv2.countNonZero(mask):
+            column_pixels = cv2.reduce(mask, 0, cv2.REDUCE_SUM, dtype=cv2.CV_32S)[0] // 255
+            present = np.concatenate(([0], (column_pixels > 0).view(np.int8), [0]))
+            edges = np.flatnonzero(np.diff(present))
+            for x0, x1 in zip(edges[::2], edges[1::2]):
+                area = int(column_pixels[x0:x1].sum())
+                if area >= detector.params.min_blob_px:
+                    left, right = detector._edge_angle[x0], detector._edge_angle[x1]
+                    blobs.append(Blob(bearing=0.5 * (left + right), width=left - right, pixels=area))
+        views[name] = ColourView(tuple(blobs), any(b.width >= detector._on_width for b in blobs))
+    return views
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 79), st.integers(1, 12), st.integers(0, 15), st.sampled_from(
+    [(185, 0, 0), (0, 0, 185), (200, 30, 20), (120, 120, 120), (30, 40, 190)])), max_size=6),
+    st.integers(1, 4))
+def test_the_blob_runs_are_those_numpy_finds(stripes, min_px):
+    from robot.body_params import VisionParams
+
+    rgb = np.full((16, 80, 3), 255, np.uint8)
+    for x, w, row, colour in stripes:
+        rgb[row:, x:x + w] = colour
+    detector = BlobDetector(80, VisionParams(min_blob_px=min_px))
+    assert detector.detect(rgb) == _runs_with_numpy(detector, rgb)
