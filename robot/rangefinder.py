@@ -28,18 +28,15 @@ class RangeRing:
         quarter = p.n_rays // 8  # rays per side within 45 degrees of the heading
         self.left_front = tuple(range(quarter))
         self.right_front = tuple(range(p.n_rays - quarter, p.n_rays))
-        self._ends = np.full((p.n_rays, 3), p.height)
 
     def read(self, x: float, y: float, yaw: float) -> np.ndarray:
         """Distances (m) of the ``n_rays`` rays from (x, y) with heading ``yaw``."""
         p = self.params
         # Scalar math.cos/sin, not NumPy's: its SIMD dispatch would make the rays CPU-dependent.
-        r, cos, sin = p.max_range, math.cos, math.sin
-        self._ends[:, 0] = [x + r * cos(yaw + a) for a in self._angle_list]
-        self._ends[:, 1] = [y + r * sin(yaw + a) for a in self._angle_list]
-        start = (x, y, p.height)
-        hits = pb.rayTestBatch([start] * p.n_rays, self._ends.tolist(), physicsClientId=self.client)
-        fractions = np.fromiter((h[2] if h[0] >= 0 else 1.0 for h in hits), float, p.n_rays)
+        r, h, cos, sin = p.max_range, p.height, math.cos, math.sin
+        ends = [(x + r * cos(yaw + a), y + r * sin(yaw + a), h) for a in self._angle_list]
+        hits = pb.rayTestBatch([(x, y, h)] * p.n_rays, ends, physicsClientId=self.client)
+        fractions = np.fromiter((hit[2] if hit[0] >= 0 else 1.0 for hit in hits), float, p.n_rays)
         return fractions * p.max_range
 
     def front(self, ranges: np.ndarray) -> tuple[float, float]:
