@@ -30,6 +30,16 @@ def wheel_speeds(v: float, omega: float, params: DriveParams) -> tuple[float, fl
     return left, right
 
 
+def axle_pose(client: int, body: int, com_offset) -> tuple[float, float, float]:
+    """(x, y, yaw) of the URDF base's link frame (the axle midpoint) of ``body``: PyBullet
+    reports the base's centre of mass, ``com_offset`` away in the link frame."""
+    pos, orn = pb.getBasePositionAndOrientation(body, physicsClientId=client)
+    yaw = pb.getEulerFromQuaternion(orn)[2]
+    ox, oy = com_offset[0], com_offset[1]
+    c, s = math.cos(yaw), math.sin(yaw)
+    return pos[0] - (c * ox - s * oy), pos[1] - (s * ox + c * oy), yaw
+
+
 class DifferentialDrive:
     """The robot body in one PyBullet client (never the implicit default client)."""
 
@@ -67,11 +77,7 @@ class DifferentialDrive:
 
     def pose(self) -> tuple[float, float, float]:
         """(x, y, yaw) of the axle midpoint, in the world frame."""
-        pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
-        yaw = pb.getEulerFromQuaternion(orn)[2]
-        ox, oy = self._com_offset[0], self._com_offset[1]
-        c, s = math.cos(yaw), math.sin(yaw)
-        return pos[0] - (c * ox - s * oy), pos[1] - (s * ox + c * oy), yaw
+        return axle_pose(self.client, self.body, self._com_offset)
 
     def velocity(self) -> tuple[float, float]:
         """(forward speed m/s, turn rate rad/s) of the body."""

@@ -43,7 +43,7 @@ import math
 
 from .bullet import pb
 from .body_params import DriveParams
-from .drive import CAMERA_LINK, LEFT_WHEEL, RIGHT_WHEEL, wheel_speeds
+from .drive import CAMERA_LINK, LEFT_WHEEL, RIGHT_WHEEL, axle_pose, wheel_speeds
 
 from urdf import PIONEER_URDF
 
@@ -107,7 +107,7 @@ class KinematicDrive:
     def _measure_reach(self) -> float:
         """The farthest any collision shape of the robot reaches from the axle midpoint in the
         floor plane (m), from the links' bounding boxes at the load pose (facing +x)."""
-        x0, y0, yaw0 = self._bullet_pose()
+        x0, y0, _ = axle_pose(self.client, self.body, self._com_offset)
         reach = 0.0
         for link in range(-1, pb.getNumJoints(self.body, physicsClientId=self.client)):
             lo, hi = pb.getAABB(self.body, link, physicsClientId=self.client)
@@ -130,13 +130,6 @@ class KinematicDrive:
                 lo, hi = pb.getAABB(body, link, physicsClientId=c)
                 boxes.append((body, lo[0], lo[1], hi[0], hi[1]))
         return boxes
-
-    def _bullet_pose(self) -> tuple[float, float, float]:
-        pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
-        yaw = pb.getEulerFromQuaternion(orn)[2]
-        ox, oy = self._com_offset[0], self._com_offset[1]
-        c, s = math.cos(yaw), math.sin(yaw)
-        return pos[0] - (c * ox - s * oy), pos[1] - (s * ox + c * oy), yaw
 
     def _place(self, x: float, y: float, yaw: float) -> None:
         """Put the base's links at the axle pose (x, y, yaw)."""

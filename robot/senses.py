@@ -16,12 +16,9 @@ when it is first asked for (frame dumps), from the camera pose of that perceive.
 
 from __future__ import annotations
 
-import math
-from types import SimpleNamespace
-
 import numpy as np
 
-from .body_params import SensesParams
+from .body_params import CameraParams, SensesParams
 from .camera import Camera
 from .frustum import ViewFrustum, body_out_of_view, resource_boxes
 from .metabolism import Metabolism
@@ -78,8 +75,7 @@ class Senses:
         hidden = self.robot_hidden
         if hidden:
             cam = self.params.camera
-            vfov = math.degrees(2.0 * math.atan(math.tan(math.radians(cam.hfov_deg) / 2.0) * height / width))
-            shape = SimpleNamespace(hfov_deg=cam.hfov_deg, vfov_deg=vfov, near=cam.near, far=cam.far)
+            shape = CameraParams(width, height, cam.hfov_deg, cam.near, cam.far)  # as Camera.render makes it
             try:
                 hidden = body_out_of_view(ViewFrustum(shape), position, orientation, self.world.robot_links())
             except ValueError:  # a field too wide for the frustum test: it may see anything
