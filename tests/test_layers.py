@@ -26,7 +26,7 @@ LAYERS = {
     "procedures": ("protocols.__init__", "protocols.conditions", "protocols.calibration", "protocols.exposure",
                    "protocols.choice", "protocols.study", "protocols.runs"),
     "command line": ("flags", "survival", "choice_test", "experiment", "exposure", "calibrate", "study",
-                     "sensitivity", "render", "migrate", "verify", "repath"),
+                     "sensitivity", "render", "migrate", "verify", "repath", "fit"),
 }
 RANK = {module: rank for rank, modules in enumerate(LAYERS.values()) for module in modules}
 #: Modules with a ``main`` below the command-line layer: their ``main`` (only) may raise UsageError.

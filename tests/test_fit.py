@@ -1,0 +1,97 @@
+"""scenarios.fit: the plan's checks, the loss, and a tiny fit that resumes (issue 20)."""
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+pytest.importorskip("optuna")
+
+from scenarios.fit import PlanError, evaluation_files, fit, loss, read_plan  # noqa: E402
+
+TINY = """name: tiny
+conditions: [1E1Ep]
+seeds: 3000-3001
+duration_s: 5
+evaluations: 2
+sampler: {seed: 1, startup: 2}
+knobs:
+  drive: {keys: [body.drive.model], choices: [dynamic, kinematic]}
+  sleep_weight: {keys: [selection.saliences.weights.Sleep], low: 0.4, high: 0.8}
+  wander: {keys: {behaviour.wander_turn_sigma: 1.0, behaviour.wander_turn_max: 2.0}, low: 0.3, high: 1.2, log: true}
+targets:
+  1E1Ep: {survivors: 11, T: 926.5, C_Ep: 0.0062}
+"""
+
+
+def plan_file(tmp_path, text=TINY):
+    path = tmp_path / "plan.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_the_shipped_plan_reads():
+    plan = read_plan("results/fit/PLAN.yaml")
+    assert plan.evaluations == 80 and len(plan.knobs) == 7 and min(plan.seeds) >= 3000
+    assert set(plan.targets) == {"1E1Ep", "4E1Ep", "1E4Ep"}
+
+
+def test_a_tiny_fit_runs_scores_and_resumes(tmp_path):
+    plan = read_plan(plan_file(tmp_path))
+    out = tmp_path / "fit"
+    study = fit(plan, out, workers=1, progress=False)
+    assert len(study.trials) == 2 and (out / "fit.sqlite3").is_file()
+    rows = (out / "fit.csv").read_text().splitlines()
+    assert len(rows) == 3 and rows[0].split(",")[:4] == ["evaluation", "drive", "sleep_weight", "wander"]
+    best = json.loads((out / "best.json").read_text())
+    assert math.isfinite(best["best"]["loss"]) and set(best["best"]["z"]) == {"1E1Ep.survivors", "1E1Ep.T",
+                                                                              "1E1Ep.C_Ep"}
+    folders = sorted(p.name for p in (out / "evals").iterdir())
+    records = [json.loads(line) for f in folders for line in (out / "evals" / f / "results.jsonl").open()]
+    assert len(records) == 4 and {r["model"] for r in records} == {"NA"}  # model A never runs in a fit
+    again = fit(plan, out, workers=1, progress=False)  # a stopped (here: finished) fit resumes
+    assert len(again.trials) == 2 and again.study_name == study.study_name
+
+
+def test_an_evaluation_file_extends_the_shipped_layout(tmp_path):
+    plan = read_plan(plan_file(tmp_path))
+    from robot.scenario import load_scenario
+    from scenarios.agent import selection_parameters
+
+    (path,) = evaluation_files(plan, tmp_path, {"drive": "kinematic", "sleep_weight": 0.7, "wander": 0.5})
+    scenario = load_scenario(path)
+    assert scenario.body.drive.model == "kinematic" and scenario.behaviour.wander_turn_max == 1.0
+    weights = dict(zip(selection_parameters(scenario).channels.names,
+                       selection_parameters(scenario).saliences.weights))
+    assert weights["Sleep"] == 0.7
+
+
+def test_the_loss_divides_each_misfit_by_its_sampling_error():
+    plan = read_plan("results/fit/PLAN.yaml")
+    rs = [{"survived": i < 11, "survival_time_s": 926.5 + (60.0 if i % 2 else -60.0), "ep_consumption_rate": 0.0062,
+           "action_share": {"Sleep": 0.174}} for i in range(50)]
+    by = {"1E1Ep": rs, "4E1Ep": rs, "1E4Ep": rs}
+    L, z = loss(plan, by)
+    assert z["1E1Ep.survivors"] == pytest.approx(0.0) and z["1E1Ep.T"] == pytest.approx(0.0)
+    p = 37 / 50
+    assert z["4E1Ep.survivors"] == pytest.approx((11 / 50 - p) / (math.sqrt(p * (1 - p)) * math.sqrt(2 / 50)))
+    assert z["1E1Ep.C_Ep"] == pytest.approx(0.0, abs=1e-9) and L == pytest.approx(sum(v * v for v in z.values()))
+
+
+@pytest.mark.parametrize("change, words", [
+    ("seeds: 3000-3001", ("seeds: 0-9", "exploration seeds only")),
+    ("name: tiny", ("colour: red", "unknown key")),
+    ("low: 0.4, high: 0.8", ("low: -0.5, high: 0.8", "Sleep")),
+    ("[1E1Ep]", ("[nowhere]", "not a shipped scenario")),
+])
+def test_a_bad_plan_is_one_line(tmp_path, change, words):
+    new, word = words
+    path = plan_file(tmp_path, TINY.replace(change, new, 1))
+    with pytest.raises(PlanError) as err:
+        read_plan(path)
+    assert "\n" not in str(err.value) and word in str(err.value) and str(path) in str(err.value)
+    run = subprocess.run([sys.executable, "-m", "scenarios.fit", str(path), "--out", str(tmp_path / "o")],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and len(run.stderr.splitlines()) == 1 and not (tmp_path / "o").exists()
