@@ -18,7 +18,8 @@ evaluation:
 Model A never runs here. The study lives in ``OUT/fit.sqlite3`` (Optuna's RDB storage, which
 ``optuna-dashboard sqlite:///OUT/fit.sqlite3`` reads), named by the digest of the plan's
 content, so a stopped fit resumes and two plans never share a study; the sampler is Optuna's
-TPE, seeded. At the end ``OUT/fit.csv`` lists every evaluation (values, loss, each target's z)
+TPE, seeded; an evaluation cut short is asked again with the same values (its sweep resumes
+from the trials it finished). At the end ``OUT/fit.csv`` lists every evaluation (values, loss, each target's z)
 and ``OUT/best.json`` the best one. A bad plan is one line naming the file and key (exit 2).
 """
 
@@ -177,12 +178,22 @@ def read_plan(path: str | Path) -> FitPlan:
     targets = data["targets"]
     if not isinstance(targets, dict) or set(targets) - set(conditions) or not targets:
         raise _fail(source, "targets", "must map conditions of the plan to {survivors, T, C_Ep[, sleep]}")
-    for c, t in targets.items():
-        if not isinstance(t, dict) or set(t) - set(TARGET_KEYS):
-            raise _fail(source, f"targets.{c}", f"allowed keys: {', '.join(TARGET_KEYS)}")
     paper_n = _number(source, "paper_n", data.get("paper_n", 50), 1, 10_000, integer=True)
-    floors = {"T": 60.0, "C_Ep": 0.0002, "sleep": 0.02, **(data.get("floors") or {})}
+    for c, t in targets.items():
+        if not isinstance(t, dict) or not t or set(t) - set(TARGET_KEYS):
+            raise _fail(source, f"targets.{c}", f"allowed keys: {', '.join(TARGET_KEYS)}")
+        for key, value in t.items():
+            hi = {"survivors": paper_n, "T": 86_400.0, "C_Ep": 1.0, "sleep": 1.0}[key]
+            _number(source, f"targets.{c}.{key}", value, 0.0, hi, integer=key == "survivors")
+    floors = {"T": 60.0, "C_Ep": 0.0002, "sleep": 0.02}
+    given = data.get("floors") or {}
+    if not isinstance(given, dict) or set(given) - set(floors):
+        raise _fail(source, "floors", f"must map some of {', '.join(floors)} to numbers > 0")
+    for key, value in given.items():
+        floors[key] = _number(source, f"floors.{key}", value, 1e-12, 1e6)
     sampler = data.get("sampler") or {}
+    if not isinstance(sampler, dict) or set(sampler) - {"seed", "startup"}:
+        raise _fail(source, "sampler", "must be a mapping with seed and startup")
     plan = FitPlan(source, data, tuple(conditions), tuple(seeds),
                    _number(source, "duration_s", data.get("duration_s", 1800.0), 1.0, 86_400.0),
                    _number(source, "evaluations", data.get("evaluations", 60), 1, 10_000, integer=True),
@@ -190,7 +201,7 @@ def read_plan(path: str | Path) -> FitPlan:
                    _number(source, "sampler.startup", sampler.get("startup", 10), 0, 10_000, integer=True),
                    tuple(knobs), targets, paper_n, floors)
     for knob in plan.knobs:  # every value the knobs write must be one a scenario takes
-        for value in ((knob.choices[0],) if knob.choices is not None else (knob.low, knob.high)):
+        for value in (knob.choices if knob.choices is not None else (knob.low, knob.high)):
             check_overrides(plan, overrides(knob.writes(value)), f"knobs.{knob.name}")
     return plan
 
@@ -298,6 +309,10 @@ def fit(plan: FitPlan, out: Path, workers: int | None = None, progress: bool = T
     study = optuna.create_study(study_name=plan.study_name, storage=f"sqlite:///{out / 'fit.sqlite3'}",
                                 sampler=sampler, direction="minimize", load_if_exists=True)
     study.set_user_attr("plan", json.loads(json.dumps(plan.data)))
+    for orphan in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.RUNNING,)):
+        # an evaluation cut short (Ctrl-C, a kill): asked again with its values, whose sweep resumes
+        study.enqueue_trial(orphan.params)
+        study.tell(orphan.number, state=optuna.trial.TrialState.FAIL)
     done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     bar = tqdm(total=plan.evaluations, initial=len(done), desc="fit", unit="evaluation", disable=not progress)
     while len(done) < plan.evaluations:

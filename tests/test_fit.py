@@ -95,3 +95,31 @@ def test_a_bad_plan_is_one_line(tmp_path, change, words):
     run = subprocess.run([sys.executable, "-m", "scenarios.fit", str(path), "--out", str(tmp_path / "o")],
                          capture_output=True, text=True)
     assert run.returncode == 2 and len(run.stderr.splitlines()) == 1 and not (tmp_path / "o").exists()
+
+
+def test_an_evaluation_cut_short_is_asked_again_with_its_values(tmp_path):
+    import optuna
+
+    plan = read_plan(plan_file(tmp_path, TINY.replace("evaluations: 2", "evaluations: 1")))
+    out = tmp_path / "fit"
+    out.mkdir()
+    study = optuna.create_study(study_name=plan.study_name, storage=f"sqlite:///{out / 'fit.sqlite3'}",
+                                direction="minimize")
+    cut = study.ask({"drive": optuna.distributions.CategoricalDistribution(["dynamic", "kinematic"]),
+                     "sleep_weight": optuna.distributions.FloatDistribution(0.4, 0.8),
+                     "wander": optuna.distributions.FloatDistribution(0.3, 1.2, log=True)})
+    params = cut.params  # a kill came here: the trial stays RUNNING in the storage
+    done = fit(plan, out, workers=1, progress=False)
+    complete = [t for t in done.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    assert len(complete) == 1 and complete[0].params == params
+    assert done.trials[cut.number].state == optuna.trial.TrialState.FAIL
+
+
+@pytest.mark.parametrize("change, new, word", [
+    ("survivors: 11", "survivors: 60", "targets.1E1Ep.survivors"),
+    ("sampler: {seed: 1, startup: 2}", "sampler: {seed: 1, warmup: 2}", "sampler"),
+    ("choices: [dynamic, kinematic]", "choices: [dynamic, stage]", "body.drive.model"),
+])
+def test_more_bad_plans(tmp_path, change, new, word):
+    with pytest.raises(PlanError, match=word.replace(".", r"\.")):
+        read_plan(plan_file(tmp_path, TINY.replace(change, new, 1)))
