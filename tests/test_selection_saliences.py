@@ -118,7 +118,15 @@ def test_salience_params_validate():
 
 
 def test_compute_saliences_is_fast():
+    """Timed against a fixed pure-Python workload in the same run (sorting 200 integers), so that
+    the bound holds on a slow or shared machine and still catches a regression: the saliences
+    cost about 15 of those (45 us against 3 us on this project's 2-core machine today; the
+    saliences took 20 us on a quieter day), bounded at twice that."""
     p = SalienceParams.default()
     percept = Percept(E=0.3, Ep=0.8, views={"E": ResourceView(seen=True, on=True)})
-    best = min(timeit.repeat(lambda: compute_saliences(percept, RHO, NO_FEEDBACK, p), number=2000, repeat=5)) / 2000
-    assert best < 50e-6  # aim 20 µs on a quiet machine; generous bound for a shared CI core
+    reference = list(range(200, 0, -1))
+    best = ref = float("inf")
+    for _ in range(5):  # interleaved, so that a burst of load hits both
+        best = min(best, timeit.timeit(lambda: compute_saliences(percept, RHO, NO_FEEDBACK, p), number=2000))
+        ref = min(ref, timeit.timeit(lambda: sorted(reference), number=2000))
+    assert best / ref < 30.0, (best / 2000, ref / 2000)
