@@ -60,21 +60,6 @@ def arc(x: float, y: float, theta: float, v: float, omega: float, dt: float) -> 
     return x + chord * math.cos(heading), y + chord * math.sin(heading), theta + omega * dt
 
 
-def _towards(current: float, goal: float, step: float) -> float:
-    """``current`` moved towards ``goal`` by at most ``step``."""
-    return current + max(-step, min(step, goal - current))
-
-
-def _ramp(v: float, w: float, goal: tuple[float, float], dv: float, dw: float, params: DriveParams
-          ) -> tuple[float, float]:
-    """The next step's velocity: (v, w) towards ``goal`` by at most (dv, dw), then, as the
-    wheeled drive's motors, both tyre speeds scaled so that the faster is at most
-    ``max_speed`` (a ramp between two commands within the limit may pass outside it)."""
-    v, w = _towards(v, goal[0], dv), _towards(w, goal[1], dw)
-    left, right = wheel_speeds(v, w, params)
-    return 0.5 * (left + right), (right - left) / params.track
-
-
 class KinematicDrive:
     """The robot body in one PyBullet client, moved kinematically (module docstring).
 
@@ -175,9 +160,7 @@ class KinematicDrive:
             self._place(self.x, self.y, self.yaw)
             return
         for _ in range(steps):  # something is within reach: every pose is checked before it is taken
-            v, w = _ramp(self.v, self.omega, self._goal, dv, dw, p)
-            x, y, yaw = arc(self.x, self.y, self.yaw, v, w, dt)
-            yaw = math.remainder(yaw, math.tau)
+            (x, y, yaw, v, w), = self._free_poses(1, dt, dv, dw)  # the next step from where it is now
             self._place(x, y, yaw)
             if self._overlaps(blockers):
                 self._place(self.x, self.y, self.yaw)
@@ -188,9 +171,10 @@ class KinematicDrive:
                 self._roll([(x, y, yaw, v, w)], dt)
 
     def _free_poses(self, steps: int, dt: float, dv: float, dw: float) -> list[tuple[float, float, float, float, float]]:
-        """The cycle's (x, y, yaw, v, omega) after each step if nothing is in the way: `_ramp`
-        and `arc` written out in one loop (the same operations in the same order, so the same
-        bits; the loop runs every cycle)."""
+        """The cycle's (x, y, yaw, v, omega) after each step from the present state if nothing
+        is in the way (module docstring, steps 1-3): the ramp, `drive.wheel_speeds` and `arc`
+        written out in one loop, the same operations in the same order (the same bits; the
+        loop runs every cycle)."""
         p = self.params
         gv, gw = self._goal
         track, vmax = p.track, p.max_speed

@@ -72,15 +72,15 @@ class Senses:
         """A camera image of another size (a figure's still, `scenarios.render`), with the
         robot's links drawn if a frustum of that shape could see them (a taller image sees
         farther down)."""
-        hidden = self.robot_hidden
-        if hidden:
-            cam = self.params.camera
-            shape = CameraParams(width, height, cam.hfov_deg, cam.near, cam.far)  # as Camera.render makes it
-            try:
-                hidden = body_out_of_view(ViewFrustum(shape), position, orientation, self.world.robot_links())
-            except ValueError:  # a field too wide for the frustum test: it may see anything
-                hidden = False
-        if hidden or not self.robot_hidden:
+        if not self.robot_hidden:
+            return self.camera.render(position, orientation, width, height)
+        cam = self.params.camera
+        shape = CameraParams(width, height, cam.hfov_deg, cam.near, cam.far)  # as Camera.render makes it
+        try:
+            unseen = body_out_of_view(ViewFrustum(shape), position, orientation, self.world.robot_links())
+        except ValueError:  # a field too wide for the frustum test: it may see anything
+            unseen = False
+        if unseen:
             return self.camera.render(position, orientation, width, height)
         self.world.show_robot()
         try:

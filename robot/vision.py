@@ -90,8 +90,7 @@ class BlobDetector:
         focal = (width / 2.0) / math.tan(math.radians(hfov_deg) / 2.0)
         # Angle of every column *edge* (width + 1 of them), left edge of column 0 first.
         # math.atan, not np.arctan: NumPy's SIMD dispatch would make the angles CPU-dependent.
-        self._edge_list = [math.atan((width / 2.0 - k) / focal) for k in range(width + 1)]
-        self._edge_angle = np.array(self._edge_list)
+        self._edge_angle = [math.atan((width / 2.0 - k) / focal) for k in range(width + 1)]
         self._on_width = math.radians(p.on_width_deg)
 
     def masks(self, rgb: np.ndarray) -> dict[str, np.ndarray]:
@@ -112,7 +111,7 @@ class BlobDetector:
 
     def detect(self, rgb: np.ndarray) -> dict[str, ColourView]:
         views = {}
-        angles, smallest, n = self._edge_list, self.params.min_blob_px, len(self._edge_list) - 1
+        angles, smallest, n = self._edge_angle, self.params.min_blob_px, len(self._edge_angle) - 1
         for name, mask in self.masks(rgb).items():
             blobs = []
             if cv2.countNonZero(mask):

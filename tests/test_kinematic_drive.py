@@ -331,8 +331,14 @@ def test_a_bad_body_flag_is_refused_in_every_command():
 @settings(max_examples=100, deadline=None)
 @given(st.floats(-1.2, 1.2), st.floats(-7, 7), st.floats(-1.2, 1.2), st.floats(-7, 7), st.floats(-math.pi, math.pi))
 def test_the_written_out_loop_is_the_ramp_and_the_arc(v0, w0, gv, gw, yaw):
-    """`KinematicDrive._free_poses` gives the same bits as `_ramp` then `arc`, step by step."""
-    from robot.kinematic import _ramp
+    """`KinematicDrive._free_poses` gives the same bits as the module docstring's steps, each
+    written plainly here: the ramp (`max` / `min`), `drive.wheel_speeds`, then `arc`."""
+    from robot.drive import wheel_speeds
+
+    def _ramp(v, w, goal, dv, dw, p):
+        v, w = v + max(-dv, min(dv, goal[0] - v)), w + max(-dw, min(dw, goal[1] - w))
+        left, right = wheel_speeds(v, w, p)
+        return 0.5 * (left + right), (right - left) / p.track
 
     robot = object.__new__(KinematicDrive)  # the arithmetic only: no Bullet body needed
     robot.params = p = DriveParams(model="kinematic")
