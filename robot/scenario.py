@@ -150,6 +150,8 @@ class Scenario:
     channels: Any = None  # a channel table (rows, or a table file's path), checked by selection.channels
     selectors: Mapping[str, Any] | None = None  # per selector, its parameters; checked by selection.registry
     source: str = "<scenario>"
+    #: The file's own ``body:`` and ``behaviour:`` keys, as given (`under_settings` lays them over a parameter set's).
+    given: Mapping[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     # -- resolution -------------------------------------------------------------------------
     def layout(self, rng: np.random.Generator) -> Layout:
@@ -330,11 +332,40 @@ def mirrored(scenario: Scenario) -> Scenario:
 
 
 def with_drive(scenario: Scenario, model: str | None) -> Scenario:
-    """``scenario`` with the drive model ``model`` (`robot.body_params.DRIVE_MODELS`; None: as it is)."""
-    if model is None or model == scenario.body.drive.model:
+    """``scenario`` with the drive model ``model`` (`robot.body_params.DRIVE_MODELS`; None: as it is).
+
+    The model counts as the scenario's own key: a parameter set's drive (`under_settings`) does not replace it."""
+    if model is None:
         return scenario
     body = scenario.body
-    return replace(scenario, body=replace(body, drive=replace(body.drive, model=model)))
+    given = _merged(dict(scenario.given), {"body": {"drive": {"model": model}}})
+    return replace(scenario, body=replace(body, drive=replace(body.drive, model=model)), given=given)
+
+
+#: The groups of robot settings a parameter set may give beside the selection's (`under_settings`).
+SETTING_GROUPS = {"body": BodyParams, "behaviour": BehaviourParams}
+
+
+def under_settings(scenario: Scenario, settings: Mapping[str, Any], source: str) -> Scenario:
+    """``scenario`` with its ``body:`` and ``behaviour:`` laid over those of ``settings``
+    (a parameter set's groups, read from the file ``source``), over the declared defaults.
+
+    The layers are those of the selection parameters: the defaults, then the parameter set,
+    then the scenario's own keys (and a ``--body`` flag, `with_drive`). A key of ``settings``
+    outside `SETTING_GROUPS`, or a bad value in them, raises ScenarioError naming ``source``."""
+    unknown = [key for key in settings if key not in SETTING_GROUPS]
+    if unknown:
+        raise ScenarioError(source, str(unknown[0]), f"not a group of robot settings; allowed: {', '.join(SETTING_GROUPS)}")
+    if not any(settings.values()):
+        return scenario
+    groups = {}
+    for name, cls in SETTING_GROUPS.items():
+        layer = settings.get(name) or {}
+        _Reader(source, {name: layer}, "", (name,)).group(name, cls)  # the set's own values, checked alone
+        own = scenario.given.get(name) or {}
+        data = _merged(layer, own) if isinstance(layer, dict) and isinstance(own, dict) else own
+        groups[name] = _Reader(scenario.source, {name: data}, "", (name,)).group(name, cls)
+    return replace(scenario, **groups)
 
 
 TOP_KEYS = ("name", "arena", "obstacles", "resources", "robot", "duration_s", "metabolism", "selection",
@@ -517,7 +548,8 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
     return Scenario(name=name, arena=arena, obstacles=tuple(obstacles), resources=resources, robot=start,
                     duration_s=float(duration),
                     metabolism=metabolism, selection=selection, selector=selector, body=body, behaviour=behaviour,
-                    channels=channels, selectors=selectors or None, source=source)
+                    channels=channels, selectors=selectors or None, source=source,
+                    given={name: top.data.get(name) or {} for name in SETTING_GROUPS})
 
 
 def _inside(source: str, key: str, xy: tuple[float, float], half: float, margin: float) -> None:

@@ -27,11 +27,13 @@ import threading
 from typing import Callable, NoReturn, Sequence
 
 from robot.errors import ScenarioError
+from robot.scenario import Scenario
 
 from selection import ParameterError, load_parameters
 from selection.parameters import resolve_parameter_set
 
 from . import MAX_RUNS, quit_while_starting
+from .parameter_sets import scenario_under_set
 from .errors import InputError, SweepFailed, SweepWriteError  # SettingsMismatch is an InputError
 from .files import OutputPathError, check_output_file, check_output_folder
 from .lock import FolderBusy
@@ -68,7 +70,10 @@ def check_parameters(value: str | None, flag: str = "--parameters") -> None:
         return
     try:
         load_parameters(resolve_parameter_set(value))
+        scenario_under_set(Scenario(name="check"), value)  # its body: and behaviour:, if any
     except ParameterError as err:
+        raise UsageError(f"{flag}: {err}") from None
+    except ScenarioError as err:
         raise UsageError(f"{flag}: {err}") from None
 
 

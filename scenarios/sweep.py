@@ -48,6 +48,7 @@ from .parallel import default_workers, imap_unordered
 from .portable import environment
 from .results import ERRORS, MANIFEST, MODELS, RESULTS, JsonlAppender, TrialRecord, read_folder, read_manifest
 from .agent import DEFAULT_SELECTOR, scenario_channels, selection_parameters, selector_of
+from .parameter_sets import scenario_under_set
 from .trial import TrialConfig, run_trial
 from .version import __version__
 
@@ -81,7 +82,7 @@ def scenario_content(scenario: Scenario) -> dict:
     of its own enters as its rows (a table file by its content, not its path), the packaged one
     not at all (so that the fingerprints of scenarios without ``channels:`` are unchanged)."""
     data = plain(scenario)
-    for key in ("source", "name", "body", "behaviour"):  # body and behaviour: under their own keys
+    for key in ("source", "name", "body", "behaviour", "given"):  # body and behaviour: under their own keys
         data.pop(key, None)
     if data.pop("channels", None) is not None:
         data["channels"] = scenario_channels(scenario).to_list()
@@ -93,7 +94,9 @@ def scenario_content(scenario: Scenario) -> dict:
 def condition_settings(scenario: Scenario, selector: str, duration_s: float, parameters: str | None = None) -> dict:
     """Everything shared by the trials of one condition that decides their outcome (the
     parameter set enters through the selection parameters it gives, not by its name; a
-    plug-in selector through its import path and version)."""
+    plug-in selector through its import path and version; its ``body:`` and ``behaviour:``
+    through the values they give, `scenario_under_set`)."""
+    scenario = scenario_under_set(scenario, parameters)
     settings = {
         "scenario": scenario_content(scenario),
         "selection": selection_parameters(scenario, parameters).to_dict(),

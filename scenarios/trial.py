@@ -35,11 +35,13 @@ from robot.percept import Percept
 from robot.scenario import MAX_DURATION_S, Layout, Scenario
 from selection.plugins import is_plugin, plugin_identity
 
-from .agent import BODY_RESOURCES, Agent, check_disabled, scenario_channels, selection_parameters, selector_of, selector_overrides
+from .agent import (BODY_RESOURCES, Agent, check_disabled, scenario_channels, selection_parameters,
+                    selector_of, selector_overrides)
 from .arbitration import NONE, Outcome
 from .files import repository_name
 from .fingerprint import plain
 from .metrics import selection_stats
+from .parameter_sets import scenario_under_set
 from .portable import numerics
 from .recorder import Recorder
 from .results import TrialResult, effect_names, without_wall_fields
@@ -184,6 +186,8 @@ class TrialConfig:
     body: BodyParams | None = None  # default: the scenario's ``body:``
 
     def __post_init__(self) -> None:
+        if self.parameters is not None:  # the set's body: and behaviour:, under the scenario's own
+            object.__setattr__(self, "scenario", scenario_under_set(self.scenario, self.parameters))
         if self.behaviour is None:
             object.__setattr__(self, "behaviour", self.scenario.behaviour)
         if self.body is None:

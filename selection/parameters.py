@@ -9,7 +9,9 @@ values from the layers (the parameter set or the scenario's ``selection:`` overr
 it; packaged values of channels not in the table are left out.
 
 Presets are partial parameter files in ``selection/presets/``, named by their file stem
-(``resolve_parameter_set("v0.2-table1")``); each says in its header what it is for.
+(``resolve_parameter_set("v0.2-table1")``); each says in its header what it is for. A set may
+also hold the robot's ``body:`` and ``behaviour:`` (`ROBOT_SECTIONS`); they are not read here
+but by the trial (``scenarios/parameter_sets.py``), under the scenario's own keys.
 """
 
 from __future__ import annotations
@@ -25,6 +27,9 @@ from .params_io import DEFAULT_PARAMETER_FILE, ParameterError, kind, packaged_se
 from .saliences import SalienceParams
 
 SECTIONS = {"saliences": SalienceParams, "motivation": MotivationParams, "arbitration": ArbitrationParams}
+#: Sections a parameter set (a file, not the overrides) may hold beside `SECTIONS`: the robot's
+#: settings, which the trial lays under the scenario's own (`robot.scenario.under_settings`); not read here.
+ROBOT_SECTIONS = ("body", "behaviour")
 #: The folder of the named parameter sets.
 PRESETS = Path(__file__).with_name("presets")
 
@@ -107,7 +112,8 @@ def load_parameters(
     """
     layers = []
     if path is not None:
-        layers.append((str(path), read_yaml(Path(path))))
+        data = read_yaml(Path(path))
+        layers.append((str(path), {k: v for k, v in data.items() if k not in ROBOT_SECTIONS}))
     if overrides is not None:
         layers.append(("overrides", overrides))
     for origin, data in layers:
@@ -116,7 +122,8 @@ def load_parameters(
                                  f"got {kind(data)}")
         for section in data:
             if section not in SECTIONS:
-                raise ParameterError(f"{origin}: unknown section {quote(section, 40)}; allowed: {list(SECTIONS)}")
+                allowed = list(SECTIONS) + (list(ROBOT_SECTIONS) if origin != "overrides" else [])
+                raise ParameterError(f"{origin}: unknown section {quote(section, 40)}; allowed: {allowed}")
     table = DEFAULT_CHANNELS if channels is None else channels
     result = {name: _defaults_for(cls, table, layers) for name, cls in SECTIONS.items()}
     for origin, data in layers:
@@ -128,4 +135,4 @@ def load_parameters(
     return SelectionParameters(**result)
 
 
-__all__ = ["DEFAULT_PARAMETER_FILE", "ParameterError", "SelectionParameters", "load_parameters"]
+__all__ = ["DEFAULT_PARAMETER_FILE", "ROBOT_SECTIONS", "ParameterError", "SelectionParameters", "load_parameters"]

@@ -17,7 +17,7 @@ PACKAGE = ROOT / "scenarios"
 #: Bottom to top; a module may import from its own layer and from the layers before it.
 LAYERS = {
     "base": ("__init__", "errors", "checks", "cli", "files", "fingerprint", "lock", "cache", "seeding", "parallel",
-             "version", "published", "colours", "options", "portable"),
+             "version", "published", "colours", "options", "portable", "parameter_sets"),
     "results and analysis": ("results", "recorder", "metrics", "claims", "figures", "compare", "report", "video",
                              "trace", "drives"),
     "mind": ("arbitration", "agent"),
