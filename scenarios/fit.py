@@ -20,7 +20,7 @@ Model A never runs here. The study lives in ``OUT/fit.sqlite3`` (Optuna's RDB st
 content, so a stopped fit resumes and two plans never share a study; the sampler is Optuna's
 TPE, seeded; an evaluation cut short is asked again with the same values (its sweep resumes
 from the trials it finished). At the end ``OUT/fit.csv`` lists every evaluation (values, loss, each target's z)
-and ``OUT/best.json`` the best one. A bad plan is one line naming the file and key (exit 2).
+and ``OUT/best.json`` the best one, ``OUT/best.yaml`` the same as a parameter set (``--parameters``). A bad plan is one line naming the file and key (exit 2).
 """
 
 from __future__ import annotations
@@ -239,13 +239,32 @@ def evaluation_text(condition: str, folder: Path, data: Mapping) -> str:
         {"extends": base, "name": condition, **data}, sort_keys=True)
 
 
+def written(plan: FitPlan, values: Mapping[str, Any]) -> dict[str, Any]:
+    """Dotted key -> value: what the knobs' ``values`` write (a tied key included)."""
+    out: dict[str, Any] = {}
+    for knob in plan.knobs:
+        out.update(knob.writes(values[knob.name]))
+    return out
+
+
+def parameter_set(plan: FitPlan, values: Mapping[str, Any]) -> dict:
+    """The knobs' ``values`` as a parameter set (`selection.parameters`, `scenarios.parameter_sets`):
+    ``body:`` and ``behaviour:`` as in a scenario, the ``selection.`` keys as its sections."""
+    data = overrides(written(plan, values))
+    return {**{k: v for k, v in data.items() if k != "selection"}, **data.get("selection", {})}
+
+
+def parameter_set_text(plan: FitPlan, values: Mapping[str, Any], header: str) -> str:
+    """`parameter_set` as a YAML file, ``header`` its comment lines."""
+    lines = "".join(f"# {line}\n".replace("# \n", "#\n") for line in header.splitlines())
+    return lines + yaml.safe_dump(parameter_set(plan, values), sort_keys=True)
+
+
 def evaluation_files(plan: FitPlan, out: Path, values: Mapping[str, Any]) -> list[str]:
     """Write the evaluation's scenario files (one per condition); return their paths."""
-    written = {}
-    for knob in plan.knobs:
-        written.update(knob.writes(values[knob.name]))
-    data = overrides(written)
-    folder = Path(out) / "evals" / digest({"values": written})
+    written_values = written(plan, values)
+    data = overrides(written_values)
+    folder = Path(out) / "evals" / digest({"values": written_values})
     folder.mkdir(parents=True, exist_ok=True)
     files = []
     for c in plan.conditions:
@@ -348,7 +367,10 @@ def write_summary(plan: FitPlan, out: Path, study) -> list[Path]:
         "z": {k[2:]: v for k, v in best.user_attrs.items() if k.startswith("z.")},
         "folder": best.user_attrs.get("folder")}}
     best_path = write_text(Path(out) / "best.json", json.dumps(summary, indent=1, sort_keys=True) + "\n")
-    return [path, best_path]
+    header = (f"The best setting of the fit {plan.study_name} ({plan.source}): evaluation {best.number} of "
+              f"{len(trials)}, loss {best.value:.2f}.\nA parameter set: --parameters {Path(out) / 'best.yaml'}")
+    set_path = write_text(Path(out) / "best.yaml", parameter_set_text(plan, best.params, header))
+    return [path, best_path, set_path]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -19,14 +19,14 @@ LAYERS = {
     "base": ("__init__", "errors", "checks", "cli", "files", "fingerprint", "lock", "cache", "seeding", "parallel",
              "version", "published", "colours", "options", "portable", "parameter_sets"),
     "results and analysis": ("results", "recorder", "metrics", "claims", "figures", "compare", "report", "video",
-                             "trace", "drives"),
+                             "trace", "drives", "fit_figures"),
     "mind": ("arbitration", "agent"),
     "trial": ("trial", "gym_env"),
     "sweep": ("sweep",),
     "procedures": ("protocols.__init__", "protocols.conditions", "protocols.calibration", "protocols.exposure",
                    "protocols.choice", "protocols.study", "protocols.runs"),
     "command line": ("flags", "survival", "choice_test", "experiment", "exposure", "calibrate", "study",
-                     "sensitivity", "render", "migrate", "verify", "repath", "fit"),
+                     "sensitivity", "render", "migrate", "verify", "repath", "fit", "fit_check"),
 }
 RANK = {module: rank for rank, modules in enumerate(LAYERS.values()) for module in modules}
 #: Modules with a ``main`` below the command-line layer: their ``main`` (only) may raise UsageError.

@@ -1,0 +1,140 @@
+"""scenarios.fit_check: the plan's criterion, the ±10 % moves, the ten best within the
+tolerance, and a tiny fit checked end to end through every stage (issue 20)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+pytest.importorskip("optuna")
+
+from robot.scenario import load_scenario  # noqa: E402
+from scenarios import LAYOUTS  # noqa: E402
+from scenarios.fit import evaluation_files, fit, parameter_set, read_plan  # noqa: E402
+from scenarios.fit_check import judge, main, moves, survivor_interval  # noqa: E402
+from scenarios.fit_figures import wilson  # noqa: E402
+from scenarios.sweep import condition_settings  # noqa: E402
+
+TINY = """name: tiny-check
+conditions: [1E1Ep, 4E1Ep]
+seeds: 3000-3001
+duration_s: 4
+evaluations: 3
+sampler: {seed: 2, startup: 3}
+knobs:
+  drive: {keys: [body.drive.model], choices: [dynamic, kinematic]}
+  sleep_weight: {keys: [selection.saliences.weights.Sleep], low: 0.4, high: 0.8}
+  far: {keys: [body.senses.camera.far], low: 5.0, high: 30.0, log: true}
+targets:
+  1E1Ep: {survivors: 11, T: 926.5, C_Ep: 0.0062}
+  4E1Ep: {survivors: 37, T: 1591.4, C_Ep: 0.0060, sleep: 0.174}
+"""
+
+
+@pytest.fixture
+def plan(tmp_path):
+    path = tmp_path / "plan.yaml"
+    path.write_text(TINY)
+    return read_plan(path)
+
+
+def column(n, survivors, T, C, sleep, sd=10.0):
+    return {"n": n, "survivors": survivors, "T": T, "T_sd": sd, "C_Ep": C, "C_Ep_sd": 1e-4, "sleep": sleep,
+            "sleep_sd": 0.01}
+
+
+def test_the_survivor_interval_is_the_central_95_percent_of_the_papers_binomial():
+    from scipy.stats import binom
+
+    for k in (0, 11, 37, 50):
+        lo, hi = survivor_interval(50, k, 50)
+        p = k / 50
+        assert lo <= k <= hi and 0 <= lo and hi <= 50
+        assert binom.cdf(lo - 1, 50, p) <= 0.025 < binom.cdf(lo, 50, p)  # at most 2.5 % below, each side
+        assert binom.sf(hi, 50, p) <= 0.025
+    assert survivor_interval(50, 11, 50) == (6, 17)  # Binomial(50, 0.22)
+
+
+def test_the_criterion_blocks_on_survivors_T_and_sleep_but_not_on_C_Ep(plan):
+    on = {"1E1Ep": column(50, 11, 926.5, 0.0062, 0.1), "4E1Ep": column(50, 37, 1591.4, 0.0060, 0.174)}
+    assert judge(plan, on)["default"] and judge(plan, on)["c_ep"]
+    for c, key, value, blocks in [("1E1Ep", "survivors", 25, True), ("4E1Ep", "T", 1591.4 + 151, True),
+                                  ("4E1Ep", "T", 1591.4 - 149, False), ("4E1Ep", "sleep", 0.174 + 0.051, True),
+                                  ("1E1Ep", "C_Ep", 0.0062 - 0.0004, False)]:
+        off = {k: dict(v) for k, v in on.items()}
+        off[c][key] = value
+        verdict = judge(plan, off)
+        assert verdict["default"] is not blocks, (c, key, value)
+    off = {k: dict(v) for k, v in on.items()}
+    off["1E1Ep"]["C_Ep"] = 0.0058
+    assert judge(plan, off)["default"] and not judge(plan, off)["c_ep"]  # reported, not blocking
+
+
+def test_every_continuous_knob_moves_both_ways_one_at_a_time(plan):
+    values = {"drive": "kinematic", "sleep_weight": 0.5, "far": 10.0}
+    got = moves(plan, values, 0.1)
+    assert [(k, f) for k, f, _ in got] == [("sleep_weight", 0.9), ("sleep_weight", 1.1), ("far", 0.9), ("far", 1.1)]
+    for knob, factor, moved in got:
+        assert moved[knob] == pytest.approx(values[knob] * factor)
+        assert {k: v for k, v in moved.items() if k != knob} == {k: v for k, v in values.items() if k != knob}
+
+
+def test_a_setting_as_a_parameter_set_is_the_setting_of_its_evaluation(plan, tmp_path):
+    values = {"drive": "kinematic", "sleep_weight": 0.7, "far": 12.0}
+    pset = tmp_path / "set.yaml"
+    import yaml
+    pset.write_text(yaml.safe_dump(parameter_set(plan, values)))
+    for path in evaluation_files(plan, tmp_path, values):
+        fitted = condition_settings(load_scenario(path), "cbg", 4.0)
+        preset = condition_settings(load_scenario(LAYOUTS / f"{load_scenario(path).name}.yaml"), "cbg", 4.0, str(pset))
+        fitted["scenario"].pop("selection"), preset["scenario"].pop("selection")
+        assert fitted == preset
+
+
+def test_wilson_interval_holds_the_share():
+    lo, hi = wilson(11, 50)
+    assert lo < 0.22 < hi and 0.0 <= lo and hi <= 1.0
+    assert wilson(0, 20)[0] == pytest.approx(0.0, abs=1e-12) and wilson(20, 20)[1] == pytest.approx(1.0)
+
+
+def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
+    out = tmp_path / "fit"
+    fit(plan, out, workers=1, progress=False)
+    assert main([plan.source, "--out", str(out), "--workers", "1", "--validation-seeds", "3100-3102",
+                 "--ten-best-seeds", "3200-3201", "--tolerance", "1e9", "--most", "2"]) == 0
+    validation = json.loads((out / "validation.json").read_text())
+    assert validation["seeds"] == [3100, 3101, 3102] and len(validation["rows"]) == 7
+    assert {r["condition"] for r in validation["rows"]} == {"1E1Ep", "4E1Ep"}
+    assert all(c["n"] == 3 for c in validation["columns"].values())
+    text = (out / "validation.md").read_text()
+    assert "| 4E1Ep | sleep |" in text and "By the plan's criterion" in text
+    robust = (out / "robustness.csv").read_text().splitlines()
+    assert len(robust) == 1 + 1 + 4  # header, the best, two knobs x two moves
+    best = json.loads((out / "ten-best.json").read_text())
+    assert [e["rank"] for e in best["settings"]] == [1, 2]
+    for e in best["settings"]:
+        assert set(e["columns"]) == {"1E1Ep/NA", "1E1Ep/A", "4E1Ep/NA", "4E1Ep/A"}
+        assert set(e["verdicts"]) == {"a", "b", "c", "d", "e"} and e["verdicts"]["e"] is None
+        records = [json.loads(line) for line in (out / "ten-best" / e["parameter_set"].split("/")[-1][:-5]
+                                                 / "results.jsonl").open()]
+        assert {r["model"] for r in records} == {"NA", "A"} and {r["seed"] for r in records} == {3200, 3201}
+    assert (out / "fit-trajectory.png").stat().st_size > 1000 and (out / "fit-targets.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("flags, word", [
+    (["--validation-seeds", "0-49"], "--validation-seeds"),
+    (["--ten-best-seeds", "3000-3001"], "--ten-best-seeds"),  # the fit's own seeds
+    (["--step", "1.5"], "--step"),
+    (["--stage", "everything"], "--stage"),
+])
+def test_bad_flags_are_one_line_exit_2(plan, tmp_path, flags, word):
+    res = subprocess.run([sys.executable, "-m", "scenarios.fit_check", plan.source, "--out", str(tmp_path / "o"),
+                          *flags], capture_output=True, text=True)
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1 and word in res.stderr, res.stderr
+
+
+def test_checking_before_the_fit_says_so(plan, tmp_path):
+    res = subprocess.run([sys.executable, "-m", "scenarios.fit_check", plan.source, "--out", str(tmp_path / "o"),
+                          "--stage", "validate"], capture_output=True, text=True)
+    assert res.returncode == 2 and "no fit here" in res.stderr and len(res.stderr.strip().splitlines()) == 1
