@@ -20,7 +20,7 @@ Model A never runs here. The study lives in ``OUT/fit.sqlite3`` (Optuna's RDB st
 content, so a stopped fit resumes and two plans never share a study; the sampler is Optuna's
 TPE, seeded; an evaluation cut short is asked again with the same values (its sweep resumes
 from the trials it finished). At the end ``OUT/fit.csv`` lists every evaluation (values, loss, each target's z)
-and ``OUT/best.json`` the best one, ``OUT/best.yaml`` the same as a parameter set (``--parameters``). A bad plan is one line naming the file and key (exit 2).
+and ``OUT/trials.csv`` every trial it ran (one row each), ``OUT/best.json`` the best one, ``OUT/best.yaml`` the same as a parameter set (``--parameters``). A bad plan is one line naming the file and key (exit 2).
 """
 
 from __future__ import annotations
@@ -370,7 +370,28 @@ def write_summary(plan: FitPlan, out: Path, study) -> list[Path]:
     header = (f"The best setting of the fit {plan.study_name} ({plan.source}): evaluation {best.number} of "
               f"{len(trials)}, loss {best.value:.2f}.\nA parameter set: --parameters {Path(out) / 'best.yaml'}")
     set_path = write_text(Path(out) / "best.yaml", parameter_set_text(plan, best.params, header))
-    return [path, best_path, set_path]
+    return [path, best_path, set_path, write_trials(Path(out) / "evals", Path(out) / "trials.csv")]
+
+
+TRIAL_COLUMNS = ("folder", "condition", "seed", "model", "survived", "survival_time_s", "ep_consumption_rate",
+                 "sleep_share", "fingerprint")
+
+
+def write_trials(folders: Path, path: Path) -> Path:
+    """Every trial of the sweep folders under ``folders`` as one CSV row (`TRIAL_COLUMNS`): what
+    each loss was computed from, small enough to commit where the full records are not."""
+    rows = []
+    for folder in sorted(p for p in Path(folders).iterdir() if p.is_dir()):
+        for r in read_folder(folder):
+            rows.append([folder.name, Path(r["condition"]).stem, r["seed"], r["model"], int(r["survived"]),
+                         r["survival_time_s"], r["ep_consumption_rate"], r["action_share"].get("Sleep", 0.0),
+                         r["fingerprint"]])
+    rows.sort(key=lambda row: (row[0], row[1], row[2], row[3]))
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(TRIAL_COLUMNS)
+        w.writerows(rows)
+    return path
 
 
 def main(argv: Sequence[str] | None = None) -> int:

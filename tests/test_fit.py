@@ -51,6 +51,14 @@ def test_a_tiny_fit_runs_scores_and_resumes(tmp_path):
     folders = sorted(p.name for p in (out / "evals").iterdir())
     records = [json.loads(line) for f in folders for line in (out / "evals" / f / "results.jsonl").open()]
     assert len(records) == 4 and {r["model"] for r in records} == {"NA"}  # model A never runs in a fit
+    import csv
+    trials = list(csv.DictReader((out / "trials.csv").open()))
+    assert len(trials) == 4 and {t["condition"] for t in trials} == {"1E1Ep"} and {t["folder"] for t in trials} == \
+        set(folders)
+    assert sorted(float(t["survival_time_s"]) for t in trials) == sorted(r["survival_time_s"] for r in records)
+    import yaml
+    from scenarios.fit import parameter_set
+    assert yaml.safe_load((out / "best.yaml").read_text()) == parameter_set(plan, best["best"]["values"])
     again = fit(plan, out, workers=1, progress=False)  # a stopped (here: finished) fit resumes
     assert len(again.trials) == 2 and again.study_name == study.study_name
 
