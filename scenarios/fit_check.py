@@ -42,6 +42,7 @@ from .cli import ArgumentParser, UsageError, run
 from .files import atomic_path, write_text
 from .fingerprint import digest
 from .fit import FitPlan, PlanError, evaluate, parameter_set_text, read_plan
+from .intervals import Z95, wilson
 from .options import add_out, add_workers
 from .report import PAPER
 from .results import read_folder
@@ -127,7 +128,7 @@ def judge(plan: FitPlan, columns: Mapping[str, dict]) -> dict:
                                              ("sleep", SLEEP_WITHIN, "± 5 points", True),
                                              ("C_Ep", C_EP_WITHIN, "± 0.0003", False)):
             if key in target:
-                half = 1.96 * col[f"{key}_sd"] / math.sqrt(col["n"]) if col["n"] else math.nan
+                half = Z95 * col[f"{key}_sd"] / math.sqrt(col["n"]) if col["n"] else math.nan
                 rows.append({"condition": c, "target": key, "ours": col[key], "ours_ci": half, "n": col["n"],
                              "paper": target[key], "bound": bound, "passed": abs(col[key] - target[key]) <= within,
                              "blocking": blocking})
@@ -161,11 +162,13 @@ def validate(plan: FitPlan, out: Path, seeds: Sequence[int], workers: int | None
           "`" + " ".join(["python", "-m", *command]) + "`", "",
           "Values: " + ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
                                  for k, v in best.params.items()), "",
-          "Ours: the mean ± the half-width of its 95 % interval (1.96 sd / √n). The survivors' criterion is the "
+          "Ours: the mean ± the half-width of its 95 % interval (1.96 sd / √n); survivors with their 95 % Wilson "
+          "interval (as counts). The survivors' criterion is the "
           f"central 95 % interval of Binomial(n, p_paper).", "",
           "| condition | target | ours | paper | criterion | verdict |", "|---|---|---|---|---|---|"]
     for r in verdict["rows"]:
-        ours = (f"{r['ours']}/{r['n']}" if r["target"] == "survivors"
+        lo, hi = wilson(r["ours"], r["n"]) if r["target"] == "survivors" else (0.0, 0.0)
+        ours = (f"{r['ours']}/{r['n']} ({lo * r['n']:.1f}–{hi * r['n']:.1f})" if r["target"] == "survivors"
                 else f"{_value(r['target'], r['ours'])} ± {_value(r['target'], r['ours_ci'])}")
         paper = f"{r['paper']}/{plan.paper_n}" if r["target"] == "survivors" else _value(r["target"], r["paper"])
         tag = "" if r["blocking"] else " (not blocking)"

@@ -22,6 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .figures import save  # noqa: E402
+from .intervals import Z95, wilson  # noqa: E402
 
 LABELS = {"survivors": "survivors (share)", "T": "mean survival T (s)", "C_Ep": "C_Ep (Ep/s)",
           "sleep": "Sleep share"}
@@ -46,16 +47,6 @@ def trajectory(fit_csv: str | Path, path: str | Path, startup: int | None = None
     return save(fig, path)
 
 
-def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    """The Wilson score interval of a share k / n."""
-    if n == 0:
-        return (math.nan, math.nan)
-    p = k / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return centre - half, centre + half
-
-
 def targets(validation_json: str | Path, path: str | Path, paper_n: int = 50) -> Path:
     """Each target (one panel per kind) for each condition: the paper's and ours, with 95 % intervals."""
     data = json.loads(Path(validation_json).read_text())
@@ -74,8 +65,8 @@ def targets(validation_json: str | Path, path: str | Path, paper_n: int = 50) ->
                 col = data["columns"][r["condition"]]
                 ours, paper = r["ours"], r["paper"]
                 sd = col[f"{kind}_sd"]
-                o_lo, o_hi = ours - 1.96 * sd / math.sqrt(n), ours + 1.96 * sd / math.sqrt(n)
-                p_lo, p_hi = paper - 1.96 * sd / math.sqrt(paper_n), paper + 1.96 * sd / math.sqrt(paper_n)
+                o_lo, o_hi = ours - Z95 * sd / math.sqrt(n), ours + Z95 * sd / math.sqrt(n)
+                p_lo, p_hi = paper - Z95 * sd / math.sqrt(paper_n), paper + Z95 * sd / math.sqrt(paper_n)
             ax.errorbar(i - 0.12, paper, yerr=[[paper - p_lo], [p_hi - paper]], fmt="s", color="k", capsize=3,
                         label="paper" if i == 0 else None)
             ax.errorbar(i + 0.12, ours, yerr=[[ours - o_lo], [o_hi - ours]], fmt="o",

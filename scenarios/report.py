@@ -39,6 +39,7 @@ from .files import atomic_path, write_text
 from .fingerprint import digest
 from . import claims, compare
 from .figures import table1_figures
+from .intervals import mean_half_width, wilson
 from .results import MANIFEST, MODELS, RESULTS, read_folder, read_manifest
 
 # Coninx et al., Table 1 and §3 (Sleep shares in the text; none given for 1E1Ep)
@@ -65,6 +66,7 @@ def summarise(records: list[dict]) -> dict:
             "T": T, "C": np.array([r["ep_consumption_rate"] for r in rs]),
             "survived": np.array([r["survived"] for r in rs]),
             "sleep": float(np.mean([r["action_share"]["Sleep"] for r in rs])),
+            "sleep_values": np.array([r["action_share"]["Sleep"] for r in rs], float),
             "none": float(np.mean([r["action_share"]["none"] for r in rs])),
             "shares": {a: float(np.mean([r["action_share"].get(a, 0.0) for r in rs])) for a in effects},
             "a_E": float(np.mean([r["final"]["a_E"] for r in rs])),
@@ -132,6 +134,31 @@ def settings_line(settings: dict) -> str:
             f"{settings['version']}; conditions {conditions}. Only trials with these fingerprints are counted.")
 
 
+def interval_table(rows: dict) -> list[str]:
+    """The main table's values with their 95 % intervals (`scenarios.intervals`), beside the paper's
+    survivor counts with theirs (Wilson, n = 50); the paper gives no sd, so its means have none."""
+    md = ["## 95 % intervals", "",
+          "Survivors: the 95 % Wilson interval, as counts (the paper's over its 50 environments in brackets); "
+          "means: ± 1.96 sd / √n over the environments.", "",
+          "| resources | model | n_survival (95 %) | ⟨T_survival⟩ (s) | ⟨C_Ep⟩ (Ep/s) | Sleep share |",
+          "|---|---|---|---|---|---|"]
+    for c in conditions_of(rows):
+        for m in MODELS:
+            if (c, m) not in rows:
+                continue
+            r, p = rows[(c, m)], PAPER.get((c, m), NO_PAPER)
+            n, k = r["trials"], int(r["survived"].sum())
+            lo, hi = wilson(k, n)
+            paper = ""
+            if p["n"] is not None:
+                plo, phi = wilson(p["n"], 50)
+                paper = f" [{p['n']}/50: {plo * 50:.1f}–{phi * 50:.1f}]"
+            md.append(f"| {c} | {m} | {k}/{n}: {lo * n:.1f}–{hi * n:.1f}{paper} | {r['T'].mean():.1f} ± "
+                      f"{mean_half_width(r['T']):.1f} | {r['C'].mean():.4f} ± {mean_half_width(r['C']):.4f} | "
+                      f"{r['sleep']:.1%} ± {mean_half_width(r['sleep_values']):.1%} |")
+    return md
+
+
 def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict], settings: dict) -> list[Path]:
     header = ["condition", "model", "trials", "mean_T_survival_s", "mean_C_Ep", "n_survived", "sleep_share",
               "idle_share", "mean_final_a_E", "mean_final_a_Ep",
@@ -180,7 +207,7 @@ def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict], se
                       f"[{_paper(p['C'])}] | {int(r['survived'].sum())}/{r['trials']}{pn} | {r['sleep']:.1%}{ps} | "
                       f"{r['none']:.1%} |")
     md += ["", "Idle share: the time no channel was selected (the robot stands still at the waking rate); "
-           "the paper reports none.", "",
+           "the paper reports none.", "", *interval_table(rows), "",
            "## Kolmogorov–Smirnov tests, NA vs A (two-sample, two-sided, scipy.stats.ks_2samp)", "",
            "| resources | survival times | survival times of the unsuccessful runs (n NA, n A) | C_Ep |",
            "|---|---|---|---|"]

@@ -13,7 +13,7 @@ from robot.scenario import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
 from scenarios.fit import evaluation_files, fit, parameter_set, read_plan  # noqa: E402
 from scenarios.fit_check import judge, main, moves, survivor_interval  # noqa: E402
-from scenarios.fit_figures import wilson  # noqa: E402
+from scenarios.intervals import mean_half_width, wilson  # noqa: E402
 from scenarios.sweep import condition_settings  # noqa: E402
 
 TINY = """name: tiny-check
@@ -95,7 +95,9 @@ def test_a_setting_as_a_parameter_set_is_the_setting_of_its_evaluation(plan, tmp
 def test_wilson_interval_holds_the_share():
     lo, hi = wilson(11, 50)
     assert lo < 0.22 < hi and 0.0 <= lo and hi <= 1.0
-    assert wilson(0, 20)[0] == pytest.approx(0.0, abs=1e-12) and wilson(20, 20)[1] == pytest.approx(1.0)
+    assert wilson(0, 20)[0] == 0.0 and wilson(0, 20)[1] > 0.1 and wilson(20, 20) [1] == 1.0
+    assert mean_half_width([1.0]) == 0.0
+    assert mean_half_width([0.0, 2.0] * 50) == pytest.approx(1.96 * 1.005 / 10, rel=1e-3)
 
 
 def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):

@@ -19,7 +19,7 @@ LAYERS = {
     "base": ("__init__", "errors", "checks", "cli", "files", "fingerprint", "lock", "cache", "seeding", "parallel",
              "version", "published", "colours", "options", "portable", "parameter_sets"),
     "results and analysis": ("results", "recorder", "metrics", "claims", "figures", "compare", "report", "video",
-                             "trace", "drives", "fit_figures"),
+                             "trace", "drives", "fit_figures", "intervals"),
     "mind": ("arbitration", "agent"),
     "trial": ("trial", "gym_env"),
     "sweep": ("sweep",),

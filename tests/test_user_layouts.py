@@ -43,7 +43,7 @@ def test_a_scenario_file_runs_through_the_experiment_and_gets_its_table1_row(tmp
     assert {r["scenario"] for r in records} == {"pillars", "1E1Ep"}
     rows = [line for line in (out / "table1.md").read_text().splitlines() if line.startswith(f"| {arena} |")]
     main = [line for line in rows if "[–]" in line]  # Table 1's rows: no paper values for this arena
-    assert [line.split(" | ")[1] for line in main] == ["NA", "A"] and len(rows) == 5  # + KS and action shares
+    assert [line.split(" | ")[1] for line in main] == ["NA", "A"] and len(rows) == 7  # + intervals, KS, action shares
 
 
 def test_a_bad_condition_file_or_name_is_refused(tmp_path, capsys):
