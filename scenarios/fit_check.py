@@ -18,6 +18,9 @@ PLAN.md fixed before the fit:
 - ``ten-best``: the settings within ``--tolerance`` (ΔL <= 14.1) of the best, at most ten, each
   run NA and A on ``--ten-best-seeds`` and scored by the claims (`scenarios.claims.scorecard`;
   (e) needs choice maps and is not run here) -> ``OUT/ten-best.md`` and ``.json``.
+- ``reach``: per target, the closest any evaluation came (the smallest |z|), which one, and what
+  that evaluation gave up on the other targets; a target no evaluation brings within |z| <= 2
+  is named unreached -> ``OUT/reach.md`` (from the study alone: nothing runs).
 - ``figures``: the fit's trajectory (``OUT/fit-trajectory.png``, from ``fit.csv``) and the targets
   against the validated values with 95 % intervals (``OUT/fit-targets.png``, from
   ``validation.json``): `scenarios.fit_figures`.
@@ -49,7 +52,7 @@ from .results import read_folder
 from .seeding import parse_seeds
 from .sweep import make_plan, run_sweep
 
-STAGES = ("validate", "robustness", "ten-best", "figures")
+STAGES = ("validate", "robustness", "ten-best", "reach", "figures")
 #: The plan's criterion (results/fit/PLAN.md): mean T within, Sleep share within, C_Ep within.
 T_WITHIN, SLEEP_WITHIN, C_EP_WITHIN = 150.0, 0.05, 0.0003
 
@@ -262,6 +265,36 @@ def ten_best(plan: FitPlan, out: Path, seeds: Sequence[int], tolerance: float, m
             write_text(out / "ten-best.json", json.dumps(data, indent=1, sort_keys=True) + "\n")]
 
 
+REACHED = 2.0  # |z| at most this: within about two sampling errors of the paper's value
+
+
+def reach(plan: FitPlan, out: Path, command: list[str]) -> list[Path]:
+    done = completed(study_of(plan, out))
+    best = done[0]
+    keys = sorted({k[2:] for t in done for k in t.user_attrs if k.startswith("z.")},
+                  key=lambda k: (plan.conditions.index(k.split(".")[0]), k))
+    z = lambda t, k: t.user_attrs.get(f"z.{k}", math.nan)  # noqa: E731
+    md = [f"# Which targets the fit reaches ({len(done)} evaluations)", "",
+          f"z: the misfit over its sampling error (PLAN.md); a target counts as reached by an evaluation with "
+          f"|z| <= {REACHED:g}. For each target, the evaluation that came closest, and the worst |z| that "
+          "evaluation has elsewhere (what reaching this target cost).", "",
+          "`" + " ".join(["python", "-m", *command]) + "`", "",
+          "| target | z of the best (eval. " + str(best.number) + ") | closest |z| | at evaluation | its loss | "
+          "its worst other target | evaluations reaching it |", "|---|---|---|---|---|---|---|"]
+    unreached = []
+    for k in keys:
+        closest = min(done, key=lambda t: abs(z(t, k)))
+        others = {o: abs(z(closest, o)) for o in keys if o != k}
+        worst = max(others, key=others.get) if others else None
+        hits = sum(abs(z(t, k)) <= REACHED for t in done)
+        if not hits:
+            unreached.append(k)
+        md.append(f"| {k} | {z(best, k):+.1f} | {abs(z(closest, k)):.1f} | {closest.number} | {closest.value:.1f} | "
+                  + (f"{worst} ({z(closest, worst):+.1f})" if worst else "—") + f" | {hits} |")
+    md += ["", f"Unreached by every evaluation: {', '.join(unreached) if unreached else 'none'}.", ""]
+    return [write_text(out / "reach.md", "\n".join(md))]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.fit_check", description=__doc__.splitlines()[0])
     parser.add_argument("plan", help="the fit's plan (YAML)")
@@ -300,6 +333,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         written += robustness(plan, out, args.step, args.edge, args.workers, command)
     if "ten-best" in stages:
         written += ten_best(plan, out, tenbest, args.tolerance, args.most, args.workers, command)
+    if "reach" in stages:
+        written += reach(plan, out, command)
     if "figures" in stages:
         for name in ("fit.csv", "validation.json"):
             if not (out / name).is_file():

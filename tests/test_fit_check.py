@@ -121,6 +121,10 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
         records = [json.loads(line) for line in (out / "ten-best" / e["parameter_set"].split("/")[-1][:-5]
                                                  / "results.jsonl").open()]
         assert {r["model"] for r in records} == {"NA", "A"} and {r["seed"] for r in records} == {3200, 3201}
+    reach = (out / "reach.md").read_text()
+    rows = [line.split(" | ")[0][2:] for line in reach.splitlines() if line.startswith(("| 1E1Ep.", "| 4E1Ep."))]
+    assert rows == ["1E1Ep.C_Ep", "1E1Ep.T", "1E1Ep.survivors", "4E1Ep.C_Ep", "4E1Ep.T", "4E1Ep.sleep",
+                    "4E1Ep.survivors"] and "Unreached by every evaluation" in reach
     assert (out / "fit-trajectory.png").stat().st_size > 1000 and (out / "fit-targets.png").stat().st_size > 1000
 
 
