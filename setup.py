@@ -36,11 +36,13 @@ setup(
     ],
     extras_require={
         "test": ["pytest>=7.4", "hypothesis>=6.80", "dask[distributed]>=2024.1", "SALib>=1.4", "gymnasium>=0.29",
-                 "imageio>=2.30", "imageio-ffmpeg>=0.4", "optuna>=4.0"],
+                 "imageio>=2.30", "imageio-ffmpeg>=0.4", "optuna>=4.0", "mkdocs-material>=9.5",
+                 "mkdocstrings-python>=1.10"],
         "distributed": ["dask[distributed]>=2024.1"],
         "sensitivity": ["SALib>=1.4"],  # python -m scenarios.sensitivity (Morris screening)
         "gym": ["gymnasium>=0.29"],  # scenarios.gym_env: the survival task as a Gymnasium environment
         "video": ["imageio>=2.30", "imageio-ffmpeg>=0.4"],  # --video (MP4; GIF needs only imageio)
         "fit": ["optuna>=4.0"],  # python -m scenarios.fit (Optuna's TPE, SQLite storage)
+        "docs": ["mkdocs-material>=9.5", "mkdocstrings-python>=1.10"],  # mkdocs build: the manual in docs/
     },
 )

@@ -22,7 +22,7 @@ with the current code, and prints the ratio current / baseline measured in this 
 the baseline's recording is compared with the current one too (digests).
 
 Measured on the shared 2-core machine, ``--seconds 300 --repeat 7 --baseline 91b8dd8``
-(91b8dd8: before issue 10's mind fast paths): see README, "Speed".
+(91b8dd8: before issue 10's mind fast paths): see docs/speed.md.
 """
 
 from __future__ import annotations

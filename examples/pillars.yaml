@@ -1,4 +1,4 @@
-# A worked example (README, "Your own arena, from the YAML file to its Table 1 row"):
+# A worked example (docs/guides/own-arena.md):
 # a 12 x 12 m arena with four pillars, two E and two Ep resources placed at random.
 name: pillars
 arena:

@@ -1,8 +1,7 @@
 """The body's parameter groups, declared with `robot.params` (no PyBullet, no OpenCV here).
 
 `BodyParams` nests the clocks, the drive and the senses (camera, blob vision, range ring);
-a scenario's ``body:`` mapping overrides any of them by the same keys (README, "Scenario
-files"), e.g. ``body: {drive: {max_speed: 0.8}, senses: {camera: {hfov_deg: 90}}}``. The
+a scenario's ``body:`` mapping overrides any of them by the same keys (docs/guides/scenario-files.md), e.g. ``body: {drive: {max_speed: 0.8}, senses: {camera: {hfov_deg: 90}}}``. The
 modules that use them (`robot.drive`, `robot.camera`, `robot.vision`, `robot.rangefinder`,
 `robot.senses`, `robot.body`) import them from here; ``dataclasses.asdict(BodyParams())``
 is what every trial records.
@@ -136,7 +135,7 @@ class SensesParams(Params):
 
 @dataclass(frozen=True)
 class BodyParams(Params):
-    """Everything of the body a scenario's ``body:`` may override (README, "Scenario files")."""
+    """Everything of the body a scenario's ``body:`` may override (docs/guides/scenario-files.md)."""
 
     group = "body"
 
@@ -144,6 +143,6 @@ class BodyParams(Params):
     drive: DriveParams = param(DriveParams, source="ours")
     senses: SensesParams = param(SensesParams, source="ours")
     solver_iterations: int = param(30, ge=1, le=1000, source="measured",
-                                   doc="Bullet's solver iterations (its default 50); README, \"Speed\"")
+                                   doc="Bullet's solver iterations (its default 50); docs/speed.md")
     render_walls: bool = param(False, source="ours",
                                doc="draw the walls in the camera image (robot/world.py: a speed choice that hides nothing)")

@@ -24,7 +24,7 @@ class Clocks(Params):
 
     physics_dt: float = param(0.02, gt=0, le=0.1, source="measured",
                               doc="Bullet's fixed step: 50 Hz, the coarsest rate at which the drive fidelity "
-                                  "tests still hold (tests/test_robot_drive.py; README, \"Speed\")")
+                                  "tests still hold (tests/test_robot_drive.py; docs/speed.md)")
     decision_dt: float = param(0.1, gt=0, le=10, source="2008", doc="the decision cycle, 100 ms (2008 §5.1)")
     cbg_dt: float = param(0.001, gt=0, le=0.1, source="2008", doc="the Euler step of the selection model (cbg.md)")
 

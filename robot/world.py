@@ -72,7 +72,7 @@ class World:
         pb.setTimeStep(self.clocks.physics_dt, physicsClientId=c)
         # Fewer iterations than Bullet's 50 make a step cheaper, but the sequential-impulse
         # solver then favours one wheel: heading drift over 5 m of straight driving was
-        # 2.6 deg at 10 iterations, 1.9 at 15, 0.64 at 30, 0.18 at 50 (README, "Speed").
+        # 2.6 deg at 10 iterations, 1.9 at 15, 0.64 at 30, 0.18 at 50 (docs/speed.md).
         pb.setPhysicsEngineParameter(numSolverIterations=solver_iterations, physicsClientId=c)
         if gui:
             pb.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0, physicsClientId=c)

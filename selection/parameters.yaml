@@ -93,7 +93,7 @@ motivation:
   #   rho_ReloadE, rho_ReloadEp, rho_AvoidObstacle stay at rho0
   law: log                 # linear | log | saturating   [chosen on exploration seeds: results/exploration:
                            #   with the linear reading (the paper's word) model A starved in 4E1Ep (10 -> 5 of
-                           #   10 survivors), with log it did not (10 -> 8); see README, "How the default was chosen"]
+                           #   10 survivors), with log it did not (10 -> 8); see docs/results/parameters.md, "How the default was chosen"]
   k_appetitive: 0.1
   k_sleep: 0.1
   rho_min: 0.1             # bounds of the appetitive group (WanderX, ApproachX)

@@ -8,7 +8,7 @@ __version__ = "1.2.3"
 
 
 class Greedy:
-    """The README's example: the highest salience wins, and keeps a little of its lead."""
+    """The manual's example (docs/guides/selectors.md): the highest salience wins, and keeps a little of its lead."""
 
     def __init__(self, n_channels):
         self.n = n_channels

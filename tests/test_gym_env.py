@@ -175,12 +175,12 @@ def test_bad_arguments_are_one_line_errors(kwargs, message):
     assert str(err.value).startswith(message) and "\n" not in str(err.value)
 
 
-def test_the_readme_example_runs(capsys):
+def test_the_manuals_example_runs(capsys):
     import re
     from pathlib import Path
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
-    code = re.search(r"## Gymnasium environment.*?```python\n(.*?)```", readme, re.S).group(1)
-    exec(compile(code.replace("duration_s=60.0", "duration_s=2.0"), "README.md", "exec"), {})
+    page = (Path(__file__).resolve().parents[1] / "docs" / "guides" / "gym.md").read_text()
+    code = re.search(r"# Gymnasium environment.*?```python\n(.*?)```", page, re.S).group(1)
+    exec(compile(code.replace("duration_s=60.0", "duration_s=2.0"), "docs/guides/gym.md", "exec"), {})
     assert capsys.readouterr().out.startswith("lived 2.0 s, E = ")
 
 

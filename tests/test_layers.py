@@ -1,6 +1,6 @@
 """scenarios/ is layered: each module imports only from its own layer or those below it, the
 imports form no circle, none is hidden inside a function, the analysis modules load no
-simulator, and only command-line code knows `UsageError` (README, "Layers of scenarios/")."""
+simulator, and only command-line code knows `UsageError` (docs/architecture.md, "Layers of scenarios/")."""
 
 from __future__ import annotations
 

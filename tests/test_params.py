@@ -293,9 +293,9 @@ def test_a_bad_override_exits_2_with_one_line_from_the_cli(tmp_path):
     assert not record.exists()
 
 
-def test_the_readme_table_is_the_one_the_declarations_give():
-    text = (REPO / "README.md").read_text()
-    assert f"{BEGIN}\n{table()}\n{END}" in text, "run: python -m robot.params_table --write README.md"
+def test_the_manuals_table_is_the_one_the_declarations_give():
+    text = (REPO / "docs" / "guides" / "scenario-files.md").read_text()
+    assert f"{BEGIN}\n{table()}\n{END}" in text, "run: python -m robot.params_table --write docs/guides/scenario-files.md"
     for key, _spec, _value in BodyParams.declarations():
         assert f"`{key}`" in text
     assert not math.isnan(BehaviourParams().approach_slow_width)

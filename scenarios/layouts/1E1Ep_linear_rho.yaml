@@ -1,6 +1,6 @@
 # Ablation: the (1 E, 1 Ep) condition with a linear g (rho = 0.5) on every appetitive and
 # consumptive channel, to show why selection/parameters.yaml overstresses the drives.
-# 0 of 20 seeds survive 30 min with it (README, "Parameters and how they were chosen").
+# 0 of 20 seeds survive 30 min with it (docs/results/parameters.md).
 name: 1E1Ep_linear_rho
 arena: {size: 15.0}
 resources:
