@@ -33,6 +33,9 @@ markdown_extensions:
   - toc:
       permalink: true
   - pymdownx.superfences
+  - pymdownx.snippets:
+      base_path: [.]
+      check_paths: true
 nav:
   - Home: index.md
   - Architecture: architecture.md
@@ -50,6 +53,8 @@ nav:
       - Selectors compared, Girard 2008: results/selectors.md
       - Parameters and how they were chosen: results/parameters.md
   - Speed: speed.md
+  - Contributing: contributing.md
+  - Changelog: changelog.md
   - API reference:
       - selection: reference/selection.md
       - robot: reference/robot.md

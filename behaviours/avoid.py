@@ -29,7 +29,7 @@ class Avoid:
             return -rate if percept.sfl < percept.sfr else rate
         n = len(percept.ranges)
         left = sum(percept.ranges[: n // 2])  # rays 0 .. n/2-1 point to the left half
-        right = sum(percept.ranges[n // 2:])
+        right = sum(percept.ranges[n // 2 :])
         return -rate if left < right else rate
 
     def __call__(self, percept: Percept) -> Command:

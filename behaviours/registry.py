@@ -13,8 +13,9 @@ not import the selection package.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 from robot.percept import Percept
 

@@ -9,7 +9,8 @@ channels drive ``stop``.
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -26,8 +27,9 @@ class Repertoire:
     """One wander state shared by every wander channel, one avoidance state, and the stateless
     behaviours, for the channels of ``channels`` (e.g. ``selection.channels.DEFAULT_CHANNELS``)."""
 
-    def __init__(self, rng: np.random.Generator, params: BehaviourParams | None = None, dt: float = 0.1, *,
-                 channels: Any):
+    def __init__(
+        self, rng: np.random.Generator, params: BehaviourParams | None = None, dt: float = 0.1, *, channels: Any
+    ):
         self.params = p = params or BehaviourParams()
         self.channels = channels
         self.wander = Wander(rng, p, dt)
@@ -35,7 +37,8 @@ class Repertoire:
         shared = Shared(p, self.wander, self.avoid)
         #: the behaviour of each channel, in channel order
         self.by_index: tuple[Callable[[Percept], Command], ...] = tuple(
-            BEHAVIOURS[c.behaviour](c, shared) for c in channels)
+            BEHAVIOURS[c.behaviour](c, shared) for c in channels
+        )
         self._by_action = dict(zip((c.name for c in channels), self.by_index))
 
     @property

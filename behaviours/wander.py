@@ -24,7 +24,7 @@ class Wander:
         self.rng = rng
         self.params = p = params or BehaviourParams()
         self._a = math.exp(-dt / p.wander_turn_tau)
-        self._noise = p.wander_turn_sigma * math.sqrt(1.0 - self._a ** 2)
+        self._noise = p.wander_turn_sigma * math.sqrt(1.0 - self._a**2)
         self.omega = 0.0
         self._last_time: float | None = None
 

@@ -4,7 +4,7 @@ and the mind with the loop's Python, measured in one run on whole trials.
     python benchmarks/bench_cycle.py [--seconds 300] [--repeat 3] [--json] [--profile] [--no-skip | --compare]
         [--drives dynamic kinematic]
 
-Each case is one survival trial (`scenarios.trial.run_trial`, model A, CBG, a fixed seed) in
+Each case is one survival trial (`scenarios.cycle.trial.run_trial`, model A, CBG, a fixed seed) in
 1E1Ep, 4E1Ep, 1E4Ep and a sparse arena (one E and one Ep in a 30 x 30 m arena, where the
 resources are out of view most of the time). The trial itself is not touched: the body's
 methods are wrapped from outside, at class level, for the duration of a run:
@@ -60,11 +60,15 @@ from robot.senses import Senses  # noqa: E402
 from robot.vision import BlobDetector  # noqa: E402
 from robot.world import World  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
-from scenarios.portable import relaunch_portable  # noqa: E402
-from scenarios.trial import TrialConfig, run_trial  # noqa: E402
+from scenarios.core.portable import relaunch_portable  # noqa: E402
+from scenarios.cycle.trial import TrialConfig, run_trial  # noqa: E402
 
-SPARSE = {"name": "sparse-30m", "arena": {"size": 30.0}, "resources": {"random": {"E": 1, "Ep": 1}},
-          "robot": {"position": "random", "yaw_deg": "random"}}
+SPARSE = {
+    "name": "sparse-30m",
+    "arena": {"size": 30.0},
+    "resources": {"random": {"E": 1, "Ep": 1}},
+    "robot": {"position": "random", "yaw_deg": "random"},
+}
 #: case -> (scenario, seed)
 CASES = {
     "1E1Ep": (LAYOUTS / "1E1Ep.yaml", 1),
@@ -80,8 +84,9 @@ def scenario_of(spec, drive: str = "dynamic"):
     """The case's scenario with the drive model ``drive`` (`robot.body_params.DriveParams.model`)."""
     scenario = scenario_from_dict(spec, source="<bench sparse>") if isinstance(spec, dict) else load_scenario(spec)
     body = scenario.body
-    return dataclasses.replace(scenario, body=dataclasses.replace(body, drive=dataclasses.replace(body.drive,
-                                                                                                    model=drive)))
+    return dataclasses.replace(
+        scenario, body=dataclasses.replace(body, drive=dataclasses.replace(body.drive, model=drive))
+    )
 
 
 CLOCK = time.perf_counter
@@ -94,8 +99,13 @@ def instrumented():
     spent = {"physics": 0.0, "render": 0.0, "vision": 0.0, "rays": 0.0, "perceive": 0.0}
     calls = dict.fromkeys(spent, 0)
     starts: list[float] = []
-    targets = {"physics": (World, "step"), "render": (Camera, "render"), "vision": (BlobDetector, "detect"),
-               "rays": (RangeRing, "read"), "perceive": (Senses, "perceive")}
+    targets = {
+        "physics": (World, "step"),
+        "render": (Camera, "render"),
+        "vision": (BlobDetector, "detect"),
+        "rays": (RangeRing, "read"),
+        "perceive": (Senses, "perceive"),
+    }
     originals = {key: getattr(cls, name) for key, (cls, name) in targets.items()}
 
     def timed(key, method):
@@ -107,6 +117,7 @@ def instrumented():
             spent[key] += clock() - t
             calls[key] += 1
             return out
+
         return wrapper
 
     for key, (cls, name) in targets.items():
@@ -165,8 +176,14 @@ def mind_profile(seconds: float, top: int = 20) -> list[dict]:
         if nc == 0:
             continue
         where = func[0].replace(str(ROOT) + "/", "") if func[0] != "~" else ""
-        rows.append({"function": f"{where}:{func[1]}({func[2]})" if where else func[2],
-                     "calls_per_cycle": nc / cycles, "own_us": tt / cycles * 1e6, "cum_us": ct / cycles * 1e6})
+        rows.append(
+            {
+                "function": f"{where}:{func[1]}({func[2]})" if where else func[2],
+                "calls_per_cycle": nc / cycles,
+                "own_us": tt / cycles * 1e6,
+                "cum_us": ct / cycles * 1e6,
+            }
+        )
     rows.sort(key=lambda r: -r["own_us"])
     return rows[:top]
 
@@ -181,8 +198,13 @@ def main() -> int:
     modes.add_argument("--no-skip", action="store_true", help="render every cycle (frustum test off)")
     modes.add_argument("--compare", action="store_true", help="every case with the frustum skip on and off")
     parser.add_argument("--cpu", action="store_true", help="this process's CPU time instead of wall time")
-    parser.add_argument("--drives", nargs="+", default=list(DRIVE_MODELS), choices=DRIVE_MODELS,
-                        help="the drive models to run, side by side (default: both)")
+    parser.add_argument(
+        "--drives",
+        nargs="+",
+        default=list(DRIVE_MODELS),
+        choices=DRIVE_MODELS,
+        help="the drive models to run, side by side (default: both)",
+    )
     args = parser.parse_args()
     relaunch_portable()  # measure what `python -m scenarios.NAME` runs (ADAPTIVE_MOTIVATION_NATIVE=1: native)
     global CLOCK
@@ -201,15 +223,26 @@ def main() -> int:
     tables = {v: {name: medians[(*v, name)] for name in CASES} for v in variants}
     profile = mind_profile(min(args.seconds, 120.0)) if args.profile else None
     if args.json:
-        print(json.dumps({"seconds": args.seconds, "repeat": args.repeat,
-                          "ms_per_cycle": {f"{drive}_{'skip_on' if skip else 'skip_off'}": t
-                                           for (skip, drive), t in tables.items()},
-                          "mind_profile": profile}, indent=1))
+        print(
+            json.dumps(
+                {
+                    "seconds": args.seconds,
+                    "repeat": args.repeat,
+                    "ms_per_cycle": {
+                        f"{drive}_{'skip_on' if skip else 'skip_off'}": t for (skip, drive), t in tables.items()
+                    },
+                    "mind_profile": profile,
+                },
+                indent=1,
+            )
+        )
         return 0
     for (skip, drive), table in tables.items():
-        print(f"{drive} drive: ms per decision cycle ({'CPU' if args.cpu else 'wall'} time), median of "
-              f"{args.repeat} runs; model A, CBG, up to {args.seconds:g} simulated s per trial; frustum skip "
-              f"{'on' if skip else 'off'}")
+        print(
+            f"{drive} drive: ms per decision cycle ({'CPU' if args.cpu else 'wall'} time), median of "
+            f"{args.repeat} runs; model A, CBG, up to {args.seconds:g} simulated s per trial; frustum skip "
+            f"{'on' if skip else 'off'}"
+        )
         print(f"| case | cycles | {' | '.join(COLUMNS)} | senses+physics | renders skipped |")
         print("|---" * (len(COLUMNS) + 4) + "|")
         for name, r in table.items():
@@ -219,15 +252,21 @@ def main() -> int:
         print()
     if args.compare:
         for drive in drives:
-            print(f"{drive}: cycle with the skip / cycle without: "
-                  + ", ".join(f"{name} {tables[True, drive][name]['cycle'] / tables[False, drive][name]['cycle']:.3f}"
-                              for name in CASES))
+            print(
+                f"{drive}: cycle with the skip / cycle without: "
+                + ", ".join(
+                    f"{name} {tables[True, drive][name]['cycle'] / tables[False, drive][name]['cycle']:.3f}"
+                    for name in CASES
+                )
+            )
     if len(drives) == 2:
         for skip in skips:
             k, d = tables[skip, "kinematic"], tables[skip, "dynamic"]
-            print(f"kinematic cycle / dynamic cycle (frustum skip {'on' if skip else 'off'}, same run): "
-                  + ", ".join(f"{name} {k[name]['cycle'] / d[name]['cycle']:.3f}" for name in CASES)
-                  + f"; all cases {sum(k[n]['cycle'] for n in CASES) / sum(d[n]['cycle'] for n in CASES):.3f}")
+            print(
+                f"kinematic cycle / dynamic cycle (frustum skip {'on' if skip else 'off'}, same run): "
+                + ", ".join(f"{name} {k[name]['cycle'] / d[name]['cycle']:.3f}" for name in CASES)
+                + f"; all cases {sum(k[n]['cycle'] for n in CASES) / sum(d[n]['cycle'] for n in CASES):.3f}"
+            )
     if profile is not None:
         print("\nmind side, cProfile of one 4E1Ep trial (seed 1): own time per cycle, top 20")
         print("| function | calls/cycle | own us/cycle | cum us/cycle |")

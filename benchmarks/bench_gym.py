@@ -2,8 +2,8 @@
 
     python benchmarks/bench_gym.py [--seconds 60] [--repeat 3] [--scenario 4E1Ep] [--seed 0]
 
-Trial: `scenarios.trial.build` then `Trial.run` (the loop of `run_trial`, CBG, model NA), its
-loop timed alone (building the world is outside). Environment (`scenarios.gym_env.SurvivalEnv`,
+Trial: `scenarios.cycle.trial.build` then `Trial.run` (the loop of `run_trial`, CBG, model NA), its
+loop timed alone (building the world is outside). Environment (`scenarios.cycle.gym_env.SurvivalEnv`,
 same scenario, seed and duration): `reset` then `step` to the end, the steps timed alone, in each
 action mode: "agent" (the robot's own mind: the same cycle plus the observation and the info),
 "saliences" (the agent's saliences fed back as the action, through the CBG), "discrete"
@@ -25,8 +25,8 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
-from scenarios.gym_env import SurvivalEnv, resolve_scenario  # noqa: E402
-from scenarios.trial import Trial, TrialConfig, build  # noqa: E402
+from scenarios.cycle.gym_env import SurvivalEnv, resolve_scenario  # noqa: E402
+from scenarios.cycle.trial import Trial, TrialConfig, build  # noqa: E402
 
 
 def time_trial(scenario, seed: int, seconds: float) -> float:

@@ -4,7 +4,7 @@
 
 One 4E1Ep survival trial (seed 1, model A, CBG) is run once with the real body, and every
 cycle's `Percept` and pose is kept. The replay then drives a fresh agent and recorder with the
-same seed through the real `scenarios.trial.Trial.step`, with a `ReplayBody` in place of the
+same seed through the real `scenarios.cycle.trial.Trial.step`, with a `ReplayBody` in place of the
 body: ``perceive`` hands back the recorded percept, ``pose`` the recorded pose, ``drive``
 does nothing, ``live`` steps a real `robot.metabolism.Metabolism`. So each replayed cycle
 costs exactly the non-body work of a trial cycle (saliences, the selector, arbitration,
@@ -78,7 +78,7 @@ class ReplayBody:
 def _config(seconds: float):
     from robot.scenario import load_scenario
     from scenarios import LAYOUTS
-    from scenarios.trial import TrialConfig
+    from scenarios.cycle.trial import TrialConfig
 
     layout, seed = CASE
     return TrialConfig(load_scenario(LAYOUTS / layout), seed=seed, adaptive=True, duration_s=seconds)
@@ -87,7 +87,7 @@ def _config(seconds: float):
 def capture(seconds: float):
     """Run the real trial; return its (percept, pose) per cycle, its start state and its recording."""
     from robot.body import Body
-    from scenarios.trial import execute
+    from scenarios.cycle.trial import execute
 
     frames = []
     original = Body.perceive
@@ -106,12 +106,12 @@ def capture(seconds: float):
 
 
 def build(frames, start, seconds: float):
-    """A fresh trial (agent, recorder, stops) as `scenarios.trial.execute` builds it, on a ReplayBody."""
+    """A fresh trial (agent, recorder, stops) as `scenarios.cycle.trial.execute` builds it, on a ReplayBody."""
     from robot.metabolism import Metabolism
-    from scenarios.agent import Agent, selection_parameters, selector_of
-    from scenarios.recorder import Recorder
-    from scenarios.seeding import streams
-    from scenarios.trial import Duration, EnergyOut, Trial
+    from scenarios.core.seeding import streams
+    from scenarios.cycle.agent import Agent, selection_parameters, selector_of
+    from scenarios.cycle.trial import Duration, EnergyOut, Trial
+    from scenarios.store.recorder import Recorder
 
     cfg = _config(seconds)
     scenario = cfg.scenario
@@ -194,29 +194,56 @@ def main() -> int:
                 return 1
             current.append(us)
             if tree is not None:
-                out = subprocess.run([sys.executable, __file__, "--worker", str(Path(tmp) / "frames.pkl"),
-                                      "--seconds", str(args.seconds), "--repeat", "1"], cwd=tree,
-                                     env={**os.environ, "PYTHONPATH": str(tree)}, check=True, capture_output=True,
-                                     text=True)
+                out = subprocess.run(
+                    [
+                        sys.executable,
+                        __file__,
+                        "--worker",
+                        str(Path(tmp) / "frames.pkl"),
+                        "--seconds",
+                        str(args.seconds),
+                        "--repeat",
+                        "1",
+                    ],
+                    cwd=tree,
+                    env={**os.environ, "PYTHONPATH": str(tree)},
+                    check=True,
+                    capture_output=True,
+                    text=True,
+                )
                 got = json.loads(out.stdout)
                 baseline += got["us"]
                 base_digest = got["digest"]
     same = None if base_digest is None else base_digest == digest(recorded)
-    result = {"cycles": len(frames), "repeat": args.repeat, "current_us": current, "baseline": args.baseline,
-              "baseline_us": baseline or None, "baseline_recording_equal": same}
+    result = {
+        "cycles": len(frames),
+        "repeat": args.repeat,
+        "current_us": current,
+        "baseline": args.baseline,
+        "baseline_us": baseline or None,
+        "baseline_recording_equal": same,
+    }
     if args.json:
         print(json.dumps(result, indent=1))
         return 0
     layout, seed = CASE
-    print(f"mind + loop without the body: {layout[:-5]} seed {seed}, model A, CBG, {len(frames)} replayed cycles; "
-          f"best / median of {args.repeat}")
-    print(f"  current              {min(current):7.2f} µs per cycle  (median {statistics.median(current):.2f})"
-          "  recording = the trial's")
+    print(
+        f"mind + loop without the body: {layout[:-5]} seed {seed}, model A, CBG, {len(frames)} replayed cycles; "
+        f"best / median of {args.repeat}"
+    )
+    print(
+        f"  current              {min(current):7.2f} µs per cycle  (median {statistics.median(current):.2f})"
+        "  recording = the trial's"
+    )
     if baseline:
-        print(f"  baseline {args.baseline:<11} {min(baseline):7.2f} µs per cycle  (median "
-              f"{statistics.median(baseline):.2f})  recording {'=' if same else '!='} the current one")
-        print(f"  current / baseline   {min(current) / min(baseline):.3f}  (medians "
-              f"{statistics.median(current) / statistics.median(baseline):.3f})")
+        print(
+            f"  baseline {args.baseline:<11} {min(baseline):7.2f} µs per cycle  (median "
+            f"{statistics.median(baseline):.2f})  recording {'=' if same else '!='} the current one"
+        )
+        print(
+            f"  current / baseline   {min(current) / min(baseline):.3f}  (medians "
+            f"{statistics.median(current) / statistics.median(baseline):.3f})"
+        )
     return 0 if same in (None, True) else 1
 
 

@@ -29,9 +29,23 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def one(checkout: Path, seconds: float, native: bool, cpu: bool) -> dict[str, float]:
     env = {**os.environ, **({"ADAPTIVE_MOTIVATION_NATIVE": "1"} if native else {})}
-    out = subprocess.run([sys.executable, str(checkout / "benchmarks" / "bench_cycle.py"), "--json", "--repeat", "1",
-                          "--seconds", str(seconds), *(["--cpu"] if cpu else [])], cwd=checkout, env=env,
-                         capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [
+            sys.executable,
+            str(checkout / "benchmarks" / "bench_cycle.py"),
+            "--json",
+            "--repeat",
+            "1",
+            "--seconds",
+            str(seconds),
+            *(["--cpu"] if cpu else []),
+        ],
+        cwd=checkout,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     table = json.loads(out.stdout)["ms_per_cycle"]["skip_on"]
     return {case: row["cycle"] for case, row in table.items()}
 
@@ -41,8 +55,11 @@ def main() -> int:
     parser.add_argument("--baseline", type=Path, required=True, help="a checkout of the code before")
     parser.add_argument("--seconds", type=float, default=120.0, help="simulated s per trial case")
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--cpu", action="store_true", help="CPU time of the trial's process (less disturbed by "
-                                                            "other work on the machine) instead of wall time")
+    parser.add_argument(
+        "--cpu",
+        action="store_true",
+        help="CPU time of the trial's process (less disturbed by other work on the machine) instead of wall time",
+    )
     args = parser.parse_args()
     variants = {"before": (args.baseline.resolve(), False), "portable": (ROOT, False), "native": (ROOT, True)}
     runs: dict[str, list[dict[str, float]]] = {v: [] for v in variants}
@@ -51,17 +68,23 @@ def main() -> int:
             runs[name].append(one(checkout, args.seconds, native, args.cpu))
     cases = list(runs["before"][0])
     med = {v: {c: statistics.median(r[c] for r in rs) for c in cases} for v, rs in runs.items()}
-    print(f"ms per decision cycle ({'CPU' if args.cpu else 'wall'} time), median of {args.rounds} interleaved rounds, "
-          f"{args.seconds:g} simulated s per case")
+    print(
+        f"ms per decision cycle ({'CPU' if args.cpu else 'wall'} time), median of {args.rounds} interleaved rounds, "
+        f"{args.seconds:g} simulated s per case"
+    )
     print("| case | before | portable | native | portable / before | native / before |")
     print("|---|---|---|---|---|---|")
     for c in cases:
         b = med["before"][c]
-        print(f"| {c} | {b:.4f} | {med['portable'][c]:.4f} | {med['native'][c]:.4f} | "
-              f"{med['portable'][c] / b:.3f} | {med['native'][c] / b:.3f} |")
+        print(
+            f"| {c} | {b:.4f} | {med['portable'][c]:.4f} | {med['native'][c]:.4f} | "
+            f"{med['portable'][c] / b:.3f} | {med['native'][c] / b:.3f} |"
+        )
     total = {v: sum(m.values()) for v, m in med.items()}
-    print(f"all cases: portable / before {total['portable'] / total['before']:.3f}, "
-          f"native / before {total['native'] / total['before']:.3f}")
+    print(
+        f"all cases: portable / before {total['portable'] / total['before']:.3f}, "
+        f"native / before {total['native'] / total['before']:.3f}"
+    )
     return 0
 
 

@@ -2,7 +2,7 @@
 
     python benchmarks/bench_trial.py [--seconds 600] [--repeat 3]
 
-- trial: `scenarios.trial.run_trial` (4E1Ep, seed 1, model A, CBG): senses, saliences,
+- trial: `scenarios.cycle.trial.run_trial` (4E1Ep, seed 1, model A, CBG): senses, saliences,
   CBG, arbitration, behaviours, physics, metabolism, adaptation, recorder;
 - floor: the same world, physics rate, camera and ray schedule (``Body.perceive`` every
   100 ms with a render every time, the frustum skip of `robot.senses` turned off, then one
@@ -37,9 +37,9 @@ from robot.body import Body  # noqa: E402
 from robot.camera import Camera  # noqa: E402
 from robot.scenario import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
-from scenarios.seeding import streams  # noqa: E402
-from scenarios.recorder import load_recording  # noqa: E402
-from scenarios.trial import TrialConfig, run_trial  # noqa: E402
+from scenarios.core.seeding import streams  # noqa: E402
+from scenarios.cycle.trial import TrialConfig, run_trial  # noqa: E402
+from scenarios.store.recorder import load_recording  # noqa: E402
 
 SCENARIO = LAYOUTS / "4E1Ep.yaml"
 
@@ -64,8 +64,9 @@ def floor(commands: np.ndarray, seed: int) -> tuple[float, np.ndarray]:
 
 def trial(seconds: float, seed: int, record: Path | None = None) -> tuple[float, float]:
     start = time.perf_counter()
-    result = run_trial(TrialConfig(load_scenario(SCENARIO), seed=seed, adaptive=True, duration_s=seconds,
-                                   record=record))
+    result = run_trial(
+        TrialConfig(load_scenario(SCENARIO), seed=seed, adaptive=True, duration_s=seconds, record=record)
+    )
     return time.perf_counter() - start, result.cycles * 0.1
 
 
@@ -112,13 +113,19 @@ def main() -> int:
     drift = float(np.hypot(*(pose[:2] - rec["pose"][-1][:2])))
     t, f = min(trials), min(floors)
     print(f"4E1Ep seed {args.seed}, model A, CBG: {simulated:.0f} simulated s per run, fastest of {args.repeat}")
-    print(f"  bare floor   {f:7.3f} s wall  real-time factor {simulated / f:7.1f}  ({f / simulated * 100:.3f} ms per cycle)")
-    print(f"  whole trial  {t:7.3f} s wall  real-time factor {simulated / t:7.1f}  ({t / simulated * 100:.3f} ms per cycle)"
-          "  (target >= 150)")
+    print(
+        f"  bare floor   {f:7.3f} s wall  real-time factor {simulated / f:7.1f}  ({f / simulated * 100:.3f} ms per cycle)"
+    )
+    print(
+        f"  whole trial  {t:7.3f} s wall  real-time factor {simulated / t:7.1f}  ({t / simulated * 100:.3f} ms per cycle)"
+        "  (target >= 150)"
+    )
     print(f"  trial / floor  {t / f:.2f}  (target <= 1.05)")
     print(f"  renders skipped by the frustum test: {skipped * 100:.1f} % of the trial's cycles")
-    print(f"  the floor drove the trial's path: {drift * 1000:.3f} mm from the trial's last recorded pose "
-          f"after {len(commands)} cycles")
+    print(
+        f"  the floor drove the trial's path: {drift * 1000:.3f} mm from the trial's last recorded pose "
+        f"after {len(commands)} cycles"
+    )
     if not args.no_cli:
         print(f"  choice-test cell from the command line (warm caches): {choice_cell_seconds():.2f} s  (target <= 10)")
     return 0

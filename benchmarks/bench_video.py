@@ -2,8 +2,8 @@
 
     python benchmarks/bench_video.py [--seconds 120] [--speed 10] [--fps 5] [--repeat 2]
 
-- trial: `scenarios.trial.run_trial` (1E1Ep, seed 1, model NA, CBG) recording to a .npz;
-- video: `scenarios.video.write_video` of that recording (MP4 through imageio-ffmpeg, or
+- trial: `scenarios.cycle.trial.run_trial` (1E1Ep, seed 1, model NA, CBG) recording to a .npz;
+- video: `scenarios.analysis.video.write_video` of that recording (MP4 through imageio-ffmpeg, or
   GIF when it is absent), at the given speed-up and frame rate (the defaults of
   ``--video``), without the progress bar.
 
@@ -25,9 +25,9 @@ sys.path.insert(0, str(ROOT))
 
 from robot.scenario import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
-from scenarios.recorder import load_recording  # noqa: E402
-from scenarios.trial import TrialConfig, run_trial  # noqa: E402
-from scenarios.video import DEFAULT_FPS, DEFAULT_SPEED, ffmpeg_available, frame_count, write_video  # noqa: E402
+from scenarios.analysis.video import DEFAULT_FPS, DEFAULT_SPEED, ffmpeg_available, frame_count, write_video  # noqa: E402
+from scenarios.cycle.trial import TrialConfig, run_trial  # noqa: E402
+from scenarios.store.recorder import load_recording  # noqa: E402
 
 
 def main() -> None:
@@ -54,8 +54,10 @@ def main() -> None:
         size = out.stat().st_size
     t, v = min(trial_s), min(video_s)
     print(f"{args.seconds:g} s trial (1E1Ep, seed 1, CBG NA): trial {t:.2f} s wall")
-    print(f"video ({suffix[1:]}, {args.speed:g}x, {args.fps} fps, {frames} frames, {size / 1e6:.2f} MB): "
-          f"{v:.2f} s wall ({1e3 * v / frames:.1f} ms/frame)")
+    print(
+        f"video ({suffix[1:]}, {args.speed:g}x, {args.fps} fps, {frames} frames, {size / 1e6:.2f} MB): "
+        f"{v:.2f} s wall ({1e3 * v / frames:.1f} ms/frame)"
+    )
     print(f"video / trial = {v / t:.2f} ({'within' if v <= t else 'OVER'} the target <= 1)")
 
 

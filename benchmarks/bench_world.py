@@ -20,7 +20,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from robot.body import Body  # noqa: E402
 from robot.scenario import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
-from scenarios.seeding import streams  # noqa: E402
+from scenarios.core.seeding import streams  # noqa: E402
 
 
 def measure(scenario_path: Path, seconds: float, seed: int) -> dict[str, float]:
@@ -53,9 +53,14 @@ def measure(scenario_path: Path, seconds: float, seed: int) -> dict[str, float]:
     total = clock() - start
     body.close()
     per_cycle = {k: v / cycles * 1e3 for k, v in cost.items()}
-    return {"build_ms": build * 1e3, "total_s": total, "rtf": cycles * world.clocks.decision_dt / total,
-            "cycles": cycles, **{f"{k}_ms": v for k, v in per_cycle.items()},
-            "physics_steps": world.clocks.physics_steps_per_decision}
+    return {
+        "build_ms": build * 1e3,
+        "total_s": total,
+        "rtf": cycles * world.clocks.decision_dt / total,
+        "cycles": cycles,
+        **{f"{k}_ms": v for k, v in per_cycle.items()},
+        "physics_steps": world.clocks.physics_steps_per_decision,
+    }
 
 
 def solver_sweep(iterations=(10, 15, 20, 30, 50), metres: float = 5.0) -> list[tuple[int, float, float]]:
@@ -66,8 +71,9 @@ def solver_sweep(iterations=(10, 15, 20, 30, 50), metres: float = 5.0) -> list[t
     from robot.body import BodyParams
     from robot.scenario import scenario_from_dict
 
-    scenario = scenario_from_dict({"name": "straight", "resources": {"random": {"E": 1}},
-                                   "robot": {"position": [-6.0, 0.0], "yaw_deg": 0.0}})
+    scenario = scenario_from_dict(
+        {"name": "straight", "resources": {"random": {"E": 1}}, "robot": {"position": [-6.0, 0.0], "yaw_deg": 0.0}}
+    )
     rows = []
     for n in iterations:
         with Body(scenario, scenario.layout(streams(0).layout), BodyParams(solver_iterations=n)) as body:
@@ -88,8 +94,11 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=60.0)
     parser.add_argument("--seed", type=int, default=3)
     parser.add_argument("--repeat", type=int, default=3, help="runs; the fastest is shown (shared machine)")
-    parser.add_argument("--solver-sweep", action="store_true",
-                        help="heading drift over 5 m and physics cost for 10 to 50 solver iterations")
+    parser.add_argument(
+        "--solver-sweep",
+        action="store_true",
+        help="heading drift over 5 m and physics cost for 10 to 50 solver iterations",
+    )
     args = parser.parse_args()
     if args.solver_sweep:
         print("| solver iterations | heading drift over 5 m | physics per 100 ms cycle |")
@@ -97,17 +106,19 @@ def main() -> int:
         for n, drift, ms in solver_sweep():
             print(f"| {n} | {drift:.2f} deg | {ms:.3f} ms |")
         return 0
-    r = min((measure(args.scenario, args.seconds, args.seed) for _ in range(args.repeat)),
-            key=lambda run: run["total_s"])
-    print(f"scenario {args.scenario.name}, seed {args.seed}: {args.seconds:g} simulated s, "
-          f"{r['cycles']} decision cycles of 100 ms, {r['physics_steps']} physics steps each "
-          f"(fastest of {args.repeat} runs)")
+    r = min(
+        (measure(args.scenario, args.seconds, args.seed) for _ in range(args.repeat)), key=lambda run: run["total_s"]
+    )
+    print(
+        f"scenario {args.scenario.name}, seed {args.seed}: {args.seconds:g} simulated s, "
+        f"{r['cycles']} decision cycles of 100 ms, {r['physics_steps']} physics steps each "
+        f"(fastest of {args.repeat} runs)"
+    )
     print(f"  world build          {r['build_ms']:8.2f} ms (once)")
     for part in ("physics", "camera", "vision", "rays"):
         print(f"  {part:<20} {r[part + '_ms']:8.3f} ms per cycle")
     senses = r["camera_ms"] + r["rays_ms"]
-    print(f"  camera + rays        {senses:8.3f} ms per cycle = {senses / r['physics_ms']:.2f} x physics "
-          f"(target <= 1)")
+    print(f"  camera + rays        {senses:8.3f} ms per cycle = {senses / r['physics_ms']:.2f} x physics (target <= 1)")
     print(f"  whole loop           {r['total_s'] * 1e3 / r['cycles']:8.3f} ms per cycle")
     print(f"  real-time factor     {r['rtf']:8.1f}")
     return 0

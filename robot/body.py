@@ -13,17 +13,32 @@ from .world import World
 class Body:
     """World + senses + metabolism built from a scenario and a resolved layout."""
 
-    def __init__(self, scenario: Scenario, layout: Layout, params: BodyParams | None = None,
-                 gui: bool = False, E: float | None = None, Ep: float | None = None):
+    def __init__(
+        self,
+        scenario: Scenario,
+        layout: Layout,
+        params: BodyParams | None = None,
+        gui: bool = False,
+        E: float | None = None,
+        Ep: float | None = None,
+    ):
         self.params = p = params or BodyParams()
         self.scenario, self.layout = scenario, layout
-        self.world = World(scenario, layout, p.clocks, p.drive, gui=gui, solver_iterations=p.solver_iterations,
-                           render_walls=p.render_walls)
+        self.world = World(
+            scenario,
+            layout,
+            p.clocks,
+            p.drive,
+            gui=gui,
+            solver_iterations=p.solver_iterations,
+            render_walls=p.render_walls,
+        )
         try:  # the world's client is freed on every failure (a bad start state, the senses)
             self.senses = Senses(self.world, p.senses)
             start = scenario.robot
-            self.metabolism = Metabolism(scenario.metabolism, start.E if E is None else E,
-                                         start.Ep if Ep is None else Ep)
+            self.metabolism = Metabolism(
+                scenario.metabolism, start.E if E is None else E, start.Ep if Ep is None else Ep
+            )
         except BaseException:
             self.world.close()
             raise
@@ -67,7 +82,7 @@ class Body:
     def close(self) -> None:
         self.world.close()
 
-    def __enter__(self) -> "Body":
+    def __enter__(self) -> Body:
         return self
 
     def __exit__(self, *exc) -> None:

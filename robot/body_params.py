@@ -18,7 +18,6 @@ from .clocks import Clocks
 from .on_resource import ON_WIDTH_DEG
 from .params import ParameterError, Params, param
 
-
 #: The drive models (`DriveParams.model`): the wheeled Bullet multibody, and Stage's kinematic position model.
 DRIVE_MODELS = ("dynamic", "kinematic")
 #: The values only the kinematic drive reads (left out of the plain data of a dynamic one).
@@ -39,24 +38,38 @@ class DriveParams(Params):
 
     group = "drive"
 
-    model: str = param("dynamic", choices=DRIVE_MODELS, source="ours",
-                       doc="dynamic: wheels, friction and a solver (robot/drive.py); kinematic: Stage's position "
-                           "model, exact arcs and stalls (robot/kinematic.py)")
+    model: str = param(
+        "dynamic",
+        choices=DRIVE_MODELS,
+        source="ours",
+        doc="dynamic: wheels, friction and a solver (robot/drive.py); kinematic: Stage's position "
+        "model, exact arcs and stalls (robot/kinematic.py)",
+    )
 
     wheel_radius: float = param(0.0975, gt=0, le=1, source="pioneer", doc="m, as in urdf/pioneer.urdf")
     track: float = param(0.33, gt=0, le=2, source="pioneer", doc="m, wheel separation")
     max_wheel_torque: float = param(20.0, gt=0, le=1000, source="ours", doc="N m per wheel motor")
-    max_speed: float = param(1.0, gt=0, le=5, source="pioneer",
-                             doc="m/s at the tyre; the Pioneer 2-DX tops at about 1.2 m/s")
+    max_speed: float = param(
+        1.0, gt=0, le=5, source="pioneer", doc="m/s at the tyre; the Pioneer 2-DX tops at about 1.2 m/s"
+    )
     tyre_friction: float = param(1.0, ge=0, le=10, source="ours", doc="lateral friction of the tyres")
-    castor_friction: float = param(0.0, ge=0, le=10, source="ours",
-                                   doc="a swivel castor resists nothing sideways")
-    max_accel: float = param(2.75, gt=0, le=100, source="measured",
-                             doc="m/s^2, kinematic drive: the wheeled body's traction-limited response from rest "
-                                 "(0.055 m/s per 20 ms step); Stage has no limit, a Pioneer's firmware 0.3")
-    max_turn_accel: float = param(26.5, gt=0, le=1000, source="measured",
-                                  doc="rad/s^2, kinematic drive: the wheeled body's response from rest (0.53 rad/s "
-                                      "per 20 ms step); Stage has no limit, a Pioneer's firmware 1.75 (100 deg/s^2)")
+    castor_friction: float = param(0.0, ge=0, le=10, source="ours", doc="a swivel castor resists nothing sideways")
+    max_accel: float = param(
+        2.75,
+        gt=0,
+        le=100,
+        source="measured",
+        doc="m/s^2, kinematic drive: the wheeled body's traction-limited response from rest "
+        "(0.055 m/s per 20 ms step); Stage has no limit, a Pioneer's firmware 0.3",
+    )
+    max_turn_accel: float = param(
+        26.5,
+        gt=0,
+        le=1000,
+        source="measured",
+        doc="rad/s^2, kinematic drive: the wheeled body's response from rest (0.53 rad/s "
+        "per 20 ms step); Stage has no limit, a Pioneer's firmware 1.75 (100 deg/s^2)",
+    )
 
     def plain_omitted(self) -> frozenset[str]:
         return KINEMATIC_ONLY if self.model == "dynamic" else frozenset()
@@ -99,8 +112,13 @@ class VisionParams(Params):
     group = "vision"
 
     on_width_deg: float = param(ON_WIDTH_DEG, source="2008", init=False, doc="degrees: a blob this wide is 'on'")
-    min_blob_px: int = param(1, ge=1, le=10_000, source="measured",
-                             doc="smallest blob, px; a 50 cm resource at the far corner is about 2 columns wide")
+    min_blob_px: int = param(
+        1,
+        ge=1,
+        le=10_000,
+        source="measured",
+        doc="smallest blob, px; a 50 cm resource at the far corner is about 2 columns wide",
+    )
 
 
 @dataclass(frozen=True)
@@ -111,7 +129,9 @@ class RangeParams(Params):
 
     n_rays: int = param(16, ge=4, le=1024, source="2008", doc="a ring of 16 sonars; a multiple of 4")
     max_range: float = param(5.0, gt=0, le=100, source="2008", doc="m")
-    height: float = param(0.24, gt=0, le=1, source="ours", doc="m above the floor: above the wheels, inside the body box")
+    height: float = param(
+        0.24, gt=0, le=1, source="ours", doc="m above the floor: above the wheels, inside the body box"
+    )
 
     def _check(self) -> None:
         if self.n_rays % 4:
@@ -142,7 +162,11 @@ class BodyParams(Params):
     clocks: Clocks = param(Clocks, source="ours")
     drive: DriveParams = param(DriveParams, source="ours")
     senses: SensesParams = param(SensesParams, source="ours")
-    solver_iterations: int = param(30, ge=1, le=1000, source="measured",
-                                   doc="Bullet's solver iterations (its default 50); docs/speed.md")
-    render_walls: bool = param(False, source="ours",
-                               doc="draw the walls in the camera image (robot/world.py: a speed choice that hides nothing)")
+    solver_iterations: int = param(
+        30, ge=1, le=1000, source="measured", doc="Bullet's solver iterations (its default 50); docs/speed.md"
+    )
+    render_walls: bool = param(
+        False,
+        source="ours",
+        doc="draw the walls in the camera image (robot/world.py: a speed choice that hides nothing)",
+    )

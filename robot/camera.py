@@ -8,10 +8,10 @@ columns at 21 m) for a tenth of a millisecond (see benchmarks/bench_world.py).
 
 from __future__ import annotations
 
-
 import numpy as np
-from .bullet import pb
+
 from .body_params import CameraParams
+from .bullet import pb
 
 
 class Camera:
@@ -20,8 +20,9 @@ class Camera:
     def __init__(self, client: int, params: CameraParams | None = None):
         self.client = client
         self.params = p = params or CameraParams()
-        self._projection = pb.computeProjectionMatrixFOV(p.vfov_deg, p.width / p.height, p.near, p.far,
-                                                         physicsClientId=client)
+        self._projection = pb.computeProjectionMatrixFOV(
+            p.vfov_deg, p.width / p.height, p.near, p.far, physicsClientId=client
+        )
 
     def render(self, position, orientation, width: int | None = None, height: int | None = None) -> np.ndarray:
         """Image seen from ``position`` looking along the +x axis of ``orientation``.
@@ -39,10 +40,17 @@ class Camera:
         projection = self._projection
         if (w, h) != (p.width, p.height):
             shape = CameraParams(w, h, p.hfov_deg, p.near, p.far)
-            projection = pb.computeProjectionMatrixFOV(shape.vfov_deg, w / h, p.near, p.far,
-                                                       physicsClientId=self.client)
-        _, _, rgba, _, _ = pb.getCameraImage(w, h, view, projection, shadow=0,
-                                             renderer=pb.ER_TINY_RENDERER,
-                                             flags=pb.ER_NO_SEGMENTATION_MASK,
-                                             physicsClientId=self.client)
+            projection = pb.computeProjectionMatrixFOV(
+                shape.vfov_deg, w / h, p.near, p.far, physicsClientId=self.client
+            )
+        _, _, rgba, _, _ = pb.getCameraImage(
+            w,
+            h,
+            view,
+            projection,
+            shadow=0,
+            renderer=pb.ER_TINY_RENDERER,
+            flags=pb.ER_NO_SEGMENTATION_MASK,
+            physicsClientId=self.client,
+        )
         return np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3]

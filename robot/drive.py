@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import math
 
-from .bullet import pb
-from .body_params import DriveParams
-
 from urdf import PIONEER_URDF
+
+from .body_params import DriveParams
+from .bullet import pb
 
 LEFT_WHEEL, RIGHT_WHEEL, CASTOR, CAMERA_LINK = 0, 1, 2, 3
 
@@ -43,17 +43,27 @@ def axle_pose(client: int, body: int, com_offset) -> tuple[float, float, float]:
 class DifferentialDrive:
     """The robot body in one PyBullet client (never the implicit default client)."""
 
-    def __init__(self, client: int, position: tuple[float, float], yaw: float,
-                 params: DriveParams | None = None):
+    def __init__(self, client: int, position: tuple[float, float], yaw: float, params: DriveParams | None = None):
         self.client = client
         self.params = p = params or DriveParams()
         orn = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
-        self.body = pb.loadURDF(str(PIONEER_URDF), (position[0], position[1], p.wheel_radius), orn,
-                                flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client)
+        self.body = pb.loadURDF(
+            str(PIONEER_URDF),
+            (position[0], position[1], p.wheel_radius),
+            orn,
+            flags=pb.URDF_USE_INERTIA_FROM_FILE,
+            physicsClientId=client,
+        )
         for wheel in (LEFT_WHEEL, RIGHT_WHEEL):
             pb.changeDynamics(self.body, wheel, lateralFriction=p.tyre_friction, physicsClientId=client)
-        pb.changeDynamics(self.body, CASTOR, lateralFriction=p.castor_friction, rollingFriction=0.0,
-                          spinningFriction=0.0, physicsClientId=client)
+        pb.changeDynamics(
+            self.body,
+            CASTOR,
+            lateralFriction=p.castor_friction,
+            rollingFriction=0.0,
+            spinningFriction=0.0,
+            physicsClientId=client,
+        )
         # PyBullet reports the base's centre of mass; keep the offset to recover the link frame.
         self._com_offset = pb.getDynamicsInfo(self.body, -1, physicsClientId=client)[3]
         self.command = (0.0, 0.0)
@@ -65,10 +75,14 @@ class DifferentialDrive:
         p = self.params
         left, right = wheel_speeds(v, omega, p)
         self.command = (v, omega)
-        pb.setJointMotorControlArray(self.body, (LEFT_WHEEL, RIGHT_WHEEL), pb.VELOCITY_CONTROL,
-                                     targetVelocities=(left / p.wheel_radius, right / p.wheel_radius),
-                                     forces=(p.max_wheel_torque, p.max_wheel_torque),
-                                     physicsClientId=self.client)
+        pb.setJointMotorControlArray(
+            self.body,
+            (LEFT_WHEEL, RIGHT_WHEEL),
+            pb.VELOCITY_CONTROL,
+            targetVelocities=(left / p.wheel_radius, right / p.wheel_radius),
+            forces=(p.max_wheel_torque, p.max_wheel_torque),
+            physicsClientId=self.client,
+        )
 
     def advance(self, steps: int, dt: float) -> None:
         """``steps`` physics steps (Bullet's, of its fixed ``dt``: the only moving body is this one)."""
@@ -87,6 +101,5 @@ class DifferentialDrive:
 
     def camera_pose(self) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
         """World position and orientation of the camera mount (optical axis along its +x)."""
-        state = pb.getLinkState(self.body, CAMERA_LINK, computeForwardKinematics=True,
-                                physicsClientId=self.client)
+        state = pb.getLinkState(self.body, CAMERA_LINK, computeForwardKinematics=True, physicsClientId=self.client)
         return state[4], state[5]

@@ -16,8 +16,8 @@ from __future__ import annotations
 import math
 import os
 import tempfile
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Iterable, Sequence
 
 import cv2
 import numpy as np
@@ -26,13 +26,26 @@ from .camera import CameraParams
 from .scenario import Layout, Scenario
 
 # BGR colours for OpenCV drawing
-_BGR = {"E": (40, 40, 230), "Ep": (230, 60, 40), "wall": (110, 110, 110), "obstacle": (80, 100, 120),
-        "floor": (245, 245, 245), "robot": (40, 40, 40), "trail": (170, 170, 60), "fov": (200, 200, 200)}
+_BGR = {
+    "E": (40, 40, 230),
+    "Ep": (230, 60, 40),
+    "wall": (110, 110, 110),
+    "obstacle": (80, 100, 120),
+    "floor": (245, 245, 245),
+    "robot": (40, 40, 40),
+    "trail": (170, 170, 60),
+    "fov": (200, 200, 200),
+}
 
 
-def overhead_image(scenario: Scenario, layout: Layout, pose: tuple[float, float, float],
-                   trail: Sequence[tuple[float, float]] | None = None, px_per_m: float = 40.0,
-                   hfov_deg: float | None = None) -> np.ndarray:
+def overhead_image(
+    scenario: Scenario,
+    layout: Layout,
+    pose: tuple[float, float, float],
+    trail: Sequence[tuple[float, float]] | None = None,
+    px_per_m: float = 40.0,
+    hfov_deg: float | None = None,
+) -> np.ndarray:
     """A top-down RGB image of the arena with the robot at ``pose`` = (x, y, yaw); the cone
     drawn is ``hfov_deg`` wide (default: the camera's, `robot.camera.CameraParams`)."""
     if hfov_deg is None:
@@ -52,8 +65,10 @@ def overhead_image(scenario: Scenario, layout: Layout, pose: tuple[float, float,
     for o in scenario.obstacles:
         c, s = math.cos(math.radians(o.yaw_deg)), math.sin(math.radians(o.yaw_deg))
         hx, hy = o.size[0] / 2, o.size[1] / 2
-        corners = [(o.position[0] + c * dx - s * dy, o.position[1] + s * dx + c * dy)
-                   for dx, dy in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))]
+        corners = [
+            (o.position[0] + c * dx - s * dy, o.position[1] + s * dx + c * dy)
+            for dx, dy in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))
+        ]
         cv2.fillPoly(img, [np.array([px(*p) for p in corners], dtype=np.int32)], _BGR["obstacle"])
     half = scenario.resources.size / 2
     for r in layout.resources:
@@ -62,12 +77,14 @@ def overhead_image(scenario: Scenario, layout: Layout, pose: tuple[float, float,
     x, y, yaw = pose
     fov = math.radians(hfov_deg) / 2
     reach = 2.0
-    cone = [px(x, y), px(x + reach * math.cos(yaw + fov), y + reach * math.sin(yaw + fov)),
-            px(x + reach * math.cos(yaw - fov), y + reach * math.sin(yaw - fov))]
+    cone = [
+        px(x, y),
+        px(x + reach * math.cos(yaw + fov), y + reach * math.sin(yaw + fov)),
+        px(x + reach * math.cos(yaw - fov), y + reach * math.sin(yaw - fov)),
+    ]
     cv2.polylines(img, [np.array(cone, dtype=np.int32)], True, _BGR["fov"], 1, cv2.LINE_AA)
     if trail is not None and len(trail) > 1:
-        cv2.polylines(img, [np.array([px(*p) for p in trail], dtype=np.int32)], False, _BGR["trail"], 1,
-                      cv2.LINE_AA)
+        cv2.polylines(img, [np.array([px(*p) for p in trail], dtype=np.int32)], False, _BGR["trail"], 1, cv2.LINE_AA)
     radius = max(2, int(round(0.25 * px_per_m)))
     cv2.circle(img, px(x, y), radius, _BGR["robot"], -1, cv2.LINE_AA)
     nose = px(x + 0.45 * math.cos(yaw), y + 0.45 * math.sin(yaw))
@@ -107,8 +124,15 @@ class FrameWriter:
     ``ffmpeg -i DIR/overhead_%05d.png video.mp4`` turns a dump into a video.
     """
 
-    def __init__(self, out_dir: str | Path, scenario: Scenario, layout: Layout, enlarge_by: int = 8,
-                 px_per_m: float = 40.0, hfov_deg: float | None = None):
+    def __init__(
+        self,
+        out_dir: str | Path,
+        scenario: Scenario,
+        layout: Layout,
+        enlarge_by: int = 8,
+        px_per_m: float = 40.0,
+        hfov_deg: float | None = None,
+    ):
         self.out_dir = Path(out_dir)
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self.scenario, self.layout = scenario, layout
@@ -117,14 +141,18 @@ class FrameWriter:
         self.index = 0
         self.trail: list[tuple[float, float]] = []
 
-    def write(self, camera_rgb: np.ndarray, pose: tuple[float, float, float],
-              extra: Iterable[tuple[str, np.ndarray]] = ()) -> list[Path]:
+    def write(
+        self, camera_rgb: np.ndarray, pose: tuple[float, float, float], extra: Iterable[tuple[str, np.ndarray]] = ()
+    ) -> list[Path]:
         self.trail.append((pose[0], pose[1]))
         i = self.index
-        paths = [write_png(self.out_dir / f"camera_{i:05d}.png", enlarge(camera_rgb, self.enlarge_by)),
-                 write_png(self.out_dir / f"overhead_{i:05d}.png",
-                           overhead_image(self.scenario, self.layout, pose, self.trail, self.px_per_m,
-                                          self.hfov_deg))]
+        paths = [
+            write_png(self.out_dir / f"camera_{i:05d}.png", enlarge(camera_rgb, self.enlarge_by)),
+            write_png(
+                self.out_dir / f"overhead_{i:05d}.png",
+                overhead_image(self.scenario, self.layout, pose, self.trail, self.px_per_m, self.hfov_deg),
+            ),
+        ]
         paths += [write_png(self.out_dir / f"{name}_{i:05d}.png", rgb) for name, rgb in extra]
         self.index += 1
         return paths

@@ -25,8 +25,8 @@ frame's +x and the image's up along its +z, as `robot.camera.Camera.render` uses
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 #: metres added to every side of each resource box, and to the near and far distances
 MARGIN_M = 0.05
@@ -42,13 +42,16 @@ class Boxes:
     half: tuple[float, float, float]
 
 
-def resource_boxes(centres: Sequence[tuple[float, float]], size: float, height: float,
-                   margin: float = MARGIN_M) -> Boxes:
+def resource_boxes(
+    centres: Sequence[tuple[float, float]], size: float, height: float, margin: float = MARGIN_M
+) -> Boxes:
     """The upright square boxes of side ``size`` standing on the floor (z from 0 to
     ``height``) at ``centres`` (as `robot.world` builds the resources, unrotated), each
     grown by ``margin`` on every side."""
-    return Boxes(tuple((float(x), float(y), height / 2.0) for x, y in centres),
-                 (size / 2.0 + margin, size / 2.0 + margin, height / 2.0 + margin))
+    return Boxes(
+        tuple((float(x), float(y), height / 2.0) for x, y in centres),
+        (size / 2.0 + margin, size / 2.0 + margin, height / 2.0 + margin),
+    )
 
 
 class ViewFrustum:
@@ -59,8 +62,10 @@ class ViewFrustum:
         a = math.radians(camera.hfov_deg / 2.0 + margin_deg)
         v = math.radians(camera.vfov_deg / 2.0 + margin_deg)
         if not (a < math.pi / 2 and v < math.pi / 2):
-            raise ValueError(f"frustum: a half field of view plus the margin must stay below 90 degrees "
-                             f"(got {math.degrees(a):g} and {math.degrees(v):g})")
+            raise ValueError(
+                f"frustum: a half field of view plus the margin must stay below 90 degrees "
+                f"(got {math.degrees(a):g} and {math.degrees(v):g})"
+            )
         self._sin_h, self._cos_h, self._sin_v, self._cos_v = math.sin(a), math.cos(a), math.sin(v), math.cos(v)
         self._near = camera.near - margin_m  # a point is outside when it is nearer than this ...
         self._far = camera.far + margin_m  # ... or farther along the optical axis than this
@@ -77,19 +82,20 @@ class ViewFrustum:
         fp = fx * px + fy * py + fz * pz
         lp = lx * px + ly * py + lz * pz
         up = ux * px + uy * py + uz * pz
-        return [(-sh * fx + ch * lx, -sh * fy + ch * ly, -sh * fz + ch * lz, sh * fp - ch * lp),  # left
-                (-sh * fx - ch * lx, -sh * fy - ch * ly, -sh * fz - ch * lz, sh * fp + ch * lp),  # right
-                (-fx, -fy, -fz, fp + self._near),  # near: f . (p' - p) < near
-                (fx, fy, fz, -fp - self._far),  # far: f . (p' - p) > far
-                (-sv * fx + cv * ux, -sv * fy + cv * uy, -sv * fz + cv * uz, sv * fp - cv * up),  # top
-                (-sv * fx - cv * ux, -sv * fy - cv * uy, -sv * fz - cv * uz, sv * fp + cv * up)]  # bottom
+        return [
+            (-sh * fx + ch * lx, -sh * fy + ch * ly, -sh * fz + ch * lz, sh * fp - ch * lp),  # left
+            (-sh * fx - ch * lx, -sh * fy - ch * ly, -sh * fz - ch * lz, sh * fp + ch * lp),  # right
+            (-fx, -fy, -fz, fp + self._near),  # near: f . (p' - p) < near
+            (fx, fy, fz, -fp - self._far),  # far: f . (p' - p) > far
+            (-sv * fx + cv * ux, -sv * fy + cv * uy, -sv * fz + cv * uz, sv * fp - cv * up),  # top
+            (-sv * fx - cv * ux, -sv * fy - cv * uy, -sv * fz - cv * uz, sv * fp + cv * up),
+        ]  # bottom
 
     def outside(self, position: Sequence[float], orientation: Sequence[float], boxes: Boxes) -> list[bool]:
         """Per box: True when the whole box lies outside one plane of the frustum of a
         camera at ``position`` with ``orientation`` (so no pixel can show it)."""
         planes = self._box_planes(position, orientation, boxes.half)
-        return [any(nx * cx + ny * cy + nz * cz + d > 0.0 for nx, ny, nz, d in planes)
-                for cx, cy, cz in boxes.centres]
+        return [any(nx * cx + ny * cy + nz * cz + d > 0.0 for nx, ny, nz, d in planes) for cx, cy, cz in boxes.centres]
 
     def may_see(self, position: Sequence[float], orientation: Sequence[float], boxes: Boxes) -> bool:
         """False only when no box can cover a pixel of the image."""
@@ -106,12 +112,19 @@ class ViewFrustum:
         """The planes with ``d`` lowered by each normal's reach over a box of ``half``
         extents: a box centred at c lies outside when n . c + d > 0 (all its corners do)."""
         hx, hy, hz = half
-        return [(nx, ny, nz, d - (abs(nx) * hx + abs(ny) * hy + abs(nz) * hz))
-                for nx, ny, nz, d in self.planes(position, orientation)]
+        return [
+            (nx, ny, nz, d - (abs(nx) * hx + abs(ny) * hy + abs(nz) * hz))
+            for nx, ny, nz, d in self.planes(position, orientation)
+        ]
 
 
-def body_out_of_view(frustum: ViewFrustum, position: Sequence[float], orientation: Sequence[float],
-                     links: Sequence[tuple[Sequence[float], Sequence[float]]], margin: float = 0.01) -> bool:
+def body_out_of_view(
+    frustum: ViewFrustum,
+    position: Sequence[float],
+    orientation: Sequence[float],
+    links: Sequence[tuple[Sequence[float], Sequence[float]]],
+    margin: float = 0.01,
+) -> bool:
     """Whether no link of the camera's own robot can cover a pixel: each link's box (``links``:
     (lower, upper) corners in the world, grown by ``margin``) lies outside one plane of the
     frustum of the camera at ``position`` and ``orientation``. The camera is fixed to the
@@ -123,4 +136,3 @@ def body_out_of_view(frustum: ViewFrustum, position: Sequence[float], orientatio
         if not frustum.outside(position, orientation, Boxes((centre,), half))[0]:
             return False
     return True
-

@@ -41,11 +41,11 @@ from __future__ import annotations
 
 import math
 
-from .bullet import pb
-from .body_params import DriveParams
-from .drive import CAMERA_LINK, LEFT_WHEEL, RIGHT_WHEEL, axle_pose, wheel_speeds
-
 from urdf import PIONEER_URDF
+
+from .body_params import DriveParams
+from .bullet import pb
+from .drive import CAMERA_LINK, LEFT_WHEEL, RIGHT_WHEEL, axle_pose, wheel_speeds
 
 #: m added around the robot's reach in the bounding-box query (Bullet's boxes carry margins of their own)
 QUERY_MARGIN = 0.02
@@ -67,13 +67,19 @@ class KinematicDrive:
     as `robot.drive.DifferentialDrive`: `set_velocity`, `pose`, `velocity`, `camera_pose`,
     `advance`; and ``stalled``: whether the last `advance` refused a move."""
 
-    def __init__(self, client: int, position: tuple[float, float], yaw: float, params: DriveParams | None = None,
-                 floor: int = -1):
+    def __init__(
+        self, client: int, position: tuple[float, float], yaw: float, params: DriveParams | None = None, floor: int = -1
+    ):
         self.client = client
         self.params = p = params or DriveParams()
         # loaded facing +x, where the links' bounding boxes give the robot's reach; then placed
-        self.body = pb.loadURDF(str(PIONEER_URDF), (position[0], position[1], p.wheel_radius), (0.0, 0.0, 0.0, 1.0),
-                                flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client)
+        self.body = pb.loadURDF(
+            str(PIONEER_URDF),
+            (position[0], position[1], p.wheel_radius),
+            (0.0, 0.0, 0.0, 1.0),
+            flags=pb.URDF_USE_INERTIA_FROM_FILE,
+            physicsClientId=client,
+        )
         # Bullet places the base by its centre of mass; the pose here is the axle midpoint (the link frame).
         self._com_offset = pb.getDynamicsInfo(self.body, -1, physicsClientId=client)[3]
         self._reach = self._measure_reach()
@@ -121,8 +127,11 @@ class KinematicDrive:
         ox, oy, oz = self._com_offset
         c, s = math.cos(yaw), math.sin(yaw)
         pb.resetBasePositionAndOrientation(
-            self.body, (x + c * ox - s * oy, y + s * ox + c * oy, self.params.wheel_radius + oz),
-            (0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)), physicsClientId=self.client)
+            self.body,
+            (x + c * ox - s * oy, y + s * ox + c * oy, self.params.wheel_radius + oz),
+            (0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)),
+            physicsClientId=self.client,
+        )
 
     def set_velocity(self, v: float, omega: float) -> None:
         """Command a forward speed ``v`` (m/s) and a turn rate ``omega`` (rad/s, left positive)."""
@@ -160,7 +169,7 @@ class KinematicDrive:
             self._place(self.x, self.y, self.yaw)
             return
         for _ in range(steps):  # something is within reach: every pose is checked before it is taken
-            (x, y, yaw, v, w), = self._free_poses(1, dt, dv, dw)  # the next step from where it is now
+            ((x, y, yaw, v, w),) = self._free_poses(1, dt, dv, dw)  # the next step from where it is now
             self._place(x, y, yaw)
             if self._overlaps(blockers):
                 self._place(self.x, self.y, self.yaw)
@@ -170,7 +179,9 @@ class KinematicDrive:
                 self.x, self.y, self.yaw, self.v, self.omega = x, y, yaw, v, w
                 self._roll([(x, y, yaw, v, w)], dt)
 
-    def _free_poses(self, steps: int, dt: float, dv: float, dw: float) -> list[tuple[float, float, float, float, float]]:
+    def _free_poses(
+        self, steps: int, dt: float, dv: float, dw: float
+    ) -> list[tuple[float, float, float, float, float]]:
         """The cycle's (x, y, yaw, v, omega) after each step from the present state if nothing
         is in the way (module docstring, steps 1-3): the ramp, `drive.wheel_speeds` and `arc`
         written out in one loop, the same operations in the same order (the same bits; the
@@ -208,13 +219,16 @@ class KinematicDrive:
         ys = [self.y, *(q[1] for q in poses)]
         r = self._reach + QUERY_MARGIN
         x0, y0, x1, y1 = min(xs) - r, min(ys) - r, max(xs) + r, max(ys) + r
-        return {body for body, bx0, by0, bx1, by1 in self._blockers
-                if bx0 <= x1 and x0 <= bx1 and by0 <= y1 and y0 <= by1}
+        return {
+            body for body, bx0, by0, bx1, by1 in self._blockers if bx0 <= x1 and x0 <= bx1 and by0 <= y1 and y0 <= by1
+        }
 
     def _within(self, other: int, distance: float) -> bool:
         """Whether ``other`` is nearer than ``distance`` to the robot where it is placed now."""
-        return any(point[8] < distance
-                   for point in pb.getClosestPoints(self.body, other, distance, physicsClientId=self.client))
+        return any(
+            point[8] < distance
+            for point in pb.getClosestPoints(self.body, other, distance, physicsClientId=self.client)
+        )
 
     def _overlaps(self, blockers: set[int]) -> bool:
         """Whether the robot, where it is placed now, overlaps any of ``blockers``."""
@@ -236,5 +250,6 @@ class KinematicDrive:
         if not self.drawn:
             return
         # lists: PyBullet 3.2.7 crashes on tuples here
-        pb.resetJointStatesMultiDof(self.body, [LEFT_WHEEL, RIGHT_WHEEL], [[angles[0]], [angles[1]]],
-                                    physicsClientId=self.client)
+        pb.resetJointStatesMultiDof(
+            self.body, [LEFT_WHEEL, RIGHT_WHEEL], [[angles[0]], [angles[1]]], physicsClientId=self.client
+        )

@@ -30,8 +30,9 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, fields
-from typing import Any, ClassVar, Iterator, Mapping, Optional, Sequence
+from typing import Any, ClassVar
 
 from .errors import quote
 
@@ -57,7 +58,7 @@ class ParameterError(ValueError):
     message that already says where (a file that cannot be read, for instance).
     """
 
-    def __init__(self, detail: str, key: Optional[str] = None, root: str = ""):
+    def __init__(self, detail: str, key: str | None = None, root: str = ""):
         self.detail, self.key, self.root = detail, key, root
         super().__init__(detail if key is None else f"{self.path}: {detail}")
 
@@ -66,7 +67,7 @@ class ParameterError(ValueError):
         """The dotted key of the refused value ("" for a free-form message)."""
         return join(self.root, self.key or "")
 
-    def with_root(self, root: str) -> "ParameterError":
+    def with_root(self, root: str) -> ParameterError:
         """The same error for the group found at ``root`` (e.g. ``body.drive``)."""
         return self if self.key is None else ParameterError(self.detail, self.key, root)
 
@@ -94,8 +95,15 @@ def finite_number(value: Any, key: str, root: str = "") -> float:
 
 def described(value: Any) -> str:
     """What a YAML value is, in words, with the (cut) value: "a mapping {...}", "nothing (null)"."""
-    kind = {dict: "a mapping", list: "a list", str: "a string", type(None): "nothing (null)",
-            bool: "a bool", int: "a number", float: "a number"}.get(type(value), type(value).__name__)
+    kind = {
+        dict: "a mapping",
+        list: "a list",
+        str: "a string",
+        type(None): "nothing (null)",
+        bool: "a bool",
+        int: "a number",
+        float: "a number",
+    }.get(type(value), type(value).__name__)
     return kind if value is None else f"{kind} {quote(value)}"
 
 
@@ -107,15 +115,15 @@ class Spec:
     default: Any
     source: str
     doc: str = ""
-    ge: Optional[float] = None
-    gt: Optional[float] = None
-    le: Optional[float] = None
-    lt: Optional[float] = None
-    choices: Optional[tuple[str, ...]] = None
-    channels: Optional[tuple[str, ...]] = None
-    table: Optional[str] = None  # the context field whose ``.names`` the channels follow (else ``channels``)
+    ge: float | None = None
+    gt: float | None = None
+    le: float | None = None
+    lt: float | None = None
+    choices: tuple[str, ...] | None = None
+    channels: tuple[str, ...] | None = None
+    table: str | None = None  # the context field whose ``.names`` the channels follow (else ``channels``)
 
-    def names(self, owner: Any = None) -> Optional[tuple[str, ...]]:
+    def names(self, owner: Any = None) -> tuple[str, ...] | None:
         """The channel names of a per-channel value: those of ``owner``'s channel table when
         the value follows one, else the declared ``channels``."""
         if self.table is not None and owner is not None:
@@ -148,36 +156,56 @@ class Spec:
         return "an integer" if self.kind is int else "a finite number"
 
     def _within(self, x: float) -> bool:
-        return ((self.ge is None or x >= self.ge) and (self.gt is None or x > self.gt)
-                and (self.le is None or x <= self.le) and (self.lt is None or x < self.lt))
+        return (
+            (self.ge is None or x >= self.ge)
+            and (self.gt is None or x > self.gt)
+            and (self.le is None or x <= self.le)
+            and (self.lt is None or x < self.lt)
+        )
 
-    def check(self, value: Any, key: str, names: Optional[Sequence[str]] = None) -> Any:
+    def check(self, value: Any, key: str, names: Sequence[str] | None = None) -> Any:
         """``value`` normalised (ints to float for a float field, lists to tuples), or ParameterError.
         ``names``: the channel names of a per-channel value (default: the declared ones)."""
         if self.channels is not None:
             names = self.channels if names is None else tuple(names)
             if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__") or len(value) != len(names):
-                raise ParameterError(f"must hold {len(names)} numbers, one per channel "
-                                     f"({', '.join(names)}), got {quote(value)}", key)
+                raise ParameterError(
+                    f"must hold {len(names)} numbers, one per channel ({', '.join(names)}), got {quote(value)}", key
+                )
             scalar = dataclasses.replace(self, kind=float, channels=None, table=None)
-            return tuple(scalar.check(v.item() if hasattr(v, "item") else v, f"{key}.{name}")
-                         for name, v in zip(names, value))
+            return tuple(
+                scalar.check(v.item() if hasattr(v, "item") else v, f"{key}.{name}") for name, v in zip(names, value)
+            )
         if self.nested:
             if not isinstance(value, self.kind):
                 raise ParameterError(f"must be a {self.kind.__name__}, got {quote(value)}", key)
             return value
-        ok = {bool: lambda v: isinstance(v, bool),
-              str: lambda v: isinstance(v, str) and v in (self.choices or ()),
-              int: lambda v: isinstance(v, numbers.Integral) and is_real(v) and self._within(v),
-              float: lambda v: is_real(v) and math.isfinite(v) and self._within(v)}[self.kind]
+        ok = {
+            bool: lambda v: isinstance(v, bool),
+            str: lambda v: isinstance(v, str) and v in (self.choices or ()),
+            int: lambda v: isinstance(v, numbers.Integral) and is_real(v) and self._within(v),
+            float: lambda v: is_real(v) and math.isfinite(v) and self._within(v),
+        }[self.kind]
         if not ok(value):
             raise ParameterError(f"must be {self.allowed()}, got {quote(value)}", key)
         return self.kind(value)
 
 
-def param(default: Any = dataclasses.MISSING, *, source: str, doc: str = "", kind: Any = None,
-          ge=None, gt=None, le=None, lt=None, choices=None, channels=None, table: Optional[str] = None,
-          init: bool = True):
+def param(
+    default: Any = dataclasses.MISSING,
+    *,
+    source: str,
+    doc: str = "",
+    kind: Any = None,
+    ge=None,
+    gt=None,
+    le=None,
+    lt=None,
+    choices=None,
+    channels=None,
+    table: str | None = None,
+    init: bool = True,
+):
     """Declare one value of a :class:`Params` dataclass (a ``dataclasses.field``).
 
     default: the value (omitted when a data file gives it; a Params subclass for a nested
@@ -196,14 +224,32 @@ def param(default: Any = dataclasses.MISSING, *, source: str, doc: str = "", kin
     else:
         factory = dataclasses.MISSING
         if kind is None:
-            kind = (str if choices is not None else tuple if channels is not None
-                    else float if default is dataclasses.MISSING else type(default))
+            kind = (
+                str
+                if choices is not None
+                else tuple
+                if channels is not None
+                else float
+                if default is dataclasses.MISSING
+                else type(default)
+            )
     if channels is not None:
         kind = tuple
     if kind not in (float, int, bool, str, tuple) and not (isinstance(kind, type) and issubclass(kind, Params)):
         raise TypeError(f"cannot declare a parameter of kind {kind!r}")
-    spec = Spec(kind, default if factory is dataclasses.MISSING else factory, source, doc, ge, gt, le, lt,
-                None if choices is None else tuple(choices), None if channels is None else tuple(channels), table)
+    spec = Spec(
+        kind,
+        default if factory is dataclasses.MISSING else factory,
+        source,
+        doc,
+        ge,
+        gt,
+        le,
+        lt,
+        None if choices is None else tuple(choices),
+        None if channels is None else tuple(channels),
+        table,
+    )
     return dataclasses.field(default=default, default_factory=factory, init=init, metadata={_SPEC: spec})
 
 
@@ -214,7 +260,7 @@ def context(default: Any, doc: str = ""):
     return dataclasses.field(default=default, repr=False, metadata={_CONTEXT: doc})
 
 
-def spec_of(field: dataclasses.Field) -> Optional[Spec]:
+def spec_of(field: dataclasses.Field) -> Spec | None:
     return field.metadata.get(_SPEC)
 
 
@@ -249,7 +295,7 @@ class Params:
         """Cross-field rules of the subclass (none by default)."""
 
     def plain_omitted(self) -> frozenset[str]:
-        """Fields left out of this group's plain data (`scenarios.fingerprint.plain`: the
+        """Fields left out of this group's plain data (`scenarios.store.fingerprint.plain`: the
         fingerprints and the records) because they cannot change a result as set. A value
         added after results were committed is left out while it is inert, so that those
         results keep their fingerprints (`robot.body_params.DriveParams`). None by default."""
@@ -261,8 +307,15 @@ class Params:
         return [f.name for f in fields(cls) if f.init and not is_context(f)]
 
     @classmethod
-    def from_mapping(cls, data: Any, *, base: Any = None, root: Optional[str] = None, complete: bool = False,
-                     context: Optional[Mapping[str, Any]] = None):
+    def from_mapping(
+        cls,
+        data: Any,
+        *,
+        base: Any = None,
+        root: str | None = None,
+        complete: bool = False,
+        context: Mapping[str, Any] | None = None,
+    ):
         """The group from a (partial) mapping: the keys of ``data`` over ``base`` (else the defaults).
 
         Nested groups take mappings of their own keys; a per-channel value takes a mapping
@@ -285,9 +338,17 @@ class Params:
             if missing:
                 raise ParameterError(f"missing keys {missing}; required: {keys}", "", root)
         specs = {f.name: spec_of(f) for f in fields(cls) if f.init and not is_context(f)}
-        contexts = {f.name: (context[f.name] if context and f.name in context
-                             else getattr(base, f.name) if base is not None else f.default)
-                    for f in fields(cls) if is_context(f)}
+        contexts = {
+            f.name: (
+                context[f.name]
+                if context and f.name in context
+                else getattr(base, f.name)
+                if base is not None
+                else f.default
+            )
+            for f in fields(cls)
+            if is_context(f)
+        }
         values = {}
         for key, spec in specs.items():
             if base is not None:
@@ -327,7 +388,7 @@ class Params:
         return out
 
     @classmethod
-    def declarations(cls, root: Optional[str] = None, instance: Any = None) -> Iterator[tuple[str, Spec, Any]]:
+    def declarations(cls, root: str | None = None, instance: Any = None) -> Iterator[tuple[str, Spec, Any]]:
         """(dotted key, declaration, value) of every settable leaf value, nested groups walked.
 
         The value is ``instance``'s (default: the declared default), for tables and tests.
@@ -348,16 +409,20 @@ def _channels(names: tuple[str, ...], current: Any, value: Any, key: str, root: 
     """A per-channel value from a mapping {channel: number} over ``current``, or from a full list."""
     if isinstance(value, Mapping):
         if complete and set(value) != set(names):
-            raise ParameterError(f"must map every channel to a number; allowed and required: {list(names)}", key,
-                                 root)
+            raise ParameterError(f"must map every channel to a number; allowed and required: {list(names)}", key, root)
         merged = list(current) if current is not None else [None] * len(names)
         for name, number in value.items():
             if not isinstance(name, str) or name not in names:
-                raise ParameterError(f"unknown channel; allowed: {', '.join(names)}",
-                                     f"{key}.{quote(name, 40, plain=True)}", root)
+                raise ParameterError(
+                    f"unknown channel; allowed: {', '.join(names)}", f"{key}.{quote(name, 40, plain=True)}", root
+                )
             merged[names.index(name)] = number
         return tuple(merged)
     if not isinstance(value, (list, tuple)) or len(value) != len(names):
-        raise ParameterError(f"must be a mapping {{channel: number}} (channels {', '.join(names)}) or a list of "
-                             f"{len(names)} numbers in that order, got {described(value)}", key, root)
+        raise ParameterError(
+            f"must be a mapping {{channel: number}} (channels {', '.join(names)}) or a list of "
+            f"{len(names)} numbers in that order, got {described(value)}",
+            key,
+            root,
+        )
     return tuple(value)

@@ -26,8 +26,15 @@ GROUPS: dict[str, type[Params]] = {"metabolism": MetabolismParams, "body": BodyP
 
 
 def _value(value) -> str:
-    return "true" if value is True else "false" if value is False else f"{value:g}" if isinstance(value, float) \
+    return (
+        "true"
+        if value is True
+        else "false"
+        if value is False
+        else f"{value:g}"
+        if isinstance(value, float)
         else str(value)
+    )
 
 
 def table() -> str:

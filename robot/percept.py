@@ -26,8 +26,9 @@ Conventions (Girard et al. 2008, §5.1 and Appendix B; survival-task.md, Robot):
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
-from typing import Mapping, NamedTuple
+from typing import NamedTuple
 
 
 class ResourceView(NamedTuple):
@@ -69,6 +70,6 @@ class Percept:
         """The robot is on a resource of that type (its blob spans the on-resource width)."""
         return self.views.get(resource, NOT_SEEN).on
 
-    def with_state(self, E: float, Ep: float) -> "Percept":
+    def with_state(self, E: float, Ep: float) -> Percept:
         """The same senses with another inner state (used by tests and the choice test)."""
         return replace(self, E=E, Ep=Ep)

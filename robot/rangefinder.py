@@ -16,8 +16,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from .bullet import pb
+
 from .body_params import RangeParams
+from .bullet import pb
 
 
 class RangeRing:

@@ -30,9 +30,10 @@ A random layout is resolved by :meth:`Scenario.layout` from a ``numpy.random.Gen
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 import yaml
@@ -60,8 +61,7 @@ MAX_HEIGHT_M = 10.0
 MAX_NAME_LENGTH = 100
 
 
-def max_random_resources(arena_size: float, wall_clearance: float, min_separation: float,
-                         resource_size: float) -> int:
+def max_random_resources(arena_size: float, wall_clearance: float, min_separation: float, resource_size: float) -> int:
     """How many resources random placement may be asked for in such an arena.
 
     A packing bound: the free square of side ``arena_size - 2 * wall_clearance`` (where
@@ -161,11 +161,14 @@ class Scenario:
         if wanted:
             most = max_random_resources(self.arena.size, res.wall_clearance, res.min_separation, res.size)
             if wanted > most:
-                raise ScenarioError(self.source, "resources.random",
-                                    f"cannot place {wanted} random resources: at most {most} fit in this arena "
-                                    f"(free square {self.arena.size - 2 * res.wall_clearance:g} m wide, each "
-                                    f"resource keeping {max(res.min_separation, res.size):g} m free); lower the "
-                                    "counts, min_separation or wall_clearance")
+                raise ScenarioError(
+                    self.source,
+                    "resources.random",
+                    f"cannot place {wanted} random resources: at most {most} fit in this arena "
+                    f"(free square {self.arena.size - 2 * res.wall_clearance:g} m wide, each "
+                    f"resource keeping {max(res.min_separation, res.size):g} m free); lower the "
+                    "counts, min_separation or wall_clearance",
+                )
         placed = list(res.placed)
         lo, hi = -self.arena.half + res.wall_clearance, self.arena.half - res.wall_clearance
         for rtype in RESOURCE_TYPES:
@@ -176,16 +179,19 @@ class Scenario:
                         placed.append(Resource(rtype, xy))
                         break
                 else:
-                    raise ScenarioError(self.source, "resources.random",
-                                        "cannot place that many resources without overlap; "
-                                        "lower the counts or min_separation")
+                    raise ScenarioError(
+                        self.source,
+                        "resources.random",
+                        "cannot place that many resources without overlap; lower the counts or min_separation",
+                    )
         start = self.robot
         if start.position is None:
             lo_r = -self.arena.half + start.clearance
             for _try in range(MAX_PLACEMENT_TRIES):
                 xy = (float(rng.uniform(lo_r, -lo_r)), float(rng.uniform(lo_r, -lo_r)))
-                if (all(math.dist(xy, r.position) >= start.clearance for r in placed)
-                        and not self._hits_obstacle(xy, ROBOT_RADIUS)):
+                if all(math.dist(xy, r.position) >= start.clearance for r in placed) and not self._hits_obstacle(
+                    xy, ROBOT_RADIUS
+                ):
                     break
             else:
                 raise ScenarioError(self.source, "robot.position", "no free start position found")
@@ -196,8 +202,9 @@ class Scenario:
 
     def _free_for_resource(self, xy, placed) -> bool:
         res = self.resources
-        return (all(math.dist(xy, r.position) >= max(res.min_separation, res.size) for r in placed)
-                and not self._hits_obstacle(xy, res.size / 2.0))
+        return all(
+            math.dist(xy, r.position) >= max(res.min_separation, res.size) for r in placed
+        ) and not self._hits_obstacle(xy, res.size / 2.0)
 
     def _hits_obstacle(self, xy, radius: float) -> bool:
         return any(_box_circle_overlap(o, xy, radius) for o in self.obstacles)
@@ -217,6 +224,7 @@ def _box_circle_overlap(o: Obstacle, xy, radius: float) -> bool:
 # Loading and validation
 # ---------------------------------------------------------------------------------------------
 
+
 class _Reader:
     """Typed access to one mapping of a scenario, with errors naming file and key."""
 
@@ -225,12 +233,14 @@ class _Reader:
         if data is None:
             data = {}
         if not isinstance(data, dict):
-            raise ScenarioError(source, prefix or "(top level)",
-                                f"must be a mapping with keys {', '.join(allowed)}, got {_kind(data)}")
+            raise ScenarioError(
+                source, prefix or "(top level)", f"must be a mapping with keys {', '.join(allowed)}, got {_kind(data)}"
+            )
         unknown = [k for k in data if k not in allowed]
         if unknown:
-            raise ScenarioError(source, self.key(quote(unknown[0], 40, plain=True)),
-                                f"unknown key; allowed: {', '.join(allowed)}")
+            raise ScenarioError(
+                source, self.key(quote(unknown[0], 40, plain=True)), f"unknown key; allowed: {', '.join(allowed)}"
+            )
         self.data = data
 
     def key(self, name: str) -> str:
@@ -239,13 +249,20 @@ class _Reader:
     def fail(self, name: str, message: str) -> ScenarioError:
         return ScenarioError(self.source, self.key(name), message)
 
-    def number(self, name: str, default: float, lo: float | None = None, hi: float | None = None,
-               lo_open: bool = False) -> float:
+    def number(
+        self, name: str, default: float, lo: float | None = None, hi: float | None = None, lo_open: bool = False
+    ) -> float:
         value = self.data.get(name, default)
-        if (not is_real(value) or not math.isfinite(value)
-                or (lo is not None and (value < lo or (lo_open and value == lo))) or (hi is not None and value > hi)):
+        if (
+            not is_real(value)
+            or not math.isfinite(value)
+            or (lo is not None and (value < lo or (lo_open and value == lo)))
+            or (hi is not None and value > hi)
+        ):
             allowed = _range_text(lo, hi, lo_open)
-            raise self.fail(name, f"must be {'a number ' + allowed if allowed else 'a finite number'}, got {quote(value)}")
+            raise self.fail(
+                name, f"must be {'a number ' + allowed if allowed else 'a finite number'}, got {quote(value)}"
+            )
         return float(value)
 
     def integer(self, name: str, default: int, lo: int = 0, hi: int | None = None) -> int:
@@ -257,18 +274,26 @@ class _Reader:
 
     def text(self, name: str, default: str) -> str:
         value = self.data.get(name, default)
-        if (not isinstance(value, str) or not value or len(value) > MAX_NAME_LENGTH
-                or not value.isprintable()):
-            raise self.fail(name, f"must be a non-empty string of at most {MAX_NAME_LENGTH} printable "
-                                  f"characters on one line, got {quote(value)}")
+        if not isinstance(value, str) or not value or len(value) > MAX_NAME_LENGTH or not value.isprintable():
+            raise self.fail(
+                name,
+                f"must be a non-empty string of at most {MAX_NAME_LENGTH} printable "
+                f"characters on one line, got {quote(value)}",
+            )
         return value
 
     def pair(self, name: str, key: str | None = None) -> tuple[float, float]:
         value = self.data.get(name)
-        if (not isinstance(value, (list, tuple)) or len(value) != 2
-                or any(not is_real(v) or not math.isfinite(v) for v in value)):
-            raise ScenarioError(self.source, key or self.key(name),
-                                f"must be a list of two numbers [x, y] in metres, got {quote(value)}")
+        if (
+            not isinstance(value, (list, tuple))
+            or len(value) != 2
+            or any(not is_real(v) or not math.isfinite(v) for v in value)
+        ):
+            raise ScenarioError(
+                self.source,
+                key or self.key(name),
+                f"must be a list of two numbers [x, y] in metres, got {quote(value)}",
+            )
         return float(value[0]), float(value[1])
 
     def items(self, name: str, what: str, noun: str, maximum: int) -> list:
@@ -298,7 +323,8 @@ def _default(cls: type, name: str) -> Any:
 
 def _kind(value: Any) -> str:
     return {dict: "a mapping", list: "a list", str: "a string", type(None): "nothing"}.get(
-        type(value), type(value).__name__)
+        type(value), type(value).__name__
+    )
 
 
 def _range_text(lo, hi, lo_open) -> str:
@@ -315,20 +341,21 @@ def mirrored(scenario: Scenario) -> Scenario:
     random resources or a random robot pose is refused (`ScenarioError`): its reflection
     is not defined by the file. Nothing else is checked or changed."""
     if any(n for n in scenario.resources.random_counts.values()):
-        raise ScenarioError(scenario.source, "resources.random",
-                            "cannot mirror a scenario with random resources")
+        raise ScenarioError(scenario.source, "resources.random", "cannot mirror a scenario with random resources")
     start = scenario.robot
     if start.position is None or start.yaw_deg is None:
-        raise ScenarioError(scenario.source, "robot",
-                            "cannot mirror a scenario with a random robot position or yaw")
+        raise ScenarioError(scenario.source, "robot", "cannot mirror a scenario with a random robot position or yaw")
     return replace(
         scenario,
-        obstacles=tuple(replace(o, position=(o.position[0], -o.position[1]), yaw_deg=-o.yaw_deg)
-                        for o in scenario.obstacles),
-        resources=replace(scenario.resources,
-                          placed=tuple(replace(r, position=(r.position[0], -r.position[1]))
-                                       for r in scenario.resources.placed)),
-        robot=replace(start, position=(start.position[0], -start.position[1]), yaw_deg=-start.yaw_deg))
+        obstacles=tuple(
+            replace(o, position=(o.position[0], -o.position[1]), yaw_deg=-o.yaw_deg) for o in scenario.obstacles
+        ),
+        resources=replace(
+            scenario.resources,
+            placed=tuple(replace(r, position=(r.position[0], -r.position[1])) for r in scenario.resources.placed),
+        ),
+        robot=replace(start, position=(start.position[0], -start.position[1]), yaw_deg=-start.yaw_deg),
+    )
 
 
 def with_drive(scenario: Scenario, model: str | None) -> Scenario:
@@ -355,7 +382,9 @@ def under_settings(scenario: Scenario, settings: Mapping[str, Any], source: str)
     outside `SETTING_GROUPS`, or a bad value in them, raises ScenarioError naming ``source``."""
     unknown = [key for key in settings if key not in SETTING_GROUPS]
     if unknown:
-        raise ScenarioError(source, str(unknown[0]), f"not a group of robot settings; allowed: {', '.join(SETTING_GROUPS)}")
+        raise ScenarioError(
+            source, str(unknown[0]), f"not a group of robot settings; allowed: {', '.join(SETTING_GROUPS)}"
+        )
     if not any(settings.values()):
         return scenario
     groups = {}
@@ -368,8 +397,21 @@ def under_settings(scenario: Scenario, settings: Mapping[str, Any], source: str)
     return replace(scenario, **groups)
 
 
-TOP_KEYS = ("name", "arena", "obstacles", "resources", "robot", "duration_s", "metabolism", "selection",
-            "selector", "selectors", "body", "behaviour", "channels")
+TOP_KEYS = (
+    "name",
+    "arena",
+    "obstacles",
+    "resources",
+    "robot",
+    "duration_s",
+    "metabolism",
+    "selection",
+    "selector",
+    "selectors",
+    "body",
+    "behaviour",
+    "channels",
+)
 
 
 #: How many files deep ``extends:`` may chain.
@@ -396,8 +438,11 @@ def _read_extended(path: Path, chain: tuple[Path, ...]) -> Any:
         return data
     base = data.pop("extends")
     if not isinstance(base, str) or not base.endswith((".yaml", ".yml")):
-        raise ScenarioError(str(path), "extends", f"must name a scenario file (.yaml), relative to this file's "
-                                                  f"folder, got {quote(base)}")
+        raise ScenarioError(
+            str(path),
+            "extends",
+            f"must name a scenario file (.yaml), relative to this file's folder, got {quote(base)}",
+        )
     base_path = Path(base) if Path(base).is_absolute() else path.parent / base
     resolved = base_path.resolve()
     if resolved in (p.resolve() for p in (*chain, path)):
@@ -434,8 +479,9 @@ def _read_data(path: Path) -> Any:
     except strict_yaml.FileTooLarge as err:
         raise ScenarioError(source, "", f"cannot be read: it {err}; a scenario is a few hundred bytes") from None
     except (OSError, UnicodeDecodeError) as err:
-        raise ScenarioError(source, "", f"cannot be read ({err.__class__.__name__}: "
-                                        f"{quote(err, 120, plain=True)})") from None
+        raise ScenarioError(
+            source, "", f"cannot be read ({err.__class__.__name__}: {quote(err, 120, plain=True)})"
+        ) from None
     try:
         data = strict_yaml.load(text)
     except yaml.YAMLError as err:
@@ -456,9 +502,13 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
 
     a = _Reader(source, top.mapping("arena"), "arena", ("size", "wall_height", "wall_thickness"))
     arena_size = a.number("size", _default(Arena, "size"), lo=2.0, hi=100.0)
-    arena = Arena(size=arena_size,
-                  wall_height=a.number("wall_height", _default(Arena, "wall_height"), lo=0.0, hi=MAX_HEIGHT_M, lo_open=True),
-                  wall_thickness=a.number("wall_thickness", _default(Arena, "wall_thickness"), lo=0.0, hi=arena_size / 2.0, lo_open=True))
+    arena = Arena(
+        size=arena_size,
+        wall_height=a.number("wall_height", _default(Arena, "wall_height"), lo=0.0, hi=MAX_HEIGHT_M, lo_open=True),
+        wall_thickness=a.number(
+            "wall_thickness", _default(Arena, "wall_thickness"), lo=0.0, hi=arena_size / 2.0, lo_open=True
+        ),
+    )
     half = arena.half
 
     obstacles = []
@@ -468,15 +518,27 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
         pos = o.pair("position")
         size = o.pair("size")
         if min(size) <= 0 or max(size) > arena.size:
-            raise o.fail("size", f"both sides must be > 0 m and at most the arena size {arena.size:g} m, "
-                                 f"got {quote(list(size))}")
+            raise o.fail(
+                "size", f"both sides must be > 0 m and at most the arena size {arena.size:g} m, got {quote(list(size))}"
+            )
         _inside(source, o.key("position"), pos, half, 0.0)
-        obstacles.append(Obstacle(pos, size, o.number("height", _default(Obstacle, "height"), lo=0.0, hi=min(arena.size, MAX_HEIGHT_M),
-                                                      lo_open=True),
-                                  o.number("yaw_deg", _default(Obstacle, "yaw_deg"))))
+        obstacles.append(
+            Obstacle(
+                pos,
+                size,
+                o.number(
+                    "height", _default(Obstacle, "height"), lo=0.0, hi=min(arena.size, MAX_HEIGHT_M), lo_open=True
+                ),
+                o.number("yaw_deg", _default(Obstacle, "yaw_deg")),
+            )
+        )
 
-    r = _Reader(source, top.mapping("resources"), "resources",
-                ("placed", "random", "wall_clearance", "min_separation", "size", "height"))
+    r = _Reader(
+        source,
+        top.mapping("resources"),
+        "resources",
+        ("placed", "random", "wall_clearance", "min_separation", "size", "height"),
+    )
     size = r.number("size", _default(ResourceSpec, "size"), lo=0.05, hi=5.0)
     clearance = r.number("wall_clearance", _default(ResourceSpec, "wall_clearance"), lo=size / 2.0)
     separation = r.number("min_separation", _default(ResourceSpec, "min_separation"), lo=0.0, hi=arena.size)
@@ -491,8 +553,11 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
         _inside(source, p.key("position"), pos, half, size / 2.0)
         for j, other in enumerate(placed):
             if math.dist(pos, other.position) < size:
-                raise p.fail("position", f"overlaps resources.placed[{j}] at {list(other.position)} "
-                                         f"(centres must be at least the resource size {size:g} m apart)")
+                raise p.fail(
+                    "position",
+                    f"overlaps resources.placed[{j}] at {list(other.position)} "
+                    f"(centres must be at least the resource size {size:g} m apart)",
+                )
         for k, obstacle in enumerate(obstacles):
             if _box_circle_overlap(obstacle, pos, size / 2.0):
                 raise p.fail("position", f"overlaps obstacles[{k}]; a resource must be reachable")
@@ -500,14 +565,23 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
     rnd = _Reader(source, r.mapping("random"), "resources.random", RESOURCE_TYPES)
     counts = {t: rnd.integer(t, 0, hi=MAX_RESOURCES) for t in RESOURCE_TYPES}
     if len(placed) + sum(counts.values()) > MAX_RESOURCES:
-        raise r.fail("random", f"at most {MAX_RESOURCES} resources are allowed, placed and random together "
-                               f", got {len(placed)} placed + {sum(counts.values())} random")
+        raise r.fail(
+            "random",
+            f"at most {MAX_RESOURCES} resources are allowed, placed and random together "
+            f", got {len(placed)} placed + {sum(counts.values())} random",
+        )
     if not placed and not any(counts.values()):
         raise r.fail("placed", "the scenario has no resources; give resources.placed or resources.random")
     if any(counts.values()) and 2 * clearance >= arena.size:
         raise r.fail("wall_clearance", f"must be < {arena.size / 2:g} m so random resources fit in the arena")
-    resources = ResourceSpec(tuple(placed), counts, clearance, separation, size,
-                             r.number("height", _default(ResourceSpec, "height"), lo=0.0, hi=MAX_HEIGHT_M, lo_open=True))
+    resources = ResourceSpec(
+        tuple(placed),
+        counts,
+        clearance,
+        separation,
+        size,
+        r.number("height", _default(ResourceSpec, "height"), lo=0.0, hi=MAX_HEIGHT_M, lo_open=True),
+    )
 
     b = _Reader(source, top.mapping("robot"), "robot", ("position", "yaw_deg", "E", "Ep", "clearance"))
     position = None
@@ -518,8 +592,13 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
             if _box_circle_overlap(obstacle, position, ROBOT_RADIUS):
                 raise b.fail("position", f"the robot would start inside obstacles[{k}]")
     yaw = None if b.data.get("yaw_deg", "random") == "random" else b.number("yaw_deg", 0.0)
-    start = RobotStart(position, yaw, b.number("E", _default(RobotStart, "E"), lo=0.0, hi=1.0), b.number("Ep", _default(RobotStart, "Ep"), lo=0.0, hi=1.0),
-                       b.number("clearance", _default(RobotStart, "clearance"), lo=ROBOT_RADIUS, hi=half - 0.1))
+    start = RobotStart(
+        position,
+        yaw,
+        b.number("E", _default(RobotStart, "E"), lo=0.0, hi=1.0),
+        b.number("Ep", _default(RobotStart, "Ep"), lo=0.0, hi=1.0),
+        b.number("clearance", _default(RobotStart, "clearance"), lo=ROBOT_RADIUS, hi=half - 0.1),
+    )
 
     metabolism = top.group("metabolism", MetabolismParams)
     if metabolism.e_decay == 0.0:
@@ -537,23 +616,41 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
         raise top.fail("selectors", f"must map selector names to their parameters, got {_kind(selectors)}")
     channels = top.data.get("channels")
     if channels is not None and not isinstance(channels, (str, list, dict)):
-        raise top.fail("channels", f"must be a channel table (a list of rows, or a mapping with channels:) or the "
-                                   f"path of a table file, got {quote(channels)}")
+        raise top.fail(
+            "channels",
+            f"must be a channel table (a list of rows, or a mapping with channels:) or the "
+            f"path of a table file, got {quote(channels)}",
+        )
     if isinstance(channels, str):  # a table file, relative to the scenario's folder
         channels = str(Path(source).parent / channels) if not Path(channels).is_absolute() else channels
     duration = top.data.get("duration_s", _default(Scenario, "duration_s"))
     if not is_real(duration) or not math.isfinite(duration) or not 0.0 < duration <= MAX_DURATION_S:
-        raise top.fail("duration_s", f"must be a number of seconds > 0 and at most {MAX_DURATION_S:g} (24 h), "
-                                     f"got {quote(duration)}")
-    return Scenario(name=name, arena=arena, obstacles=tuple(obstacles), resources=resources, robot=start,
-                    duration_s=float(duration),
-                    metabolism=metabolism, selection=selection, selector=selector, body=body, behaviour=behaviour,
-                    channels=channels, selectors=selectors or None, source=source,
-                    given={name: top.data.get(name) or {} for name in SETTING_GROUPS})
+        raise top.fail(
+            "duration_s",
+            f"must be a number of seconds > 0 and at most {MAX_DURATION_S:g} (24 h), got {quote(duration)}",
+        )
+    return Scenario(
+        name=name,
+        arena=arena,
+        obstacles=tuple(obstacles),
+        resources=resources,
+        robot=start,
+        duration_s=float(duration),
+        metabolism=metabolism,
+        selection=selection,
+        selector=selector,
+        body=body,
+        behaviour=behaviour,
+        channels=channels,
+        selectors=selectors or None,
+        source=source,
+        given={name: top.data.get(name) or {} for name in SETTING_GROUPS},
+    )
 
 
 def _inside(source: str, key: str, xy: tuple[float, float], half: float, margin: float) -> None:
     limit = half - margin
     if abs(xy[0]) > limit or abs(xy[1]) > limit:
-        raise ScenarioError(source, key, f"{list(xy)} is outside the arena: x and y must lie in "
-                                         f"[{-limit:g}, {limit:g}] m")
+        raise ScenarioError(
+            source, key, f"{list(xy)} is outside the arena: x and y must lie in [{-limit:g}, {limit:g}] m"
+        )

@@ -44,8 +44,9 @@ class Senses:
             self.frustum_skip = frustum_skip
         self.frustum = ViewFrustum(p.camera)
         # The camera is fixed to the robot: if it cannot see the robot's links now, it never can.
-        self.robot_hidden = (not world.gui and body_out_of_view(self.frustum, *world.robot.camera_pose(),
-                                                                 world.robot_links()))
+        self.robot_hidden = not world.gui and body_out_of_view(
+            self.frustum, *world.robot.camera_pose(), world.robot_links()
+        )
         if self.robot_hidden:
             world.hide_robot()
         spec = world.scenario.resources
@@ -111,7 +112,12 @@ class Senses:
             ranges = tuple(reading.tolist())
             self._last_rays = ranges, sfl, sfr
         return Percept(
-            E=metabolism.E, Ep=metabolism.Ep, views={name: view.summary() for name, view in views.items()},
-            sfl=sfl, sfr=sfr, ranges=ranges, max_range=self.rays.params.max_range,
+            E=metabolism.E,
+            Ep=metabolism.Ep,
+            views={name: view.summary() for name, view in views.items()},
+            sfl=sfl,
+            sfr=sfr,
+            ranges=ranges,
+            max_range=self.rays.params.max_range,
             time_s=self.world.time_s,
         )

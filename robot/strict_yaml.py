@@ -76,13 +76,21 @@ class StrictLoader(yaml.SafeLoader):
             event = self.peek_event()
             if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None) is not None:
                 what = "alias *" if isinstance(event, yaml.AliasEvent) else "anchor &"
-                raise StrictYAMLError(None, None, f"{what}{quote(event.anchor, 30, plain=True)} in {self._where()}: "
-                                      "anchors and aliases (&name, *name) are not allowed; write the value out",
-                                      event.start_mark)
+                raise StrictYAMLError(
+                    None,
+                    None,
+                    f"{what}{quote(event.anchor, 30, plain=True)} in {self._where()}: "
+                    "anchors and aliases (&name, *name) are not allowed; write the value out",
+                    event.start_mark,
+                )
             if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
                 if len(self._path) >= MAX_DEPTH:  # this collection would be level len + 1
-                    raise StrictYAMLError(None, None, f"{self._where()} is nested deeper than {MAX_DEPTH} levels; "
-                                          f"at most {MAX_DEPTH} are allowed", event.start_mark)
+                    raise StrictYAMLError(
+                        None,
+                        None,
+                        f"{self._where()} is nested deeper than {MAX_DEPTH} levels; at most {MAX_DEPTH} are allowed",
+                        event.start_mark,
+                    )
             node = super().compose_node(parent, index)
             if isinstance(node, MappingNode):
                 self._check_keys(node)
@@ -96,8 +104,12 @@ class StrictLoader(yaml.SafeLoader):
         seen: dict[Any, Any] = {}
         for key_node, _value in node.value:
             if key_node.tag == _MERGE_TAG:
-                raise StrictYAMLError(None, None, f"merge key << in {self._where()} is not allowed; "
-                                      "write the keys out", key_node.start_mark)
+                raise StrictYAMLError(
+                    None,
+                    None,
+                    f"merge key << in {self._where()} is not allowed; write the keys out",
+                    key_node.start_mark,
+                )
             if not isinstance(key_node, ScalarNode):
                 continue  # a list or mapping as a key: the constructor refuses it as unhashable
             key = self.construct_object(key_node)
@@ -106,9 +118,13 @@ class StrictLoader(yaml.SafeLoader):
             except TypeError:
                 continue
             if first is not None:
-                raise StrictYAMLError(None, None, f"duplicate key {quote(key)} in {self._where()} "
-                                      f"(first given at line {first.line + 1}); a key may be given only once",
-                                      key_node.start_mark)
+                raise StrictYAMLError(
+                    None,
+                    None,
+                    f"duplicate key {quote(key)} in {self._where()} "
+                    f"(first given at line {first.line + 1}); a key may be given only once",
+                    key_node.start_mark,
+                )
             seen[key] = key_node.start_mark
 
 

@@ -80,8 +80,7 @@ class BlobDetector:
     the camera's default field of view.
     """
 
-    def __init__(self, camera, params: VisionParams | None = None,
-                 bands: dict[str, HueBand] | None = None):
+    def __init__(self, camera, params: VisionParams | None = None, bands: dict[str, HueBand] | None = None):
         if isinstance(camera, int):
             camera = CameraParams(width=camera)
         width, hfov_deg = camera.width, camera.hfov_deg

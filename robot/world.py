@@ -33,7 +33,6 @@ from __future__ import annotations
 import math
 
 from .bullet import pb
-
 from .clocks import Clocks
 from .display import display_problem
 from .drive import DifferentialDrive, DriveParams
@@ -45,9 +44,16 @@ OBSTACLE_RGBA = (0.45, 0.4, 0.35, 1.0)
 
 
 class World:
-    def __init__(self, scenario: Scenario, layout: Layout, clocks: Clocks | None = None,
-                 drive: DriveParams | None = None, gui: bool = False, solver_iterations: int = 30,
-                 render_walls: bool = False):
+    def __init__(
+        self,
+        scenario: Scenario,
+        layout: Layout,
+        clocks: Clocks | None = None,
+        drive: DriveParams | None = None,
+        gui: bool = False,
+        solver_iterations: int = 30,
+        render_walls: bool = False,
+    ):
         self.scenario, self.layout = scenario, layout
         self.clocks = clocks or Clocks()
         self.gui = gui
@@ -63,8 +69,15 @@ class World:
             self.close()
             raise
 
-    def _build(self, scenario: Scenario, layout: Layout, drive: DriveParams | None, gui: bool,
-               solver_iterations: int, render_walls: bool) -> None:
+    def _build(
+        self,
+        scenario: Scenario,
+        layout: Layout,
+        drive: DriveParams | None,
+        gui: bool,
+        solver_iterations: int,
+        render_walls: bool,
+    ) -> None:
         self.time_s = 0.0
         c = self.client
         pb.resetSimulation(physicsClientId=c)
@@ -76,18 +89,34 @@ class World:
         pb.setPhysicsEngineParameter(numSolverIterations=solver_iterations, physicsClientId=c)
         if gui:
             pb.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0, physicsClientId=c)
-        self._hidden = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(0.01, 0.01, 0.01),
-                                            visualFramePosition=(0.0, 0.0, -1.0), physicsClientId=c)
-        self.floor = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c),
-                                        self._hidden, physicsClientId=c)
+        self._hidden = pb.createVisualShape(
+            pb.GEOM_BOX, halfExtents=(0.01, 0.01, 0.01), visualFramePosition=(0.0, 0.0, -1.0), physicsClientId=c
+        )
+        self.floor = pb.createMultiBody(
+            0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c), self._hidden, physicsClientId=c
+        )
         self.walls = self._build_walls(visible=render_walls or gui)
-        self.obstacles = [self._box(o.position, (o.size[0] / 2, o.size[1] / 2, o.height / 2),
-                                    math.radians(o.yaw_deg), OBSTACLE_RGBA, collide=True)
-                          for o in scenario.obstacles]
+        self.obstacles = [
+            self._box(
+                o.position,
+                (o.size[0] / 2, o.size[1] / 2, o.height / 2),
+                math.radians(o.yaw_deg),
+                OBSTACLE_RGBA,
+                collide=True,
+            )
+            for o in scenario.obstacles
+        ]
         spec = scenario.resources
-        self.resources = [self._box(r.position, (spec.size / 2, spec.size / 2, spec.height / 2), 0.0,
-                                    RESOURCE_COLOURS[r.type], collide=False)
-                          for r in layout.resources]
+        self.resources = [
+            self._box(
+                r.position,
+                (spec.size / 2, spec.size / 2, spec.height / 2),
+                0.0,
+                RESOURCE_COLOURS[r.type],
+                collide=False,
+            )
+            for r in layout.resources
+        ]
         if drive is not None and drive.model == "kinematic":
             self.robot = KinematicDrive(c, layout.robot_position, layout.robot_yaw, drive, floor=self.floor)
         else:
@@ -96,19 +125,25 @@ class World:
     def _box(self, xy, half, yaw, rgba, collide: bool, visible: bool = True) -> int:
         c = self.client
         col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c) if collide else -1
-        vis = (pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba, physicsClientId=c)
-               if visible else self._hidden)
-        return pb.createMultiBody(0, col, vis, (xy[0], xy[1], half[2]),
-                                  pb.getQuaternionFromEuler((0.0, 0.0, yaw)), physicsClientId=c)
+        vis = (
+            pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba, physicsClientId=c)
+            if visible
+            else self._hidden
+        )
+        return pb.createMultiBody(
+            0, col, vis, (xy[0], xy[1], half[2]), pb.getQuaternionFromEuler((0.0, 0.0, yaw)), physicsClientId=c
+        )
 
     def _build_walls(self, visible: bool) -> list[int]:
         a = self.scenario.arena
         h, t = a.half, a.wall_thickness
         long = h + t  # overlap the corners
-        specs = [((h + t / 2, 0.0), (t / 2, long, a.wall_height / 2)),
-                 ((-h - t / 2, 0.0), (t / 2, long, a.wall_height / 2)),
-                 ((0.0, h + t / 2), (long, t / 2, a.wall_height / 2)),
-                 ((0.0, -h - t / 2), (long, t / 2, a.wall_height / 2))]
+        specs = [
+            ((h + t / 2, 0.0), (t / 2, long, a.wall_height / 2)),
+            ((-h - t / 2, 0.0), (t / 2, long, a.wall_height / 2)),
+            ((0.0, h + t / 2), (long, t / 2, a.wall_height / 2)),
+            ((0.0, -h - t / 2), (long, t / 2, a.wall_height / 2)),
+        ]
         return [self._box(xy, half, 0.0, WALL_RGBA, collide=True, visible=visible) for xy, half in specs]
 
     def robot_links(self) -> list[tuple[tuple[float, ...], tuple[float, ...]]]:
@@ -149,7 +184,7 @@ class World:
             pb.disconnect(physicsClientId=self.client)
             self.client = -1
 
-    def __enter__(self) -> "World":
+    def __enter__(self) -> World:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -3,7 +3,7 @@
 import os as _os
 import signal as _signal
 
-from .portable import relaunch_portable, started_as_module_of
+from .core.portable import relaunch_portable, started_as_module_of
 
 
 def quit_while_starting(signum: int, frame) -> None:
@@ -20,8 +20,8 @@ if started_as_module_of(__name__):  # python -m scenarios.NAME
         if _signal.getsignal(_signum) is not _signal.SIG_IGN:  # one ignored (nohup) stays so
             _signal.signal(_signum, quit_while_starting)
 
+from collections.abc import Iterable  # noqa: E402 (after the portable relaunch, which must come first)
 from pathlib import Path  # noqa: E402
-from typing import Iterable
 
 LAYOUTS = Path(__file__).resolve().parent / "layouts"
 #: The resource conditions of the paper's Table 1, each a layout in LAYOUTS.
@@ -41,3 +41,8 @@ MAX_SEEDS = 1000
 MAX_RUNS = 1_000_000
 #: Most frames one video may have.
 MAX_FRAMES = 1_000_000
+#: The videos' speed-up (trial s per video s) and frame rate: defaults and bounds (`scenarios.options`).
+DEFAULT_SPEED = 10.0
+DEFAULT_FPS = 5
+MAX_FPS = 60
+MAX_SPEED = 86_400.0  # the longest trial, robot.scenario.MAX_DURATION_S (tests/test_video.py checks)

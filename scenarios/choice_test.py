@@ -4,7 +4,7 @@
         [--seed 0] [--selector NAME] [--time-limit S] [--body dynamic|kinematic] [--json]
     python -m scenarios.choice_test --grid --exposure 4E1Ep [--step 0.1] [--out results/choice]
 
-The command line of `scenarios.protocols.choice` (the procedure is described there).
+The command line of `scenarios.procedures.choice` (the procedure is described there).
 
 The robot stands in the choice arena (``scenarios/layouts/choice.yaml``) facing one E and
 one Ep resource at equal distance, with its inner state set to (E, Ep) and its rho set to
@@ -33,8 +33,8 @@ same cycle (their summed commands then nearly cancel and the side can decide).
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
@@ -43,12 +43,12 @@ from selection import SELECTORS
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_output, check_parameters, run
-from .agent import scenario_channels, selector_of, validate_scenario
-from .checks import scenario_file
+from .core.checks import scenario_file
+from .cycle.agent import scenario_channels, selector_of, validate_scenario
 from .flags import check_selector_flags
 from .options import add_body, add_duration, add_grid_step, add_number, add_out, add_seed, add_workers
-from .protocols.choice import ARENA, CellSetting, arena_rho, choice_grid, run_cell
-from .protocols.exposure import load_rho_file, rho_for
+from .procedures.choice import ARENA, CellSetting, arena_rho, choice_grid, run_cell
+from .procedures.exposure import load_rho_file, rho_for
 
 #: Where ``--grid`` writes without ``--out``.
 DEFAULT_OUT = "results/choice"
@@ -61,18 +61,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--exposure", default=None, help=f"rho adapted to a condition: {', '.join(CONDITIONS)}")
     parser.add_argument("--rho", default=None, help="JSON file with rho (overrides --exposure)")
     add_seed(parser)
-    parser.add_argument("--scenario", default=None, metavar="NAME|FILE",
-                        help="a choice arena of one's own: one E and one Ep resource (default: the shipped one)")
-    parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
-                        help=f"default: the arena's selector:, else cbg; {', '.join(sorted(SELECTORS))} "
-                             "or a plug-in package.module:ClassName")
+    parser.add_argument(
+        "--scenario",
+        default=None,
+        metavar="NAME|FILE",
+        help="a choice arena of one's own: one E and one Ep resource (default: the shipped one)",
+    )
+    parser.add_argument(
+        "--selector",
+        default=None,
+        metavar="NAME|MODULE:CLASS",
+        help=f"default: the arena's selector:, else cbg; {', '.join(sorted(SELECTORS))} "
+        "or a plug-in package.module:ClassName",
+    )
     add_duration(parser, None, "s (default: the arena's duration)", flag="--time-limit")
     parser.add_argument("--grid", action="store_true", help="run the whole E x Ep grid")
     add_grid_step(parser)
     add_out(parser, f"grid output folder (default {DEFAULT_OUT})")
     add_workers(parser)
-    parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
-                        help="parameter set (a preset name or a YAML file); the exposure is that of this set")
+    parser.add_argument(
+        "--parameters",
+        default=None,
+        metavar="PRESET|FILE",
+        help="parameter set (a preset name or a YAML file); the exposure is that of this set",
+    )
     add_body(parser)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
@@ -101,36 +113,59 @@ def main(argv: Sequence[str] | None = None) -> int:
         rho, label = load_rho_file(args.rho, table), Path(args.rho).stem
     else:
         label = args.exposure or "rho0"
-        rho = arena_rho(rho_for(label, args.parameters, arena, drive=args.body), arena_file,
-                        "rho0 (the initial rho)" if label == "rho0" else f"--exposure {label}")
+        rho = arena_rho(
+            rho_for(label, args.parameters, arena, drive=args.body),
+            arena_file,
+            "rho0 (the initial rho)" if label == "rho0" else f"--exposure {label}",
+        )
 
     if args.grid:
-        summary = choice_grid(Path(out), label, rho, args.step, args.seed, selector, time_limit,
-                              args.workers, parameters=args.parameters, arena=arena_file, drive=args.body)
+        summary = choice_grid(
+            Path(out),
+            label,
+            rho,
+            args.step,
+            args.seed,
+            selector,
+            time_limit,
+            args.workers,
+            parameters=args.parameters,
+            arena=arena_file,
+            drive=args.body,
+        )
         if args.json:
             print(json.dumps(summary))
         else:
-            print(f"exposure {label}: E chosen in {summary['share_E']:.0%} of {summary['cells']} cells, "
-                  f"Ep in {summary['share_Ep']:.0%}, none in {summary['share_none']:.0%}; mirrored arena: "
-                  f"E in {summary['share_E_mirrored']:.0%}; answers differ in {summary['split_share']:.0%} "
-                  f"of cells")
+            print(
+                f"exposure {label}: E chosen in {summary['share_E']:.0%} of {summary['cells']} cells, "
+                f"Ep in {summary['share_Ep']:.0%}, none in {summary['share_none']:.0%}; mirrored arena: "
+                f"E in {summary['share_E_mirrored']:.0%}; answers differ in {summary['split_share']:.0%} "
+                f"of cells"
+            )
             for f in summary["files"]:
                 print(f"  {f}")
         return 0
 
-    cell = run_cell(CellSetting(args.E, args.Ep, rho, args.seed, selector, time_limit,
-                                args.parameters, str(arena_file), args.body)).to_record()
+    cell = run_cell(
+        CellSetting(args.E, args.Ep, rho, args.seed, selector, time_limit, args.parameters, str(arena_file), args.body)
+    ).to_record()
     cell["exposure"] = label
     if args.json:
         print(json.dumps(cell))
         return 0
     m = cell["mirror"]
-    where = {(True, True): "co-selected", (True, False): "co-selected (in the shipped arena only)",
-             (False, True): "co-selected (in the mirrored arena only)", (False, False): "never co-selected"}
-    print(f"E={args.E:g}, Ep={args.Ep:g}, rho {label}: {_answer(cell, time_limit, 'chose ')} "
-          f"(mirrored arena: {_answer(m, time_limit)}; "
-          f"{'same answer' if cell['same_in_mirror'] else 'DIFFERENT answer'}; "
-          f"the two approaches were {where[(cell['co_selected'], m['co_selected'])]})")
+    where = {
+        (True, True): "co-selected",
+        (True, False): "co-selected (in the shipped arena only)",
+        (False, True): "co-selected (in the mirrored arena only)",
+        (False, False): "never co-selected",
+    }
+    print(
+        f"E={args.E:g}, Ep={args.Ep:g}, rho {label}: {_answer(cell, time_limit, 'chose ')} "
+        f"(mirrored arena: {_answer(m, time_limit)}; "
+        f"{'same answer' if cell['same_in_mirror'] else 'DIFFERENT answer'}; "
+        f"the two approaches were {where[(cell['co_selected'], m['co_selected'])]})"
+    )
     return 0
 
 

@@ -24,25 +24,38 @@ import os
 import signal
 import sys
 import threading
-from typing import Callable, NoReturn, Sequence
+from collections.abc import Callable, Sequence
+from typing import NoReturn
 
 from robot.errors import ScenarioError
 from robot.scenario import Scenario
-
 from selection import ParameterError, load_parameters
 from selection.parameters import resolve_parameter_set
 
 from . import MAX_RUNS, quit_while_starting
-from .parameter_sets import scenario_under_set
-from .errors import InputError, SweepFailed, SweepWriteError  # SettingsMismatch is an InputError
-from .files import OutputPathError, check_output_file, check_output_folder
-from .lock import FolderBusy
-from .checks import check_conditions, check_duration, shorten  # value checks shared with plan files
-from .seeding import parse_seeds  # the flags' parser of seed lists
+from .core.checks import check_conditions, check_duration, shorten  # value checks shared with plan files
+from .core.errors import InputError, SweepFailed, SweepWriteError  # SettingsMismatch is an InputError
+from .core.parameter_sets import scenario_under_set
+from .core.seeding import parse_seeds  # the flags' parser of seed lists
+from .store.files import OutputPathError, check_output_file, check_output_folder
+from .store.lock import FolderBusy
 
-__all__ = ["ArgumentParser", "BROKEN_PIPE", "OUTPUT_ERROR", "OutputError", "USAGE_ERROR", "UsageError",
-           "check_conditions", "check_duration", "check_output", "check_parameters", "check_plan_size",
-           "parse_seeds", "run", "shorten"]
+__all__ = [
+    "ArgumentParser",
+    "BROKEN_PIPE",
+    "OUTPUT_ERROR",
+    "OutputError",
+    "USAGE_ERROR",
+    "UsageError",
+    "check_conditions",
+    "check_duration",
+    "check_output",
+    "check_parameters",
+    "check_plan_size",
+    "parse_seeds",
+    "run",
+    "shorten",
+]
 
 USAGE_ERROR = 2
 OUTPUT_ERROR = 1
@@ -81,12 +94,13 @@ def check_plan_size(runs: int, flags: str, detail: str) -> None:
     """Refuse a plan of more than `scenarios.MAX_RUNS` runs, naming the flags that set it,
     its size and how it is made (``detail``, e.g. "3 conditions x 50000 seeds x 2 models")."""
     if runs > MAX_RUNS:
-        raise UsageError(f"{flags}: the plan is {runs} runs ({detail}), more than the {MAX_RUNS} one command "
-                         "may run; split it")
+        raise UsageError(
+            f"{flags}: the plan is {runs} runs ({detail}), more than the {MAX_RUNS} one command may run; split it"
+        )
 
 
 def check_output(path: str | None, flag: str, folder: bool = False, suffixes: Sequence[str] | None = None) -> None:
-    """Refuse an output path given to ``flag`` before anything runs (see `scenarios.files`): a
+    """Refuse an output path given to ``flag`` before anything runs (see `scenarios.store.files`): a
     folder (``folder``) or a file, ending in one of ``suffixes`` if given."""
     if path is None:
         return

@@ -23,12 +23,12 @@ rest go on (if every one raised, the command ends with one line naming errors.js
 first error: exit 2 when they were bad input, a plug-in breaking its protocol, else 1). An interrupted run (Ctrl-C, kill -9) loses no finished trial: running the
 same command again reads ``results.jsonl``, skips every trial already there and runs the
 others. A truncated last line (a kill during a write) is ignored and its trial rerun.
-At the end the report (``scenarios.report``) is written into OUT, and with ``--choice``
+At the end the report (``scenarios.analysis.report``) is written into OUT, and with ``--choice``
 the choice maps after exposure to each condition (``OUT/choice/``). With ``--selectors``
 every selector runs on the same environments (``--models`` chooses NA, A or both) and the
-report is the comparison (`scenarios.compare`: compare.md, compare.csv, compare_survival.png).
+report is the comparison (`scenarios.analysis.compare`: compare.md, compare.csv, compare_survival.png).
 
-The folder holds one experiment (see `scenarios.sweep`): its settings are written once
+The folder holds one experiment (see `scenarios.procedures.sweep`): its settings are written once
 to ``OUT/manifest.json``; a trial is reused only when its fingerprint matches exactly;
 a rerun with other settings is refused with one line naming them (``--fresh`` moves the
 old files aside into ``OUT/old-<time>/`` and starts again); a second sweep on the same
@@ -39,49 +39,73 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from selection import SELECTORS
 
 from . import CONDITIONS
-from .checks import layout_names
-from .errors import ConditionsError
+from .analysis.report import EXPERIMENT_GRID, build_report, choice_key
 from .cli import ArgumentParser, UsageError, check_conditions, check_parameters, check_plan_size, run
+from .core.checks import layout_names
+from .core.errors import ConditionsError
 from .flags import check_selector_flags
 from .options import add_body, add_duration, add_environments, add_out, add_seed_list, add_workers
-from .protocols.choice import choice_grid
-from .protocols.exposure import rho_for
-from .report import EXPERIMENT_GRID, build_report, choice_key
-from .results import JsonlAppender
-from .results import MODELS
-from .sweep import make_plan, run_sweep
+from .procedures.choice import choice_grid
+from .procedures.exposure import rho_for
+from .procedures.sweep import make_plan, run_sweep
+from .store.results import MODELS, JsonlAppender
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.experiment", description=__doc__.splitlines()[0])
-    parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), metavar="CONDITION",
-                        help=f"shipped scenarios ({', '.join(layout_names())}) or scenario files (.yaml)")
+    parser.add_argument(
+        "--conditions",
+        nargs="+",
+        default=list(CONDITIONS),
+        metavar="CONDITION",
+        help=f"shipped scenarios ({', '.join(layout_names())}) or scenario files (.yaml)",
+    )
     add_environments(parser, None, help="environment seeds 0 .. N-1 (default 50)")
     add_seed_list(parser, help="environment seeds instead: ranges and lists, e.g. 1000-1019 or 3,5,7")
-    parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
-                        help="parameter set under the layouts' own overrides (a preset name or a YAML file)")
+    parser.add_argument(
+        "--parameters",
+        default=None,
+        metavar="PRESET|FILE",
+        help="parameter set under the layouts' own overrides (a preset name or a YAML file)",
+    )
     add_out(parser, "output folder (results.jsonl, table1.*, figures)", required=True)
     add_workers(parser)
     add_duration(parser, None, "s per trial (default: the scenarios' own duration_s, 1800 for the shipped ones)")
-    parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
-                        help=f"default: the scenarios' own selector:, else cbg; {', '.join(sorted(SELECTORS))} "
-                             "or a plug-in package.module:ClassName")
-    parser.add_argument("--selectors", nargs="+", default=None, metavar="SELECTOR",
-                        help="run several selectors on the same environments and compare them (compare.md)")
-    parser.add_argument("--models", nargs="+", default=None, metavar="MODEL", choices=list(MODELS),
-                        help="NA (rho frozen), A (rho adapts); default both")
+    parser.add_argument(
+        "--selector",
+        default=None,
+        metavar="NAME|MODULE:CLASS",
+        help=f"default: the scenarios' own selector:, else cbg; {', '.join(sorted(SELECTORS))} "
+        "or a plug-in package.module:ClassName",
+    )
+    parser.add_argument(
+        "--selectors",
+        nargs="+",
+        default=None,
+        metavar="SELECTOR",
+        help="run several selectors on the same environments and compare them (compare.md)",
+    )
+    parser.add_argument(
+        "--models",
+        nargs="+",
+        default=None,
+        metavar="MODEL",
+        choices=list(MODELS),
+        help="NA (rho frozen), A (rho adapts); default both",
+    )
     parser.add_argument("--scheduler", default=None, help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
     add_body(parser)
     parser.add_argument("--choice", action="store_true", help="also write the choice maps after each exposure")
     parser.add_argument("--no-report", action="store_true", help="skip the report at the end")
-    parser.add_argument("--fresh", action="store_true",
-                        help="start afresh: move the folder's old experiment files into OUT/old-<time>/")
+    parser.add_argument(
+        "--fresh", action="store_true", help="start afresh: move the folder's old experiment files into OUT/old-<time>/"
+    )
     parser.add_argument("--wait", action="store_true", help="if another sweep holds the folder, wait for it")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
@@ -90,8 +114,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             check_conditions([condition], "--conditions", layout_names())
     if args.seeds is not None and args.environments is not None:
         raise UsageError("--seeds and --environments both name the seeds: give one")
-    seeds = args.seeds if args.seeds is not None else list(range(50 if args.environments is None
-                                                                   else args.environments))
+    seeds = (
+        args.seeds if args.seeds is not None else list(range(50 if args.environments is None else args.environments))
+    )
     check_parameters(args.parameters)
     check_selector_flags([args.selector])
     check_selector_flags(args.selectors or [], "--selectors")
@@ -113,13 +138,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError("--models: a model is named twice")
     if args.choice and len(selectors) > 1:
         raise UsageError("--choice runs the choice maps of one selector: give --selector, not --selectors")
-    check_plan_size(len(args.conditions) * len(seeds) * len(models) * len(selectors),
-                    "--conditions, --environments/--seeds, --models, --selectors",
-                    f"{len(args.conditions)} conditions x {len(seeds)} seeds x {len(models)} models x "
-                    f"{len(selectors)} selectors")
+    check_plan_size(
+        len(args.conditions) * len(seeds) * len(models) * len(selectors),
+        "--conditions, --environments/--seeds, --models, --selectors",
+        f"{len(args.conditions)} conditions x {len(seeds)} seeds x {len(models)} models x {len(selectors)} selectors",
+    )
     try:
-        the_plan = make_plan(args.conditions, seeds, selectors if len(selectors) > 1 else selectors[0],
-                             args.duration, args.parameters, models, drive=args.body)
+        the_plan = make_plan(
+            args.conditions,
+            seeds,
+            selectors if len(selectors) > 1 else selectors[0],
+            args.duration,
+            args.parameters,
+            models,
+            drive=args.body,
+        )
     except ConditionsError as err:
         flag = {"selector": "; --selector sets one for all", "duration_s": "; --duration sets one for all"}
         raise UsageError(f"--conditions: {err.detail}{flag.get(err.setting, '')}") from None
@@ -127,27 +160,47 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     started = time.time()
     try:
-        counts = run_sweep(out, the_plan, args.workers, args.scheduler, progress=not args.quiet, fresh=args.fresh,
-                           wait=args.wait, command=command)
+        counts = run_sweep(
+            out,
+            the_plan,
+            args.workers,
+            args.scheduler,
+            progress=not args.quiet,
+            fresh=args.fresh,
+            wait=args.wait,
+            command=command,
+        )
     except OSError as err:  # the folder itself could not be prepared
         print(f"error: {out}: {err.strerror or err}", file=sys.stderr)
         return 1
     if counts["set_aside"]:
         print(f"the folder's previous experiment was moved to {counts['set_aside']}")
-    print(f"{counts['ran']} trials run, {counts['reused']} reused from {out / 'results.jsonl'}, "
-          f"{counts['crashed']} crashed (see {out / 'errors.jsonl'}); {counts['wall_s']:.0f} s")
+    print(
+        f"{counts['ran']} trials run, {counts['reused']} reused from {out / 'results.jsonl'}, "
+        f"{counts['crashed']} crashed (see {out / 'errors.jsonl'}); {counts['wall_s']:.0f} s"
+    )
     if args.choice:
         for label in ("rho0", *CONDITIONS):
-            s = choice_grid(out / "choice", label, rho_for(label, args.parameters, drive=args.body),
-                            EXPERIMENT_GRID["step"], EXPERIMENT_GRID["seed"], the_plan.settings["selector"],
-                            EXPERIMENT_GRID["time_limit_s"], workers=args.workers, parameters=args.parameters,
-                            experiment=choice_key(the_plan.settings), drive=args.body)
+            s = choice_grid(
+                out / "choice",
+                label,
+                rho_for(label, args.parameters, drive=args.body),
+                EXPERIMENT_GRID["step"],
+                EXPERIMENT_GRID["seed"],
+                the_plan.settings["selector"],
+                EXPERIMENT_GRID["time_limit_s"],
+                workers=args.workers,
+                parameters=args.parameters,
+                experiment=choice_key(the_plan.settings),
+                drive=args.body,
+            )
             reused = " (reused: same fingerprint)" if s.get("reused") else ""
             print(f"choice after {label}: E chosen in {s['share_E']:.0%} of cells, Ep in {s['share_Ep']:.0%}{reused}")
     wall = time.time() - started
     with JsonlAppender(out / "runs.jsonl") as log:  # one line per invocation: what ran and how long it took
-        log.append({"argv": command, "counts": counts, "wall_s_total": wall,
-                    "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+        log.append(
+            {"argv": command, "counts": counts, "wall_s_total": wall, "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+        )
     if not args.no_report:
         for path in build_report(out):
             print(path)

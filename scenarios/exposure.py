@@ -3,7 +3,7 @@
     python -m scenarios.exposure 4E1Ep [--seeds 6] [--duration S] [--selector NAME] [--parameters SET]
     python -m scenarios.exposure --all --ship      (rewrites the packaged scenarios/rho/*.json)
 
-The command line of `scenarios.protocols.exposure` (what an exposure is, and how it is
+The command line of `scenarios.procedures.exposure` (what an exposure is, and how it is
 shipped, cached and fingerprinted, is described there). Each condition runs its own
 ``selector:`` (else the CBG) for its own ``duration_s:`` unless ``--selector`` / ``--duration`` say
 otherwise. Each finished run is kept as it finishes: an interrupted exposure (Ctrl-C, exit
@@ -12,14 +12,14 @@ otherwise. Each finished run is kept as it finishes: an interrupted exposure (Ct
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_conditions, check_parameters, run
 from .flags import check_selector_flags
 from .options import add_duration, add_seed_count
-from .protocols.exposure import DEFAULT_SEEDS, SHIPPED, compute, exposure_path, finished, write_exposure
-from .sweep import own_settings
+from .procedures.exposure import DEFAULT_SEEDS, SHIPPED, compute, exposure_path, finished, write_exposure
+from .procedures.sweep import own_settings
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -29,11 +29,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--ship", action="store_true", help=f"write into {SHIPPED} (the packaged files)")
     add_seed_count(parser, DEFAULT_SEEDS, help="environments of the exposure")
     add_duration(parser, None, help="s per run (default: the condition's duration_s, 1800 for the paper's)")
-    parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
-                        help="the exposed robot's selector (default: the condition's selector:, else cbg; "
-                             "a built-in name or a plug-in)")
-    parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
-                        help="parameter set under the layouts' own overrides (a preset name or a YAML file)")
+    parser.add_argument(
+        "--selector",
+        default=None,
+        metavar="NAME|MODULE:CLASS",
+        help="the exposed robot's selector (default: the condition's selector:, else cbg; "
+        "a built-in name or a plug-in)",
+    )
+    parser.add_argument(
+        "--parameters",
+        default=None,
+        metavar="PRESET|FILE",
+        help="parameter set under the layouts' own overrides (a preset name or a YAML file)",
+    )
     args = parser.parse_args(argv)
     conditions = list(CONDITIONS) if args.all else args.conditions
     if not conditions:
@@ -44,8 +52,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.ship and any(own_settings(c, args.selector)[0] != "cbg" for c in conditions):
         raise UsageError("--ship writes the packaged exposures, which are the CBG robot's: drop --selector or --ship")
     if args.ship and args.parameters is not None:
-        raise UsageError("--ship writes the packaged exposures, which are those of the packaged parameters: "
-                         "drop --parameters or --ship")
+        raise UsageError(
+            "--ship writes the packaged exposures, which are those of the packaged parameters: "
+            "drop --parameters or --ship"
+        )
     for condition in conditions:
         data = compute(condition, args.seeds, args.duration, parameters=args.parameters, selector=args.selector)
         path = exposure_path(data, args.ship)

@@ -10,7 +10,7 @@ evaluation:
 
 1. writes, per condition, a scenario file that ``extends:`` the shipped layout with the
    knobs' values (``OUT/evals/<digest of the values>/<condition>.yaml``);
-2. runs model NA on every seed through the project's runner (`scenarios.sweep.run_sweep`:
+2. runs model NA on every seed through the project's runner (`scenarios.procedures.sweep.run_sweep`:
    fingerprinted, resumable, reused when the same values come again);
 3. scores it: L = sum of z squared over the targets, each z the misfit divided by its sampling
    error, ours (n environments) and the paper's (``paper_n``) together (`loss`).
@@ -30,9 +30,10 @@ import json
 import math
 import os
 import tempfile
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import yaml
@@ -43,20 +44,30 @@ from robot.params import ParameterError
 from robot.scenario import load_scenario
 
 from . import LAYOUTS
-from .agent import selection_parameters
 from .cli import ArgumentParser, UsageError, run
-from .errors import InputError
-from .files import atomic_path, write_text
-from .fingerprint import digest
+from .core.errors import InputError
+from .core.seeding import parse_seeds
+from .cycle.agent import selection_parameters
 from .options import add_out, add_workers
-from .results import read_folder
-from .seeding import parse_seeds
-from .sweep import make_plan, run_sweep
+from .procedures.sweep import make_plan, run_sweep
+from .store.files import atomic_path, write_text
+from .store.fingerprint import digest
+from .store.results import read_folder
 
 ROOTS = ("body", "behaviour", "selection")
 TARGET_KEYS = ("survivors", "T", "C_Ep", "sleep")
-PLAN_KEYS = ("name", "conditions", "seeds", "duration_s", "evaluations", "sampler", "knobs", "targets", "paper_n",
-             "floors")
+PLAN_KEYS = (
+    "name",
+    "conditions",
+    "seeds",
+    "duration_s",
+    "evaluations",
+    "sampler",
+    "knobs",
+    "targets",
+    "paper_n",
+    "floors",
+)
 
 
 class PlanError(InputError):
@@ -194,14 +205,22 @@ def read_plan(path: str | Path) -> FitPlan:
     sampler = data.get("sampler") or {}
     if not isinstance(sampler, dict) or set(sampler) - {"seed", "startup"}:
         raise _fail(source, "sampler", "must be a mapping with seed and startup")
-    plan = FitPlan(source, data, tuple(conditions), tuple(seeds),
-                   _number(source, "duration_s", data.get("duration_s", 1800.0), 1.0, 86_400.0),
-                   _number(source, "evaluations", data.get("evaluations", 60), 1, 10_000, integer=True),
-                   _number(source, "sampler.seed", sampler.get("seed", 0), 0, 2**31, integer=True),
-                   _number(source, "sampler.startup", sampler.get("startup", 10), 0, 10_000, integer=True),
-                   tuple(knobs), targets, paper_n, floors)
+    plan = FitPlan(
+        source,
+        data,
+        tuple(conditions),
+        tuple(seeds),
+        _number(source, "duration_s", data.get("duration_s", 1800.0), 1.0, 86_400.0),
+        _number(source, "evaluations", data.get("evaluations", 60), 1, 10_000, integer=True),
+        _number(source, "sampler.seed", sampler.get("seed", 0), 0, 2**31, integer=True),
+        _number(source, "sampler.startup", sampler.get("startup", 10), 0, 10_000, integer=True),
+        tuple(knobs),
+        targets,
+        paper_n,
+        floors,
+    )
     for knob in plan.knobs:  # every value the knobs write must be one a scenario takes
-        for value in (knob.choices if knob.choices is not None else (knob.low, knob.high)):
+        for value in knob.choices if knob.choices is not None else (knob.low, knob.high):
             check_overrides(plan, overrides(knob.writes(value)), f"knobs.{knob.name}")
     return plan
 
@@ -236,7 +255,8 @@ def evaluation_text(condition: str, folder: Path, data: Mapping) -> str:
     """The scenario file of one evaluation in ``folder``: the shipped layout, extended with ``data``."""
     base = os.path.relpath(LAYOUTS / f"{condition}.yaml", folder)
     return "# one evaluation of a fit (python -m scenarios.fit)\n" + yaml.safe_dump(
-        {"extends": base, "name": condition, **data}, sort_keys=True)
+        {"extends": base, "name": condition, **data}, sort_keys=True
+    )
 
 
 def written(plan: FitPlan, values: Mapping[str, Any]) -> dict[str, Any]:
@@ -248,7 +268,7 @@ def written(plan: FitPlan, values: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def parameter_set(plan: FitPlan, values: Mapping[str, Any]) -> dict:
-    """The knobs' ``values`` as a parameter set (`selection.parameters`, `scenarios.parameter_sets`):
+    """The knobs' ``values`` as a parameter set (`selection.parameters`, `scenarios.core.parameter_sets`):
     ``body:`` and ``behaviour:`` as in a scenario, the ``selection.`` keys as its sections."""
     data = overrides(written(plan, values))
     return {**{k: v for k, v in data.items() if k != "selection"}, **data.get("selection", {})}
@@ -312,8 +332,12 @@ def evaluate(plan: FitPlan, out: Path, values: Mapping[str, Any], workers: int |
     records = [r for r in read_folder(folder) if r["fingerprint"] in planned]
     by_condition = {c: [r for r in records if r["condition"] == f] for c, f in zip(plan.conditions, files)}
     L, z = loss(plan, by_condition)
-    return {"loss": L, "z": z, "folder": str(folder),
-            "survived": {c: int(sum(r["survived"] for r in rs)) for c, rs in by_condition.items()}}
+    return {
+        "loss": L,
+        "z": z,
+        "folder": str(folder),
+        "survived": {c: int(sum(r["survived"] for r in rs)) for c, rs in by_condition.items()},
+    }
 
 
 def fit(plan: FitPlan, out: Path, workers: int | None = None, progress: bool = True):
@@ -325,8 +349,13 @@ def fit(plan: FitPlan, out: Path, workers: int | None = None, progress: bool = T
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     sampler = optuna.samplers.TPESampler(seed=plan.sampler_seed, n_startup_trials=plan.startup, multivariate=True)
-    study = optuna.create_study(study_name=plan.study_name, storage=f"sqlite:///{out / 'fit.sqlite3'}",
-                                sampler=sampler, direction="minimize", load_if_exists=True)
+    study = optuna.create_study(
+        study_name=plan.study_name,
+        storage=f"sqlite:///{out / 'fit.sqlite3'}",
+        sampler=sampler,
+        direction="minimize",
+        load_if_exists=True,
+    )
     study.set_user_attr("plan", json.loads(json.dumps(plan.data)))
     for orphan in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.RUNNING,)):
         # an evaluation cut short (Ctrl-C, a kill): asked again with its values, whose sweep resumes
@@ -362,19 +391,38 @@ def write_summary(plan: FitPlan, out: Path, study) -> list[Path]:
         for t in trials:
             w.writerow([t.number, *(t.params[n] for n in names), t.value, *(t.user_attrs.get(k) for k in zs)])
     best = min(trials, key=lambda t: t.value)
-    summary = {"study": plan.study_name, "plan": plan.source, "evaluations": len(trials), "best": {
-        "evaluation": best.number, "values": best.params, "loss": best.value,
-        "z": {k[2:]: v for k, v in best.user_attrs.items() if k.startswith("z.")},
-        "folder": best.user_attrs.get("folder")}}
+    summary = {
+        "study": plan.study_name,
+        "plan": plan.source,
+        "evaluations": len(trials),
+        "best": {
+            "evaluation": best.number,
+            "values": best.params,
+            "loss": best.value,
+            "z": {k[2:]: v for k, v in best.user_attrs.items() if k.startswith("z.")},
+            "folder": best.user_attrs.get("folder"),
+        },
+    }
     best_path = write_text(Path(out) / "best.json", json.dumps(summary, indent=1, sort_keys=True) + "\n")
-    header = (f"The best setting of the fit {plan.study_name} ({plan.source}): evaluation {best.number} of "
-              f"{len(trials)}, loss {best.value:.2f}.\nA parameter set: --parameters {Path(out) / 'best.yaml'}")
+    header = (
+        f"The best setting of the fit {plan.study_name} ({plan.source}): evaluation {best.number} of "
+        f"{len(trials)}, loss {best.value:.2f}.\nA parameter set: --parameters {Path(out) / 'best.yaml'}"
+    )
     set_path = write_text(Path(out) / "best.yaml", parameter_set_text(plan, best.params, header))
     return [path, best_path, set_path, write_trials(Path(out) / "evals", Path(out) / "trials.csv")]
 
 
-TRIAL_COLUMNS = ("folder", "condition", "seed", "model", "survived", "survival_time_s", "ep_consumption_rate",
-                 "sleep_share", "fingerprint")
+TRIAL_COLUMNS = (
+    "folder",
+    "condition",
+    "seed",
+    "model",
+    "survived",
+    "survival_time_s",
+    "ep_consumption_rate",
+    "sleep_share",
+    "fingerprint",
+)
 
 
 def write_trials(folders: Path, path: Path) -> Path:
@@ -383,9 +431,19 @@ def write_trials(folders: Path, path: Path) -> Path:
     rows = []
     for folder in sorted(p for p in Path(folders).iterdir() if p.is_dir()):
         for r in read_folder(folder):
-            rows.append([folder.name, Path(r["condition"]).stem, r["seed"], r["model"], int(r["survived"]),
-                         r["survival_time_s"], r["ep_consumption_rate"], r["action_share"].get("Sleep", 0.0),
-                         r["fingerprint"]])
+            rows.append(
+                [
+                    folder.name,
+                    Path(r["condition"]).stem,
+                    r["seed"],
+                    r["model"],
+                    int(r["survived"]),
+                    r["survival_time_s"],
+                    r["ep_consumption_rate"],
+                    r["action_share"].get("Sleep", 0.0),
+                    r["fingerprint"],
+                ]
+            )
     rows.sort(key=lambda row: (row[0], row[1], row[2], row[3]))
     with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
         w = csv.writer(fh)

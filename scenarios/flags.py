@@ -4,12 +4,12 @@ The numeric and path flags every command shares are defined once in `scenarios.o
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from selection.plugins import SelectorError
 
-from .agent import check_selector
 from .cli import UsageError
+from .cycle.agent import check_selector
 
 
 def check_selector_flags(names: Sequence[str | None], flag: str = "--selector") -> None:

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import asdict
 from pathlib import Path
-from typing import Sequence
 
 from behaviours.params import BehaviourParams
 from robot.body import BodyParams
@@ -27,15 +27,14 @@ from robot.scenario import load_scenario
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_conditions, check_output, run
-from .files import write_text
-from .fingerprint import describe_diff, diff, plain
+from .core.seeding import streams
+from .core.version import __version__
+from .cycle.agent import selection_parameters
 from .options import add_duration, add_environments
-from .results import MANIFEST, RESULTS, read_file_bytes, read_manifest
-from .seeding import streams
-from .sweep import Plan, condition_path, make_plan, write_manifest
-from .agent import selection_parameters
-from .version import __version__
-
+from .procedures.sweep import Plan, condition_path, make_plan, write_manifest
+from .store.files import write_text
+from .store.fingerprint import describe_diff, diff, plain
+from .store.results import MANIFEST, RESULTS, read_file_bytes, read_manifest
 
 #: Recorded parameters that version 0.2.0 moved without changing any value: the stored key,
 #: and where its value lives now (both must agree for the record to be adopted).
@@ -59,8 +58,10 @@ class MigrationError(ValueError):
 
 def _layout_of(condition: str, seed: int) -> dict:
     layout = load_scenario(condition_path(condition)).layout(streams(seed).layout)
-    return {"resources": [{"type": r.type, "position": list(r.position)} for r in layout.resources],
-            "robot": {"position": list(layout.robot_position), "yaw": layout.robot_yaw}}
+    return {
+        "resources": [{"type": r.type, "position": list(r.position)} for r in layout.resources],
+        "robot": {"position": list(layout.robot_position), "yaw": layout.robot_yaw},
+    }
 
 
 def read_lines(path: Path) -> list[dict]:
@@ -77,11 +78,13 @@ def read_lines(path: Path) -> list[dict]:
         except UnicodeDecodeError as err:
             raise MigrationError(f"{path}: line {n} is not UTF-8 text (byte {err.start}); nothing changed") from None
         except (ValueError, RecursionError):
-            raise MigrationError(f"{path}: line {n} is not JSON (torn by an interrupted write?); nothing "
-                                 "changed") from None
+            raise MigrationError(
+                f"{path}: line {n} is not JSON (torn by an interrupted write?); nothing changed"
+            ) from None
         if not isinstance(record, dict):
-            raise MigrationError(f"{path}: line {n} holds a JSON {type(record).__name__}, not a trial record; "
-                                 "nothing changed")
+            raise MigrationError(
+                f"{path}: line {n} holds a JSON {type(record).__name__}, not a trial record; nothing changed"
+            )
         records.append(record)
     return records
 
@@ -91,10 +94,14 @@ def _trial_key(record: dict, where: str) -> tuple:
     plain value (a list, a mapping, a duration that is no number)."""
     key = [record.get(k) for k in ("condition", "seed", "model", "selector")]
     duration = record.get("duration_s", -1)
-    if not all(v is None or isinstance(v, (str, int, float)) for v in key) \
-            or isinstance(duration, bool) or not isinstance(duration, (int, float)):
-        raise MigrationError(f"{where}: not a trial record (condition, seed, model, selector and duration_s "
-                             "must be plain values)")
+    if (
+        not all(v is None or isinstance(v, (str, int, float)) for v in key)
+        or isinstance(duration, bool)
+        or not isinstance(duration, (int, float))
+    ):
+        raise MigrationError(
+            f"{where}: not a trial record (condition, seed, model, selector and duration_s must be plain values)"
+        )
     if not isinstance(record.get("parameters", {}), dict):
         raise MigrationError(f"{where}: not a trial record ('parameters' is not a mapping)")
     return (*key, float(duration))
@@ -111,9 +118,16 @@ def stamp(out: Path, the_plan: Plan) -> int:
     expected = {}
     for c in the_plan.settings["conditions"]:
         scenario = load_scenario(condition_path(c))
-        # as scenarios.trial records them, through JSON (tuples become lists)
-        expected[c] = json.loads(json.dumps({"selection": selection_parameters(scenario).to_dict(),
-                                             "behaviour": asdict(BehaviourParams()), "body": plain(BodyParams())}))
+        # as scenarios.cycle.trial records them, through JSON (tuples become lists)
+        expected[c] = json.loads(
+            json.dumps(
+                {
+                    "selection": selection_parameters(scenario).to_dict(),
+                    "behaviour": asdict(BehaviourParams()),
+                    "body": plain(BodyParams()),
+                }
+            )
+        )
     layouts: dict = {}
     seen = set()
     for n, record in enumerate(lines, 1):
@@ -128,8 +142,9 @@ def stamp(out: Path, the_plan: Plan) -> int:
         for path_, now in RELOCATED.items():
             old = _pop(stored, path_)
             if old is not None and old != now(expected[key[0]]):
-                raise MigrationError(f"{where}: {'.'.join(path_)} = {old} differs from its current value "
-                                     f"{now(expected[key[0]])}")
+                raise MigrationError(
+                    f"{where}: {'.'.join(path_)} = {old} differs from its current value {now(expected[key[0]])}"
+                )
         differences = diff(stored, expected[key[0]])
         if differences:
             raise MigrationError(f"{where}: its parameters differ from the current ones: {describe_diff(differences)}")
@@ -137,8 +152,9 @@ def stamp(out: Path, the_plan: Plan) -> int:
             raise MigrationError(f"{where}: a trial with a fixed rho is not a sweep trial")
         lay = layouts.setdefault((key[0], key[1]), _layout_of(key[0], key[1]))
         if record.get("layout") != lay:
-            raise MigrationError(f"{where}: its layout is not the one {condition_path(key[0]).name} gives for "
-                                 f"seed {key[1]}")
+            raise MigrationError(
+                f"{where}: its layout is not the one {condition_path(key[0]).name} gives for seed {key[1]}"
+            )
         record["fingerprint"] = by_key[key].fingerprint
         record["version"] = __version__
     text = "".join(json.dumps(r, sort_keys=True) + "\n" for r in lines)
@@ -165,8 +181,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         n = stamp(out, the_plan)
     except MigrationError as err:
         raise UsageError(str(err)) from None
-    print(f"{out}: {n} records checked and stamped with fingerprints; {MANIFEST} written "
-          f"({len(the_plan.keys)} trials planned)")
+    print(
+        f"{out}: {n} records checked and stamped with fingerprints; {MANIFEST} written "
+        f"({len(the_plan.keys)} trials planned)"
+    )
     return 0
 
 

@@ -15,25 +15,26 @@ from __future__ import annotations
 
 import argparse
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from robot.body import Body, BodyParams
 from robot.frames import FrameWriter
 from robot.scenario import Scenario, load_scenario
 
-from .checks import scenario_file
-from .recorder import load_recording
-from .trial import TrialConfig, run_trial
-from .video import check_video_frames, check_video_request, write_video
+from .analysis.video import check_video_frames, check_video_request, write_video
 from .cli import ArgumentParser, OutputError, UsageError, check_output, run, shorten
+from .core.checks import scenario_file
+from .core.seeding import streams
+from .cycle.agent import validate_scenario
+from .cycle.trial import TrialConfig, run_trial
 from .options import add_duration, add_fps, add_out, add_seed, add_speed
-from .seeding import streams
-from .agent import validate_scenario
+from .store.recorder import load_recording
 
 
-def render_frames(scenario: Scenario, seed: int, out_dir: str | Path, hires: tuple[int, int] = (640, 128)
-                  ) -> list[Path]:
+def render_frames(
+    scenario: Scenario, seed: int, out_dir: str | Path, hires: tuple[int, int] = (640, 128)
+) -> list[Path]:
     """Build the world of ``scenario`` for ``seed`` and dump its frames into ``out_dir``."""
     layout = scenario.layout(streams(seed).layout)
     # walls drawn for the figure; trials hide them from the camera (robot/world.py)
@@ -53,8 +54,9 @@ def parse_size(text: str) -> tuple[int, int]:
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT such as 640x128 (got {shorten(repr(text))})") from None
     if not (8 <= w <= 4096 and 2 <= h <= 4096):
-        raise argparse.ArgumentTypeError(f"width must lie in [8, 4096] and height in [2, 4096] "
-                                         f"(got {shorten(repr(text))})")
+        raise argparse.ArgumentTypeError(
+            f"width must lie in [8, 4096] and height in [2, 4096] (got {shorten(repr(text))})"
+        )
     return w, h
 
 
@@ -63,10 +65,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("scenario", help="scenario YAML file")
     add_seed(parser, "layout seed (default 0)")
     add_out(parser, "output folder (created) for the start pose's frames")
-    parser.add_argument("--hires", type=parse_size, default="640x128", metavar="WxH",
-                        help="size of the figure render (default 640x128)")
-    parser.add_argument("--video", default=None, metavar="PATH",
-                        help="also run the scenario's trial (model NA) from this layout and write its video (.mp4/.gif)")
+    parser.add_argument(
+        "--hires", type=parse_size, default="640x128", metavar="WxH", help="size of the figure render (default 640x128)"
+    )
+    parser.add_argument(
+        "--video",
+        default=None,
+        metavar="PATH",
+        help="also run the scenario's trial (model NA) from this layout and write its video (.mp4/.gif)",
+    )
     add_duration(parser, 60.0, "s of trial for --video (default 60)")
     add_speed(parser)
     add_fps(parser)
@@ -88,18 +95,27 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             paths += render_frames(scenario, args.seed, args.out, hires)
         except OSError as err:
-            raise OutputError(f"cannot write the frames into {shorten(args.out, 200)} "
-                              f"({shorten(err.strerror or err)})") from None
+            raise OutputError(
+                f"cannot write the frames into {shorten(args.out, 200)} ({shorten(err.strerror or err)})"
+            ) from None
     if args.video is not None:
         with tempfile.TemporaryDirectory(prefix="render-") as scratch:
             record = Path(scratch) / "trial.npz"
             run_trial(TrialConfig(scenario, seed=args.seed, duration_s=args.duration, record=record))
             try:
-                paths.append(write_video(load_recording(record), args.video, speed=args.speed, fps=args.fps,
-                                         title=f"{scenario.name}, seed {args.seed}"))
+                paths.append(
+                    write_video(
+                        load_recording(record),
+                        args.video,
+                        speed=args.speed,
+                        fps=args.fps,
+                        title=f"{scenario.name}, seed {args.seed}",
+                    )
+                )
             except OSError as err:
-                raise OutputError(f"cannot write the video {shorten(args.video, 200)} "
-                                  f"({shorten(err.strerror or err)})") from None
+                raise OutputError(
+                    f"cannot write the video {shorten(args.video, 200)} ({shorten(err.strerror or err)})"
+                ) from None
     for path in paths:
         print(path)
     return 0

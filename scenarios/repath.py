@@ -4,24 +4,24 @@
 
 Records made before version 0.4.0 named their scenario file by the absolute path of the
 checkout that ran them (``/home/someone/project/scenarios/layouts/1E1Ep.yaml``), and reports
-quoted it. Results name files relative to the repository now (`scenarios.files.repository_name`);
+quoted it. Results name files relative to the repository now (`scenarios.store.files.repository_name`);
 this rewrites the older ones in place: in every ``.json``, ``.jsonl``, ``.md`` and ``.csv``
 file under the folders given, an absolute path that runs into one of the repository's own
 top-level folders (`TOP_LEVEL`) loses the part before that folder. Nothing else changes (no
-fingerprint covers a scenario file's path: `scenarios.sweep.scenario_content`), and each file
-is rewritten whole (`scenarios.files.write_text`). ``--check`` changes nothing and exits 1 if
+fingerprint covers a scenario file's path: `scenarios.procedures.sweep.scenario_content`), and each file
+is rewritten whole (`scenarios.store.files.write_text`). ``--check`` changes nothing and exits 1 if
 there is a path to rewrite (for CI).
 """
 
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from .cli import ArgumentParser, UsageError, check_output, run
-from .errors import ResultsFileError
-from .files import write_text
+from .core.errors import ResultsFileError
+from .store.files import write_text
 
 #: The repository's top-level folders that results name files in.
 TOP_LEVEL = ("scenarios", "selection", "robot", "behaviours", "urdf", "examples", "results", "tests", "benchmarks")

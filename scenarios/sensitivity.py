@@ -27,8 +27,8 @@ import math
 import os
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 import yaml
@@ -38,11 +38,18 @@ from selection.parameters import PRESETS
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_plan_size, run
-from .files import atomic_path, repository_name, write_text
 from .options import add_integer, add_out, add_seed_count, add_seed_list, add_workers
-from .results import JsonlAppender, read_json_object, read_log
-from .protocols.study import (check_plan, check_variant_folder, records_version, render_summary, run_variant,
-                              variant_parameters, with_versions)
+from .procedures.study import (
+    check_plan,
+    check_variant_folder,
+    records_version,
+    render_summary,
+    run_variant,
+    variant_parameters,
+    with_versions,
+)
+from .store.files import atomic_path, repository_name, write_text
+from .store.results import JsonlAppender, read_json_object, read_log
 
 #: Discrete options and their values (section, key) -> values; the base's own value is skipped.
 DISCRETE = {
@@ -106,8 +113,7 @@ def oat_variants(base: dict) -> dict:
 
 
 def morris_problem() -> dict:
-    return {"num_vars": len(FACTORS), "names": list(FACTORS),
-            "bounds": [[lo, hi] for _, lo, hi, _ in FACTORS.values()]}
+    return {"num_vars": len(FACTORS), "names": list(FACTORS), "bounds": [[lo, hi] for _, lo, hi, _ in FACTORS.values()]}
 
 
 def morris_points(trajectories: int, levels: int, seed: int = 1) -> np.ndarray:
@@ -129,6 +135,7 @@ def morris_variants(points: np.ndarray) -> dict:
 
 def outcomes(row: dict) -> dict:
     """The `OUTCOMES` of one study row (None where a group is missing)."""
+
     def group(c, m):
         return row.get(f"{c}_{m}") or {}
 
@@ -164,9 +171,15 @@ def analyse_morris(points: np.ndarray, rows: dict, levels: int) -> dict:
         if np.isnan(y).any():  # an undefined outcome (e.g. no survivor) is the mean of the others
             y = np.where(np.isnan(y), np.nanmean(y) if np.isfinite(y).any() else 0.0, y)
         si = morris.analyze(problem, points, y, num_levels=levels, print_to_console=False, seed=1)
-        result["outcomes"][outcome] = {f: {"mu_star": float(si["mu_star"][i]), "mu": float(si["mu"][i]),
-                                           "sigma": float(si["sigma"][i]), "mu_star_conf": float(si["mu_star_conf"][i])}
-                                       for i, f in enumerate(FACTORS)}
+        result["outcomes"][outcome] = {
+            f: {
+                "mu_star": float(si["mu_star"][i]),
+                "mu": float(si["mu"][i]),
+                "sigma": float(si["sigma"][i]),
+                "mu_star_conf": float(si["mu_star_conf"][i]),
+            }
+            for i, f in enumerate(FACTORS)
+        }
     for j, factor in enumerate(FACTORS):
         per_level: dict = {}
         for i, n in enumerate(names):
@@ -174,44 +187,71 @@ def analyse_morris(points: np.ndarray, rows: dict, levels: int) -> dict:
             per_level.setdefault(level, []).append(rows[n]["verdicts"])
         result["claims"][factor] = {
             str(level): {c: float(np.mean([bool(v.get(c)) for v in vs])) for c in CLAIM_IDS} | {"points": len(vs)}
-            for level, vs in sorted(per_level.items())}
+            for level, vs in sorted(per_level.items())
+        }
     return result
 
 
 def render(base_row: dict | None, oat_rows: list[dict], morris: dict | None, meta: dict) -> str:
-    lines = ["# What the claims depend on (issue 9, item 4)", "",
-             *([f"Made by project version {meta['version']} (the points' records).", ""] if meta.get("version") else []),
-             f"Around the base `{meta['base']}`; exploration seeds {meta['seeds'][0]}..{meta['seeds'][-1]} "
-             f"({len(meta['seeds'])} environments per condition and model), 30-min trials, a_ref re-measured "
-             f"for every point ({meta['calibrate_seeds']} calibration seeds); {meta['points']} points, "
-             f"{meta['trials']} trials; wall time {meta['wall_s'] / 60:.0f} min on this machine over "
-             f"{meta.get('invocations', 1)} invocation(s) (runs.jsonl).", "",
-             "Claims (a)–(d) as `scenarios/claims.py` scores them; with so few environments per point a "
-             "verdict is noisy (a Fisher or KS test on 4 vs 4 runs has little power, so 'not different' passes "
-             "easily and 'different, p < 0.001' cannot pass at all): read the outcomes' trends, not single "
-             "verdicts.", ""]
-    lines += ["## One at a time", "",
-              "| variant | (a) | (b) | (c) | (d) | " + " | ".join(OUTCOMES) + " |",
-              "|---|---|---|---|---|" + "---|" * len(OUTCOMES)]
+    lines = [
+        "# What the claims depend on (issue 9, item 4)",
+        "",
+        *([f"Made by project version {meta['version']} (the points' records).", ""] if meta.get("version") else []),
+        f"Around the base `{meta['base']}`; exploration seeds {meta['seeds'][0]}..{meta['seeds'][-1]} "
+        f"({len(meta['seeds'])} environments per condition and model), 30-min trials, a_ref re-measured "
+        f"for every point ({meta['calibrate_seeds']} calibration seeds); {meta['points']} points, "
+        f"{meta['trials']} trials; wall time {meta['wall_s'] / 60:.0f} min on this machine over "
+        f"{meta.get('invocations', 1)} invocation(s) (runs.jsonl).",
+        "",
+        "Claims (a)–(d) as `scenarios/analysis/claims.py` scores them; with so few environments per point a "
+        "verdict is noisy (a Fisher or KS test on 4 vs 4 runs has little power, so 'not different' passes "
+        "easily and 'different, p < 0.001' cannot pass at all): read the outcomes' trends, not single "
+        "verdicts.",
+        "",
+    ]
+    lines += [
+        "## One at a time",
+        "",
+        "| variant | (a) | (b) | (c) | (d) | " + " | ".join(OUTCOMES) + " |",
+        "|---|---|---|---|---|" + "---|" * len(OUTCOMES),
+    ]
     for r in ([base_row] if base_row else []) + oat_rows:
         v = r["verdicts"]
         cells = [("–" if r["outcomes"][o] is None else f"{r['outcomes'][o]:.3g}") for o in OUTCOMES]
-        lines.append(f"| {r['variant']} | " + " | ".join("PASS" if v.get(c) else "fail" for c in CLAIM_IDS)
-                     + " | " + " | ".join(cells) + " |")
+        lines.append(
+            f"| {r['variant']} | "
+            + " | ".join("PASS" if v.get(c) else "fail" for c in CLAIM_IDS)
+            + " | "
+            + " | ".join(cells)
+            + " |"
+        )
     lines += ["", "Outcomes: " + "; ".join(f"`{k}`: {v}" for k, v in OUTCOMES.items()) + ".", ""]
     if morris:
-        lines += ["## Morris screening: μ* (σ) per factor and outcome", "",
-                  "| factor | range | " + " | ".join(OUTCOMES) + " |", "|---|---|" + "---|" * len(OUTCOMES)]
-        for f, (target, lo, hi, _) in FACTORS.items():
-            cells = [f"{morris['outcomes'][o][f]['mu_star']:.3g} ({morris['outcomes'][o][f]['sigma']:.2g})"
-                     for o in OUTCOMES]
+        lines += [
+            "## Morris screening: μ* (σ) per factor and outcome",
+            "",
+            "| factor | range | " + " | ".join(OUTCOMES) + " |",
+            "|---|---|" + "---|" * len(OUTCOMES),
+        ]
+        for f, (_target, lo, hi, _) in FACTORS.items():
+            cells = [
+                f"{morris['outcomes'][o][f]['mu_star']:.3g} ({morris['outcomes'][o][f]['sigma']:.2g})" for o in OUTCOMES
+            ]
             lines.append(f"| {f} | {lo:g}–{hi:g} | " + " | ".join(cells) + " |")
-        lines += ["", "## Over which range each claim holds (share of Morris points passing, by level)", "",
-                  "| factor | level | points | (a) | (b) | (c) | (d) |", "|---|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "## Over which range each claim holds (share of Morris points passing, by level)",
+            "",
+            "| factor | level | points | (a) | (b) | (c) | (d) |",
+            "|---|---|---|---|---|---|---|",
+        ]
         for f, levels in morris["claims"].items():
             for level, share in levels.items():
-                lines.append(f"| {f} | {float(level):g} | {share['points']} | "
-                             + " | ".join(f"{share[c]:.0%}" for c in CLAIM_IDS) + " |")
+                lines.append(
+                    f"| {f} | {float(level):g} | {share['points']} | "
+                    + " | ".join(f"{share[c]:.0%}" for c in CLAIM_IDS)
+                    + " |"
+                )
     return "\n".join(lines) + "\n"
 
 
@@ -241,7 +281,7 @@ def figure(morris: dict, path: Path) -> Path:
     ax.set_ylim(-0.05, 1.05)
     ax.set_title("share of Morris points passing each claim", fontsize=9)
     ax.legend(fontsize=7)
-    for extra in axes[n + 1:]:
+    for extra in axes[n + 1 :]:
         extra.axis("off")
     fig.tight_layout()
     with atomic_path(path) as tmp:  # an interrupt leaves the old figure or none, never half of one
@@ -253,8 +293,11 @@ def figure(morris: dict, path: Path) -> Path:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.sensitivity", description=__doc__.splitlines()[0])
     add_out(parser, "output folder (plan.yaml, one subfolder per point, sensitivity.md)", required=True)
-    parser.add_argument("--base", default=str(Path(__file__).resolve().parents[1] / "selection" / "parameters.yaml"),
-                        help="the parameter set varied around (preset name or YAML file; default: the packaged one)")
+    parser.add_argument(
+        "--base",
+        default=str(Path(__file__).resolve().parents[1] / "selection" / "parameters.yaml"),
+        help="the parameter set varied around (preset name or YAML file; default: the packaged one)",
+    )
     add_seed_list(parser, ["1030-1033"], help="exploration seeds (1000 and up; default 1030-1033)")
     add_integer(parser, "--trajectories", 1, 100, 2, "Morris trajectories (default 2)")
     add_integer(parser, "--levels", 2, 20, 4, "Morris grid levels (default 4)")
@@ -262,8 +305,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--only", choices=("oat", "morris"), default=None)
     add_workers(parser)
     parser.add_argument("--quiet", action="store_true")
-    parser.add_argument("--report", action="store_true",
-                        help="run nothing: rebuild sensitivity.md from OUT/sensitivity.json and the points' records")
+    parser.add_argument(
+        "--report",
+        action="store_true",
+        help="run nothing: rebuild sensitivity.md from OUT/sensitivity.json and the points' records",
+    )
     args = parser.parse_args(argv)
     if args.report:
         return rebuild(Path(args.out))
@@ -275,10 +321,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if min(seeds) < 1000:
         raise UsageError("--seeds: the sensitivity study runs on exploration seeds only (1000 and up)")
     points = most_points(args.trajectories, args.only)
-    check_plan_size(points * (len(seeds) * 2 * len(CONDITIONS) + args.calibrate_seeds),
-                    "--seeds, --trajectories, --calibrate-seeds",
-                    f"up to {points} points x ({len(seeds)} seeds x 2 models x {len(CONDITIONS)} conditions "
-                    f"+ {args.calibrate_seeds} calibration seeds)")
+    check_plan_size(
+        points * (len(seeds) * 2 * len(CONDITIONS) + args.calibrate_seeds),
+        "--seeds, --trajectories, --calibrate-seeds",
+        f"up to {points} points x ({len(seeds)} seeds x 2 models x {len(CONDITIONS)} conditions "
+        f"+ {args.calibrate_seeds} calibration seeds)",
+    )
     out = Path(args.out)
     seed_text = ",".join(str(s) for s in seeds)
     # the plan is checked whole before anything is written; what the flags gave is named by the flag
@@ -309,18 +357,37 @@ def main(argv: Sequence[str] | None = None) -> int:
     trials = len(variants) * len(seeds) * 2 * len(CONDITIONS)
     ran = sum(r.get("trials_run") or 0 for r in rows.values())
     with JsonlAppender(out / "runs.jsonl") as log:  # one line per invocation: what ran, how long it took
-        log.append({"argv": list(sys.argv[1:] if argv is None else argv), "trials_run": ran, "wall_s": wall,
-                    "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
-    runs = [r for r in read_log(out / "runs.jsonl")  # every invocation's line that holds both numbers
-            if all(is_real(r.get(k)) and math.isfinite(r[k]) for k in ("wall_s", "trials_run"))]
-    meta = {"base": repository_name(args.base), "seeds": seeds, "calibrate_seeds": args.calibrate_seeds,
-            "points": len(variants), "trials": trials, "wall_s": sum(r["wall_s"] for r in runs),
-            "trials_run": sum(r["trials_run"] for r in runs), "invocations": len(runs),
-            "trajectories": args.trajectories, "levels": args.levels,
-            "version": records_version([{"version": r.get("version")} for r in rows.values()])}
+        log.append(
+            {
+                "argv": list(sys.argv[1:] if argv is None else argv),
+                "trials_run": ran,
+                "wall_s": wall,
+                "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+            }
+        )
+    runs = [
+        r
+        for r in read_log(out / "runs.jsonl")  # every invocation's line that holds both numbers
+        if all(is_real(r.get(k)) and math.isfinite(r[k]) for k in ("wall_s", "trials_run"))
+    ]
+    meta = {
+        "base": repository_name(args.base),
+        "seeds": seeds,
+        "calibrate_seeds": args.calibrate_seeds,
+        "points": len(variants),
+        "trials": trials,
+        "wall_s": sum(r["wall_s"] for r in runs),
+        "trials_run": sum(r["trials_run"] for r in runs),
+        "invocations": len(runs),
+        "trajectories": args.trajectories,
+        "levels": args.levels,
+        "version": records_version([{"version": r.get("version")} for r in rows.values()]),
+    }
     oat_rows = [r for n, r in rows.items() if n.startswith("oat-")]
-    write_text(out / "sensitivity.json", json.dumps({"meta": meta, "rows": rows, "morris": morris}, indent=1,
-                                                    default=str) + "\n")
+    write_text(
+        out / "sensitivity.json",
+        json.dumps({"meta": meta, "rows": rows, "morris": morris}, indent=1, default=str) + "\n",
+    )
     write_text(out / "sensitivity.md", render(rows.get("base"), oat_rows, morris, meta))
     write_text(out / "summary.md", render_summary(plan, list(rows.values())))
     if morris:
@@ -332,13 +399,20 @@ def main(argv: Sequence[str] | None = None) -> int:
 def rebuild(out: Path) -> int:
     """sensitivity.md again from OUT/sensitivity.json (rows, Morris indices, meta), nothing run;
     a meta made before it carried the version gets the points' records' version."""
-    data = read_json_object(out / "sensitivity.json", "a sensitivity study", {"rows": dict, "meta": dict},
-                            "no study to rebuild: run the sensitivity study")
+    data = read_json_object(
+        out / "sensitivity.json",
+        "a sensitivity study",
+        {"rows": dict, "meta": dict},
+        "no study to rebuild: run the sensitivity study",
+    )
     rows, morris, meta = data["rows"], data.get("morris"), data["meta"]
     if not meta.get("version"):
         rows = dict(zip(rows, with_versions(list(rows.values()), out)))
-        meta = {**meta, "base": repository_name(meta["base"]),
-                "version": records_version([{"version": r["version"]} for r in rows.values()])}
+        meta = {
+            **meta,
+            "base": repository_name(meta["base"]),
+            "version": records_version([{"version": r["version"]} for r in rows.values()]),
+        }
     write_text(out / "sensitivity.json", json.dumps({**data, "meta": meta, "rows": rows}, indent=1, default=str) + "\n")
     oat_rows = [r for n, r in rows.items() if n.startswith("oat-")]
     write_text(out / "sensitivity.md", render(rows.get("base"), oat_rows, morris, meta))
@@ -357,10 +431,16 @@ def plan_places(path: Path):
 
 def plan_data(base: str, seeds: str, calibrate_seeds: int, variants: dict) -> dict:
     """The study plan (`scenarios.study`) of the sensitivity study's points."""
-    return {"base": base, "conditions": list(CONDITIONS), "seeds": seeds, "duration_s": 1800.0,
-            "calibrate_seeds": calibrate_seeds, "choice": [],
-            "note": "Written by scenarios.sensitivity: the one-at-a-time variants and the Morris points.",
-            "variants": variants}
+    return {
+        "base": base,
+        "conditions": list(CONDITIONS),
+        "seeds": seeds,
+        "duration_s": 1800.0,
+        "calibrate_seeds": calibrate_seeds,
+        "choice": [],
+        "note": "Written by scenarios.sensitivity: the one-at-a-time variants and the Morris points.",
+        "variants": variants,
+    }
 
 
 def write_plan(out: Path, plan: dict) -> Path:

@@ -22,7 +22,7 @@ For each variant, in ``OUT/<variant>/``:
 2. with ``calibrate_seeds``, the reference availabilities of *that* variant's reference
    robot (model NA in 1E1Ep, `scenarios.calibrate`, cached by fingerprint) written into it,
    since a variant that changes how the robot behaves changes what it sees;
-3. the fingerprinted, resumable sweep (`scenarios.sweep`) of the experiment, and its report
+3. the fingerprinted, resumable sweep (`scenarios.procedures.sweep`) of the experiment, and its report
    with the claims scorecard (claims.md, claims.json), plus the choice maps if asked.
 
 Then ``OUT/summary.md`` and ``OUT/summary.json`` put every variant's verdicts and main
@@ -33,7 +33,7 @@ Each variant's row is kept in ``OUT/<variant>/row.json`` under the fingerprint o
 it (its complete parameters, the conditions' settings, seeds, duration, calibration, choice
 maps, project version). A variant not run this time (``--only``) is summarised only from a
 row this plan would make: a folder left by another plan is named and left out, never mixed in.
-The procedure is `scenarios.protocols.study`; this module is its command line.
+The procedure is `scenarios.procedures.study`; this module is its command line.
 """
 
 from __future__ import annotations
@@ -41,15 +41,22 @@ from __future__ import annotations
 import json
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from .cli import ArgumentParser, UsageError, check_output, check_plan_size, run
-from .files import write_text
-from .results import read_json_object
 from .options import add_out, add_workers
-from .protocols.study import (check_variant_folder, read_plan, render_summary, reused_row, run_variant,
-                               variant_fingerprint, with_versions)
+from .procedures.study import (
+    check_variant_folder,
+    read_plan,
+    render_summary,
+    reused_row,
+    run_variant,
+    variant_fingerprint,
+    with_versions,
+)
+from .store.files import write_text
+from .store.results import read_json_object
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -59,8 +66,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_workers(parser)
     parser.add_argument("--only", nargs="+", default=None, metavar="VARIANT", help="run only these variants")
     parser.add_argument("--quiet", action="store_true")
-    parser.add_argument("--report", action="store_true",
-                        help="run nothing: rebuild summary.md from OUT/summary.json and the variants' records")
+    parser.add_argument(
+        "--report",
+        action="store_true",
+        help="run nothing: rebuild summary.md from OUT/summary.json and the variants' records",
+    )
     args = parser.parse_args(argv)
     check_output(args.out, "--out", folder=True)
     plan = read_plan(Path(args.plan))
@@ -73,9 +83,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise UsageError(f"--only: no variant {missing[0]!r}; the plan has {', '.join(names)}")
         names = [n for n in names if n in args.only]
     seeds, conditions = len(plan["seeds"]), len(plan["conditions"])
-    check_plan_size(len(names) * (seeds * conditions * 2 + plan["calibrate_seeds"]), f"{args.plan}, --only",
-                    f"{len(names)} variants x ({seeds} seeds x {conditions} conditions x 2 models + "
-                    f"{plan['calibrate_seeds']} calibration seeds)")
+    check_plan_size(
+        len(names) * (seeds * conditions * 2 + plan["calibrate_seeds"]),
+        f"{args.plan}, --only",
+        f"{len(names)} variants x ({seeds} seeds x {conditions} conditions x 2 models + "
+        f"{plan['calibrate_seeds']} calibration seeds)",
+    )
     out = Path(args.out)
     for name in names:  # a variant folder another plan made is refused before anything runs
         check_variant_folder(out / name, plan)
@@ -84,8 +97,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     rows, left_out = [], []
     for name in plan["variants"]:
         if name in names:
-            rows.append(run_variant(out, name, plan, args.workers, not args.quiet,
-                                    log=lambda m: print(m, file=sys.stderr)))
+            rows.append(
+                run_variant(out, name, plan, args.workers, not args.quiet, log=lambda m: print(m, file=sys.stderr))
+            )
             continue
         row = reused_row(out / name, variant_fingerprint(plan, name))  # only a row this plan would make
         if row is not None:
@@ -93,12 +107,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif (out / name).exists():
             left_out.append(name)
     if left_out:
-        print(f"warning: left out of the summary: {', '.join(left_out)} (their folders in {out} hold another "
-              f"plan's results, or predate fingerprinted study rows); run them with --only {' '.join(left_out)} "
-              "(trials of the same settings are reused)", file=sys.stderr)
+        print(
+            f"warning: left out of the summary: {', '.join(left_out)} (their folders in {out} hold another "
+            f"plan's results, or predate fingerprinted study rows); run them with --only {' '.join(left_out)} "
+            "(trials of the same settings are reused)",
+            file=sys.stderr,
+        )
     wall = time.time() - started
-    write_text(out / "summary.json", json.dumps({"plan": {**plan, "base": str(plan["base"])}, "rows": rows,
-                                                 "left_out": left_out, "wall_s": wall}, indent=1, default=str) + "\n")
+    write_text(
+        out / "summary.json",
+        json.dumps(
+            {"plan": {**plan, "base": str(plan["base"])}, "rows": rows, "left_out": left_out, "wall_s": wall},
+            indent=1,
+            default=str,
+        )
+        + "\n",
+    )
     write_text(out / "summary.md", render_summary(plan, rows, left_out))
     print(render_summary(plan, rows, left_out))
     print(f"{out / 'summary.md'} ({wall:.0f} s)")
@@ -107,8 +131,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def rebuild(plan: dict, out: Path) -> int:
     """summary.md (and .json) again from the rows already in OUT/summary.json, nothing run."""
-    data = read_json_object(out / "summary.json", "a study summary", {"rows": list},
-                            "no summary to rebuild: run the study")
+    data = read_json_object(
+        out / "summary.json", "a study summary", {"rows": list}, "no summary to rebuild: run the study"
+    )
     rows, left_out = data["rows"], data.get("left_out", [])
     rows = with_versions(rows, out)
     write_text(out / "summary.json", json.dumps({**data, "rows": rows}, indent=1, default=str) + "\n")

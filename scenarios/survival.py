@@ -18,23 +18,22 @@ from __future__ import annotations
 
 import json
 import tempfile
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import Sequence
 
 from robot.scenario import load_scenario, with_drive
 from selection import ACTIONS
 
-from .checks import scenario_file
+from .analysis.figures import FIGURE_SUFFIXES, time_course
+from .analysis.video import check_video_frames, check_video_request, write_video
 from .cli import ArgumentParser, OutputError, UsageError, check_output, check_parameters, run, shorten
-from .agent import scenario_channels, validate_scenario
+from .core.checks import scenario_file
+from .cycle.agent import scenario_channels, validate_scenario
+from .cycle.trial import RecordWriteError, TrialConfig, run_trial
 from .flags import check_selector_flags
-from .figures import FIGURE_SUFFIXES, time_course
 from .options import add_body, add_duration, add_fps, add_integer, add_seed, add_speed
-from .recorder import RECORDING_SUFFIXES, load_recording
-from .video import check_video_frames, check_video_request, write_video
-from .trial import RecordWriteError, TrialConfig, run_trial
-
+from .store.recorder import RECORDING_SUFFIXES, load_recording
 
 #: Most decision cycles between two dumped frames (``--frame-every``): a day of trial.
 MAX_FRAME_EVERY = 864_000
@@ -45,8 +44,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--scenario", required=True, help="scenario YAML file")
     add_seed(parser, "environment seed (layout and behaviour noise; default 0)")
     parser.add_argument("--adaptive", action="store_true", help="model A: rho adapts (default: model NA)")
-    parser.add_argument("--selector", default=None, metavar="NAME|MODULE:CLASS",
-                        help="default: the scenario's selector:, else cbg; or a plug-in package.module:ClassName")
+    parser.add_argument(
+        "--selector",
+        default=None,
+        metavar="NAME|MODULE:CLASS",
+        help="default: the scenario's selector:, else cbg; or a plug-in package.module:ClassName",
+    )
     add_duration(parser, None, "s (default: the scenario's)")
     parser.add_argument("--record", default=None, help="save every cycle's signals to this .npz")
     parser.add_argument("--frames", default=None, help="dump camera and overhead PNGs into this folder")
@@ -55,13 +58,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--video", default=None, help="video of the trial, .mp4 or .gif (needs no --record)")
     add_speed(parser)
     add_fps(parser)
-    parser.add_argument("--camera-strip", action="store_true",
-                        help="with --video: the robot's camera under each frame (dumps camera frames to a temp folder, "
-                             "or uses --frames)")
-    parser.add_argument("--disable", action="append", default=[], metavar="ACTION",
-                        help=f"force a channel off (repeatable): {', '.join(ACTIONS)}, or a channel of the scenario's table")
-    parser.add_argument("--parameters", default=None, metavar="PRESET|FILE",
-                        help="parameter set under the scenario's own overrides (a preset name or a YAML file)")
+    parser.add_argument(
+        "--camera-strip",
+        action="store_true",
+        help="with --video: the robot's camera under each frame (dumps camera frames to a temp folder, "
+        "or uses --frames)",
+    )
+    parser.add_argument(
+        "--disable",
+        action="append",
+        default=[],
+        metavar="ACTION",
+        help=f"force a channel off (repeatable): {', '.join(ACTIONS)}, or a channel of the scenario's table",
+    )
+    parser.add_argument(
+        "--parameters",
+        default=None,
+        metavar="PRESET|FILE",
+        help="parameter set under the scenario's own overrides (a preset name or a YAML file)",
+    )
     add_body(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
@@ -96,9 +111,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.video and args.camera_strip and frames is None:  # one camera image per video frame
             frames = Path(scratch) / "frames"
             frame_every = None
-        cfg = TrialConfig(scenario, seed=args.seed, adaptive=args.adaptive, selector=args.selector,
-                          duration_s=args.duration, disabled=tuple(args.disable), record=record,
-                          frames=frames, frame_every=frame_every or 1, parameters=args.parameters)
+        cfg = TrialConfig(
+            scenario,
+            seed=args.seed,
+            adaptive=args.adaptive,
+            selector=args.selector,
+            duration_s=args.duration,
+            disabled=tuple(args.disable),
+            record=record,
+            frames=frames,
+            frame_every=frame_every or 1,
+            parameters=args.parameters,
+        )
         if frame_every is None:
             frame_every = max(1, int(round(args.speed / args.fps / cfg.body.clocks.decision_dt)))
             cfg = replace(cfg, frame_every=frame_every)
@@ -112,20 +136,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         except OSError as err:
             if args.frames is None:
                 raise
-            raise OutputError(f"cannot write the frames into {shorten(args.frames, 200)} "
-                              f"({shorten(err.strerror or err)})") from None
+            raise OutputError(
+                f"cannot write the frames into {shorten(args.frames, 200)} ({shorten(err.strerror or err)})"
+            ) from None
         title = f"{scenario.name}, seed {args.seed}, {result['selector'].upper()} {'A' if args.adaptive else 'NA'}"
         if (args.figure or args.video) and recording is None:
             try:
                 recording = load_recording(record)
             except OSError as err:
-                failures.append(f"cannot read back the recording {shorten(record, 200)} ({shorten(err.strerror or err)})")
+                failures.append(
+                    f"cannot read back the recording {shorten(record, 200)} ({shorten(err.strerror or err)})"
+                )
         if args.figure and recording is not None:
             try:
                 time_course(recording, args.figure, title)
             except OSError as err:
-                failures.append(f"cannot write the figure {shorten(args.figure, 200)} "
-                                f"({shorten(err.strerror or err)})")
+                failures.append(f"cannot write the figure {shorten(args.figure, 200)} ({shorten(err.strerror or err)})")
         if args.video and recording is not None:
             try:
                 camera = None
@@ -135,17 +161,19 @@ def main(argv: Sequence[str] | None = None) -> int:
                     def camera(row, folder=Path(frames), every=frame_every):
                         png = folder / f"camera_{row // every:05d}.png"
                         return imageio.imread(png) if png.is_file() else None
+
                 write_video(recording, args.video, speed=args.speed, fps=args.fps, title=title, camera=camera)
             except OSError as err:
-                failures.append(f"cannot write the video {shorten(args.video, 200)} "
-                                f"({shorten(err.strerror or err)})")
+                failures.append(f"cannot write the video {shorten(args.video, 200)} ({shorten(err.strerror or err)})")
     if args.json:
         print(json.dumps(result))
     else:
         fate = "survived" if result["survived"] else "ran out of energy"
-        print(f"{scenario.name}, seed {args.seed}, {result['selector']} {'A' if args.adaptive else 'NA'}: {fate} at "
-              f"{result['survival_time_s']:.1f} s; C_Ep = {result['ep_consumption_rate']:.5f} Ep/s; "
-              f"real-time factor {result['wall_rtf']:.0f}")
+        print(
+            f"{scenario.name}, seed {args.seed}, {result['selector']} {'A' if args.adaptive else 'NA'}: {fate} at "
+            f"{result['survival_time_s']:.1f} s; C_Ep = {result['ep_consumption_rate']:.5f} Ep/s; "
+            f"real-time factor {result['wall_rtf']:.0f}"
+        )
         shares = ", ".join(f"{k} {v:.1%}" for k, v in result["action_share"].items() if v > 0)
         print(f"  time share: {shares}")
         if result.get("stall_share") is not None:  # the kinematic drive

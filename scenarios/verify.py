@@ -5,9 +5,9 @@
 
 Reruns a random sample of the folder's trials (``--sample N``, drawn with ``--pick-seed``,
 printed so that the same draw can be repeated; or the trials named by ``--trials``) with the
-code and packages installed here, as a portable process (`scenarios.portable`), and prints
+code and packages installed here, as a portable process (`scenarios.core.portable`), and prints
 how many records are reproduced exactly (every field but the wall-clock ones). For a trial
-that is not, it names the fields that differ and, from the two traces (`scenarios.trace`),
+that is not, it names the fields that differ and, from the two traces (`scenarios.store.trace`),
 the first window of cycles and the signals where the runs part.
 
 Exit status: 0 when every rerun trial is identical, 1 when one is not, 2 for bad input or
@@ -19,18 +19,17 @@ from __future__ import annotations
 
 import random
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 from .cli import ArgumentParser, UsageError, run
+from .core.portable import environment
+from .core.seeding import MAX_SEED
+from .core.version import __version__
 from .options import add_integer, add_workers
-from .parallel import imap_unordered
-from .portable import environment
-from .results import MODELS, read_folder, read_manifest, without_wall_fields
-from .seeding import MAX_SEED
-from .sweep import TrialKey, run_one
-from .trace import first_difference
-from .version import __version__
-
+from .procedures.sweep import TrialKey, run_one
+from .store.parallel import imap_unordered
+from .store.results import MODELS, read_folder, read_manifest, without_wall_fields
+from .store.trace import first_difference
 
 #: Most trials one verification reruns.
 MAX_SAMPLE = 10_000
@@ -98,18 +97,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError(f"{args.folder}: no finished trial in results.jsonl")
     versions = sorted({r.get("version", "?") for r in records})
     if versions != [__version__]:
-        raise UsageError(f"{args.folder} was made by version {', '.join(versions)}, this code is {__version__}: "
-                         "rerunning it would test other code (check out that version to verify it)")
+        raise UsageError(
+            f"{args.folder} was made by version {', '.join(versions)}, this code is {__version__}: "
+            "rerunning it would test other code (check out that version to verify it)"
+        )
     chosen = pick(records, args.sample, args.trials, args.pick_seed)
     env = environment()
     made = manifest.get("environment", {})
-    print(f"{args.folder}: {len(records)} trials, version {__version__}; rerunning {len(chosen)}"
-          + ("" if args.trials else f" (drawn with --pick-seed {args.pick_seed})")
-          + f" here: numerics {env['numerics']}, packages "
-          + ", ".join(f"{k} {v}" for k, v in env["packages"].items()))
+    print(
+        f"{args.folder}: {len(records)} trials, version {__version__}; rerunning {len(chosen)}"
+        + ("" if args.trials else f" (drawn with --pick-seed {args.pick_seed})")
+        + f" here: numerics {env['numerics']}, packages "
+        + ", ".join(f"{k} {v}" for k, v in env["packages"].items())
+    )
     if made and made.get("packages") != env["packages"]:
-        print("note: the folder was made with other packages: "
-              + ", ".join(f"{k} {v}" for k, v in made.get("packages", {}).items() if env["packages"].get(k) != v))
+        print(
+            "note: the folder was made with other packages: "
+            + ", ".join(f"{k} {v}" for k, v in made.get("packages", {}).items() if env["packages"].get(k) != v)
+        )
     same = 0
     for i, got in imap_unordered(_rerun, chosen, args.workers):
         want = chosen[i]

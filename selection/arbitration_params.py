@@ -1,6 +1,6 @@
 """The ``arbitration`` section of parameters.yaml: how the active set becomes one wheel command.
 
-The arbitration itself (`scenarios.arbitration`) follows Girard et al. 2008, §5.1: Sleep acts
+The arbitration itself (`scenarios.cycle.arbitration`) follows Girard et al. 2008, §5.1: Sleep acts
 only alone, a Reload only when nothing moves, movement commands are combined. Two things it
 leaves open are options here [ours: the papers do not say]:
 
@@ -40,4 +40,6 @@ class ArbitrationParams(SectionParams):
 
     blend: str = param(choices=BLENDS, source="ours", doc="how the active movement commands are combined")
     idle: str = param(choices=IDLE_MODES, source="ours", doc="what the robot does when no channel is selected")
-    idle_wander_factor: float = param(ge=0, le=1, source="ours", doc="with idle: wander, the share of the wander command")
+    idle_wander_factor: float = param(
+        ge=0, le=1, source="ours", doc="with idle: wander, the share of the wander command"
+    )

@@ -21,9 +21,10 @@ from __future__ import annotations
 
 import operator
 from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping
 from dataclasses import fields, replace
-from functools import lru_cache
-from typing import Callable, ClassVar, Mapping, Optional
+from functools import cache
+from typing import ClassVar
 
 import numpy as np
 
@@ -81,7 +82,7 @@ class KernelParams(Params):
         return np.array([float(getattr(self, name)) for name in self.layout], dtype=np.float64)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _rest_level(model: type, params, n_channels: int) -> float:
     """GPi output after `REST_S` of zero salience from the zero state (channel 0)."""
     return float(model(n_channels, params=params).step(np.zeros(n_channels), rest_steps(params.dt))[0])
@@ -104,9 +105,9 @@ class BasalGangliaModel(ABC):
         *,
         params=None,
         steps_per_decision: int = 100,
-        jit: Optional[bool] = None,
+        jit: bool | None = None,
         activity_margin: float = 1e-3,
-        dt: Optional[float] = None,
+        dt: float | None = None,
     ) -> None:
         """n_channels: N >= 1. config: a configuration name (None: the first of
         `configurations`) or a parameter object.
@@ -136,8 +137,8 @@ class BasalGangliaModel(ABC):
         if not 0.0 <= activity_margin < 1.0:
             raise ValueError(f"activity_margin must lie in [0, 1), got {activity_margin!r}")
         self.activity_margin = float(activity_margin)
-        self._rest: Optional[float] = None
-        self._readout: Optional[tuple[np.ndarray, ...]] = None  # `decide_trusted`'s constants
+        self._rest: float | None = None
+        self._readout: tuple[np.ndarray, ...] | None = None  # `decide_trusted`'s constants
         self.reset()
 
     @classmethod
@@ -239,7 +240,7 @@ class BasalGangliaModel(ABC):
         return gpi < self.rest_level * (1.0 - self.activity_margin)
 
     # -- selector interface ------------------------------------------------------------------
-    def decide(self, saliences, percept: Optional[Percept] = None, fc_input=None) -> Decision:
+    def decide(self, saliences, percept: Percept | None = None, fc_input=None) -> Decision:
         """Run `steps_per_decision` steps on the saliences and read the result out.
 
         The percept is not used: the basal ganglia see the world only through the saliences.

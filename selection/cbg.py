@@ -98,9 +98,7 @@ class CBGParams(KernelParams):
 CBG_CONFIGURATIONS = MappingProxyType(
     {
         "paper": CBGParams(),
-        "reference": replace(
-            CBGParams(), tau_d=0.020, tau_gpe=0.020, tau_gpi=0.020, u_th=2.0, u_trn=2.0, u_fc=2.0
-        ),
+        "reference": replace(CBGParams(), tau_d=0.020, tau_gpe=0.020, tau_gpi=0.020, u_th=2.0, u_trn=2.0, u_fc=2.0),
     }
 )
 

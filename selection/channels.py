@@ -8,7 +8,7 @@ its order is the channel order of every per-channel array. Readers:
 - the saliences (`selection.saliences`): s_i from the input form (`selection.inputs`);
 - the ρ laws (`selection.motivation`): the appetitive channels of resource X move with
   a_X, the rest channels with all availabilities, the others stay at ρ0;
-- the arbitration (`scenarios.arbitration`): movement = appetitive + avoidance channels,
+- the arbitration (`scenarios.cycle.arbitration`): movement = appetitive + avoidance channels,
   consumptive ones act only still and on their resource, a rest channel only alone;
 - the repertoire (`behaviours.registry`), the if-then-else rule, the figures' colours.
 
@@ -23,10 +23,11 @@ the file, the row's key and the allowed values.
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Iterator, Mapping, Optional
+from typing import Any
 
 import numpy as np
 import yaml
@@ -34,7 +35,8 @@ import yaml
 from robot.params import is_real
 
 from .inputs import INPUTS, NEEDS
-from .params_io import ParameterError, kind as kind_of, quote, read_yaml
+from .params_io import ParameterError, quote, read_yaml
+from .params_io import kind as kind_of
 
 #: The packaged table (the eight channels of the paper).
 DEFAULT_CHANNEL_FILE = Path(__file__).with_name("channels.yaml")
@@ -68,9 +70,9 @@ class Channel:
     kind: str
     behaviour: str
     input: str
-    resource: Optional[str]
+    resource: str | None
     colour: str
-    value: Optional[float] = None
+    value: float | None = None
     transfer: str = "g"
     gain: float = 1.0
 
@@ -129,38 +131,59 @@ class ChannelTable:
         position, since two tables may hold the same channels in another order). ValueError,
         one line naming ``what`` and the first channel missing or unknown, otherwise."""
         if not isinstance(values, Mapping):
-            raise ValueError(f"{what}: must map channel names to values ({', '.join(self.names)}), "
-                             f"got {kind_of(values)}")
+            raise ValueError(
+                f"{what}: must map channel names to values ({', '.join(self.names)}), got {kind_of(values)}"
+            )
         unknown = [k for k in values if k not in self.names]
         if unknown:
-            raise ValueError(f"{what}: unknown channel {quote(unknown[0], 40)}; the channels of the table: "
-                             f"{', '.join(self.names)}")
+            raise ValueError(
+                f"{what}: unknown channel {quote(unknown[0], 40)}; the channels of the table: {', '.join(self.names)}"
+            )
         missing = [n for n in self.names if n not in values]
         if missing:
-            raise ValueError(f"{what}: missing {missing[0]}; give a value for each channel of the table: "
-                             f"{', '.join(self.names)}")
+            raise ValueError(
+                f"{what}: missing {missing[0]}; give a value for each channel of the table: {', '.join(self.names)}"
+            )
         return tuple(values[n] for n in self.names)
 
-    def mask(self, kind: Optional[str] = None, resource: Optional[str] = None,
-             behaviour: Optional[str] = None, input: Optional[str] = None) -> np.ndarray:
+    def mask(
+        self,
+        kind: str | None = None,
+        resource: str | None = None,
+        behaviour: str | None = None,
+        input: str | None = None,
+    ) -> np.ndarray:
         """Boolean array over the channels: those matching every criterion given."""
-        return np.array([(kind is None or c.kind == kind) and (resource is None or c.resource == resource)
-                         and (behaviour is None or c.behaviour == behaviour) and (input is None or c.input == input)
-                         for c in self.channels], dtype=bool)
+        return np.array(
+            [
+                (kind is None or c.kind == kind)
+                and (resource is None or c.resource == resource)
+                and (behaviour is None or c.behaviour == behaviour)
+                and (input is None or c.input == input)
+                for c in self.channels
+            ],
+            dtype=bool,
+        )
 
     def of_kind(self, *kinds: str) -> np.ndarray:
         """Indices (int array, channel order) of the channels of any of ``kinds``."""
         return np.array([i for i, c in enumerate(self.channels) if c.kind in kinds], dtype=np.intp)
 
-    def find(self, kind: str, resource: Optional[str] = None, behaviour: Optional[str] = None,
-             input: Optional[str] = None) -> int:
+    def find(
+        self, kind: str, resource: str | None = None, behaviour: str | None = None, input: str | None = None
+    ) -> int:
         """The index of the one channel matching; ValueError if none or several do."""
         found = np.flatnonzero(self.mask(kind, resource, behaviour, input))
         if found.size != 1:
-            wanted = ", ".join(f"{k}={v}" for k, v in (("kind", kind), ("resource", resource),
-                                                       ("behaviour", behaviour), ("input", input)) if v is not None)
-            raise ValueError(f"the channel table has {found.size} channels with {wanted}, not one "
-                             f"(channels: {', '.join(self.names)})")
+            wanted = ", ".join(
+                f"{k}={v}"
+                for k, v in (("kind", kind), ("resource", resource), ("behaviour", behaviour), ("input", input))
+                if v is not None
+            )
+            raise ValueError(
+                f"the channel table has {found.size} channels with {wanted}, not one "
+                f"(channels: {', '.join(self.names)})"
+            )
         return int(found[0])
 
     def colour(self, name: str) -> str:
@@ -171,8 +194,14 @@ class ChannelTable:
         """The rows as plain data, as in a table file."""
         rows = []
         for c in self.channels:
-            row = {"name": c.name, "kind": c.kind, "behaviour": c.behaviour, "input": c.input,
-                   "resource": c.resource, "colour": c.colour}
+            row = {
+                "name": c.name,
+                "kind": c.kind,
+                "behaviour": c.behaviour,
+                "input": c.input,
+                "resource": c.resource,
+                "colour": c.colour,
+            }
             if c.value is not None:
                 row["value"] = c.value
             if c.transfer != "g":
@@ -184,8 +213,12 @@ class ChannelTable:
 
 
 def _colour_ok(value: Any) -> bool:
-    return (isinstance(value, str) and len(value) == 7 and value[0] == "#"
-            and all(ch in "0123456789abcdefABCDEF" for ch in value[1:]))
+    return (
+        isinstance(value, str)
+        and len(value) == 7
+        and value[0] == "#"
+        and all(ch in "0123456789abcdefABCDEF" for ch in value[1:])
+    )
 
 
 def _row(source: str, i: int, raw: Any, seen: set[str]) -> Channel:
@@ -202,19 +235,27 @@ def _row(source: str, i: int, raw: Any, seen: set[str]) -> Channel:
     if not isinstance(name, str) or not name.isidentifier():
         raise ParameterError(f"{where}.name: must be a name (letters, digits, _), got {quote(name)}")
     if name in seen or name == "none":
-        raise ParameterError(f"{where}.name: {name!r} is {'reserved' if name == 'none' else 'given twice'}; "
-                             "channel names must be unique")
+        raise ParameterError(
+            f"{where}.name: {name!r} is {'reserved' if name == 'none' else 'given twice'}; channel names must be unique"
+        )
     where = f"{source}: channels[{i}] ({name})"
     for key, allowed in (("kind", KINDS), ("behaviour", BEHAVIOURS), ("input", tuple(INPUTS))):
         if not isinstance(raw[key], str) or raw[key] not in allowed:
             raise ParameterError(f"{where}.{key}: unknown {key} {quote(raw[key], 40)}; allowed: {', '.join(allowed)}")
     resource = raw["resource"]
     if resource is not None and (not isinstance(resource, str) or resource not in NEEDS):
-        raise ParameterError(f"{where}.resource: unknown resource {quote(resource, 40)}; "
-                             f"allowed: {', '.join(NEEDS)} or null")
-    needs = [why for why, yes in ((f"kind {raw['kind']}", raw["kind"] in RESOURCE_KINDS),
-                                  (f"behaviour {raw['behaviour']}", raw["behaviour"] in RESOURCE_BEHAVIOURS),
-                                  (f"input {raw['input']}", INPUTS[raw["input"]][1])) if yes]
+        raise ParameterError(
+            f"{where}.resource: unknown resource {quote(resource, 40)}; allowed: {', '.join(NEEDS)} or null"
+        )
+    needs = [
+        why
+        for why, yes in (
+            (f"kind {raw['kind']}", raw["kind"] in RESOURCE_KINDS),
+            (f"behaviour {raw['behaviour']}", raw["behaviour"] in RESOURCE_BEHAVIOURS),
+            (f"input {raw['input']}", INPUTS[raw["input"]][1]),
+        )
+        if yes
+    ]
     if needs and resource is None:
         raise ParameterError(f"{where}.resource: {needs[0]} needs a resource; allowed: {', '.join(NEEDS)}")
     if not _colour_ok(raw["colour"]):
@@ -222,22 +263,26 @@ def _row(source: str, i: int, raw: Any, seen: set[str]) -> Channel:
     value = raw.get("value")
     if INPUTS[raw["input"]][2]:
         if not is_real(value) or not 0.0 <= value <= 1.0:
-            raise ParameterError(f"{where}.value: input {raw['input']} needs a value: a number in [0, 1], "
-                                 f"got {quote(value)}")
+            raise ParameterError(
+                f"{where}.value: input {raw['input']} needs a value: a number in [0, 1], got {quote(value)}"
+            )
         value = float(value)
     elif "value" in raw:
         raise ParameterError(f"{where}.value: only input constant takes a value (this input is {raw['input']})")
     transfer = raw.get("transfer", "g")
     if not isinstance(transfer, str) or transfer not in TRANSFERS:
-        raise ParameterError(f"{where}.transfer: unknown transfer {quote(transfer, 40)}; allowed: {', '.join(TRANSFERS)}")
+        raise ParameterError(
+            f"{where}.transfer: unknown transfer {quote(transfer, 40)}; allowed: {', '.join(TRANSFERS)}"
+        )
     gain = raw.get("gain", 1.0)
     if "gain" in raw and transfer != "f":
         raise ParameterError(f"{where}.gain: only transfer f takes a gain (this transfer is {transfer})")
     if not is_real(gain) or not 0.0 < gain <= MAX_GAIN:
         raise ParameterError(f"{where}.gain: must be a number in (0, {MAX_GAIN:g}], got {quote(gain)}")
     seen.add(name)
-    return Channel(name, raw["kind"], raw["behaviour"], raw["input"], resource, raw["colour"], value, transfer,
-                   float(gain))
+    return Channel(
+        name, raw["kind"], raw["behaviour"], raw["input"], resource, raw["colour"], value, transfer, float(gain)
+    )
 
 
 def channels_from_data(data: Any, source: str = "<channels>") -> ChannelTable:
@@ -249,8 +294,10 @@ def channels_from_data(data: Any, source: str = "<channels>") -> ChannelTable:
             raise ParameterError(f"{source}: unknown key {quote(unknown[0], 40)}; allowed: ['channels']")
         data = data.get("channels")
     if not isinstance(data, list) or not 1 <= len(data) <= MAX_CHANNELS:
-        raise ParameterError(f"{source}: channels: must be a list of 1 to {MAX_CHANNELS} rows with keys "
-                             f"{list(COLUMNS)}, got {kind_of(data)}")
+        raise ParameterError(
+            f"{source}: channels: must be a list of 1 to {MAX_CHANNELS} rows with keys "
+            f"{list(COLUMNS)}, got {kind_of(data)}"
+        )
     seen: set[str] = set()
     return ChannelTable(tuple(_row(source, i, raw, seen) for i, raw in enumerate(data)))
 
@@ -262,5 +309,6 @@ def load_channels(path: str | Path) -> ChannelTable:
 
 #: The survival task's eight channels (selection/channels.yaml; the packaged file is read with plain
 #: yaml.safe_load, because `import selection` must load no robot module but robot.percept).
-DEFAULT_CHANNELS: ChannelTable = channels_from_data(yaml.safe_load(DEFAULT_CHANNEL_FILE.read_text(encoding="utf-8")),
-                                                    str(DEFAULT_CHANNEL_FILE))
+DEFAULT_CHANNELS: ChannelTable = channels_from_data(
+    yaml.safe_load(DEFAULT_CHANNEL_FILE.read_text(encoding="utf-8")), str(DEFAULT_CHANNEL_FILE)
+)

@@ -14,7 +14,7 @@ set of active channels.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -36,7 +36,7 @@ class Decision:
     active: which channels are selected (several may be at once for the BG models).
     """
 
-    gpi: Optional[np.ndarray]
+    gpi: np.ndarray | None
     efficiencies: np.ndarray
     active: np.ndarray
 
@@ -59,7 +59,7 @@ class Decision:
             object.__setattr__(self, "gpi", gpi)
 
 
-def trusted_decision(gpi: Optional[np.ndarray], efficiencies: np.ndarray, active: np.ndarray) -> Decision:
+def trusted_decision(gpi: np.ndarray | None, efficiencies: np.ndarray, active: np.ndarray) -> Decision:
     """A `Decision` from fresh arrays that are valid by construction (the selectors' own
     readouts), made read-only in place: no copies and no checks on the 100 ms hot path."""
     decision = object.__new__(Decision)
@@ -80,7 +80,7 @@ class Selector(Protocol):
 
     def reset(self) -> None: ...
 
-    def decide(self, saliences: np.ndarray, percept: Percept, fc_input: Optional[np.ndarray] = None) -> Decision: ...
+    def decide(self, saliences: np.ndarray, percept: Percept, fc_input: np.ndarray | None = None) -> Decision: ...
 
     @property
     def feedback(self) -> np.ndarray: ...

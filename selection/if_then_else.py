@@ -26,7 +26,6 @@ role). Channels outside these roles (a ninth channel) are never picked.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
-from typing import Optional
 
 import numpy as np
 
@@ -66,12 +65,14 @@ class Roles:
     wander_e: int
 
     @classmethod
-    def of(cls, table: ChannelTable) -> "Roles":
+    def of(cls, table: ChannelTable) -> Roles:
         return cls(
-            reload_ep=table.find("consumptive", "Ep", input="reload"), reload_e=table.find("consumptive", "E", input="reload"),
+            reload_ep=table.find("consumptive", "Ep", input="reload"),
+            reload_e=table.find("consumptive", "E", input="reload"),
             approach_e=table.find("appetitive", "E", "approach", "approach"),
             approach_ep=table.find("appetitive", "Ep", "approach", "approach"),
-            sleep=table.find("rest", input="sleep"), avoid=table.find("avoidance", input="avoid"),
+            sleep=table.find("rest", input="sleep"),
+            avoid=table.find("avoidance", input="avoid"),
             **cls._wander_roles(table),
         )
 
@@ -81,12 +82,18 @@ class Roles:
         channel serving no resource for both."""
         needs = table.mask("appetitive", behaviour="wander", input="need_wander")
         if needs.any():
-            return {"wander_ep": table.find("appetitive", "Ep", "wander", "need_wander"),
-                    "wander_e": table.find("appetitive", "E", "wander", "need_wander")}
-        one = [i for i, c in enumerate(table) if c.kind == "appetitive" and c.behaviour == "wander" and c.resource is None]
+            return {
+                "wander_ep": table.find("appetitive", "Ep", "wander", "need_wander"),
+                "wander_e": table.find("appetitive", "E", "wander", "need_wander"),
+            }
+        one = [
+            i for i, c in enumerate(table) if c.kind == "appetitive" and c.behaviour == "wander" and c.resource is None
+        ]
         if len(one) != 1:
-            raise ValueError("the channel table has neither need-driven wander channels of E and Ep nor one wander "
-                             f"channel serving no resource (channels: {', '.join(table.names)})")
+            raise ValueError(
+                "the channel table has neither need-driven wander channels of E and Ep nor one wander "
+                f"channel serving no resource (channels: {', '.join(table.names)})"
+            )
         return {"wander_ep": one[0], "wander_e": one[0]}
 
 
@@ -122,12 +129,18 @@ class IfThenElse:
 
     name = "ite"
 
-    def __init__(self, n_channels: Optional[int] = None, params: Optional[IfThenElseParams] = None,
-                 channels: Optional[ChannelTable] = None, **thresholds) -> None:
+    def __init__(
+        self,
+        n_channels: int | None = None,
+        params: IfThenElseParams | None = None,
+        channels: ChannelTable | None = None,
+        **thresholds,
+    ) -> None:
         table = DEFAULT_CHANNELS if channels is None else channels
         if n_channels is not None and n_channels != len(table):
-            raise ValueError(f"the if-then-else rule drives the {len(table)} channels of its table, "
-                             f"got n_channels={n_channels}")
+            raise ValueError(
+                f"the if-then-else rule drives the {len(table)} channels of its table, got n_channels={n_channels}"
+            )
         self.n_channels = len(table)
         self.roles = Roles.of(table)
         base = IfThenElseParams() if params is None else params
@@ -141,7 +154,7 @@ class IfThenElse:
     def reset(self) -> None:
         self._efficiencies = np.zeros(self.n_channels)
 
-    def decide(self, saliences=None, percept: Optional[Percept] = None, fc_input=None) -> Decision:
+    def decide(self, saliences=None, percept: Percept | None = None, fc_input=None) -> Decision:
         """One-hot decision of the rule on the percept (saliences and fc_input are ignored)."""
         if percept is None:
             raise ValueError("the if-then-else rule decides from a Percept; got percept=None")

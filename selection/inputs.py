@@ -37,7 +37,7 @@ only the templates below, resource types checked against `NEEDS` and float liter
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -82,13 +82,21 @@ def expression(channel, params) -> str:
 
 def compile_inputs(channels, params) -> Callable:
     """``inputs(percept) -> np.ndarray``: the s_i of every channel of ``channels`` in channel order."""
-    lines = ["def inputs(percept):",
-             "    E = percept.E", "    Ep = percept.Ep", "    sfl = percept.sfl", "    sfr = percept.sfr",
-             "    views = percept.views"]
+    lines = [
+        "def inputs(percept):",
+        "    E = percept.E",
+        "    Ep = percept.Ep",
+        "    sfl = percept.sfl",
+        "    sfr = percept.sfr",
+        "    views = percept.views",
+    ]
     for r in channels.resources:
         assert r in NEEDS and r.isidentifier()  # checked by the table's loader
-        lines += [f"    view_{r} = views.get({r!r}, NOT_SEEN)",
-                  f"    see_{r} = float(view_{r}.seen)", f"    on_{r} = float(view_{r}.on)"]
+        lines += [
+            f"    view_{r} = views.get({r!r}, NOT_SEEN)",
+            f"    see_{r} = float(view_{r}.seen)",
+            f"    on_{r} = float(view_{r}.on)",
+        ]
     lines.append("    return np.array((")
     lines += [f"        {expression(c, params)},  # {c.input}" for c in channels]
     lines.append("    ))")

@@ -24,7 +24,7 @@ import glob
 import os
 import sys
 import warnings
-from typing import Callable
+from collections.abc import Callable
 
 #: False when SELECTION_NO_JIT is set to anything but "", "0", "false" or "no".
 JIT_ENABLED: bool = os.environ.get("SELECTION_NO_JIT", "").strip().lower() in ("", "0", "false", "no")
@@ -43,7 +43,9 @@ def kernel(func: Callable) -> Callable:
     try:
         compiled = numba.njit(cache=True)(func)
     except RuntimeError as exc:  # numba: "cannot cache function ...: no locator available"
-        warnings.warn(f"numba disk cache unavailable for {func.__qualname__} ({exc}); compiling without it")
+        warnings.warn(
+            f"numba disk cache unavailable for {func.__qualname__} ({exc}); compiling without it", stacklevel=2
+        )
         return numba.njit(cache=False)(func)
     _guard_cache(compiled, func.__qualname__)
     return compiled
@@ -78,8 +80,10 @@ def _guard_cache(dispatcher, name: str) -> None:
             return load(sig, target_context)
         except Exception as exc:  # noqa: BLE001 - any unreadable entry is a miss
             where = _discard_entries(cache)
-            _warn_once(f"numba cache of {name} is unreadable ({type(exc).__name__} in {where}); "
-                       "removed it and compiled the kernels afresh")
+            _warn_once(
+                f"numba cache of {name} is unreadable ({type(exc).__name__} in {where}); "
+                "removed it and compiled the kernels afresh"
+            )
             return None
 
     def save_overload(sig, data):
@@ -87,8 +91,7 @@ def _guard_cache(dispatcher, name: str) -> None:
             save(sig, data)
         except Exception as exc:  # noqa: BLE001 - the kernel is compiled; only the cache is lost
             cache.disable()
-            _warn_once(f"numba cache of {name} cannot be written ({type(exc).__name__}: {exc}); "
-                       "running without it")
+            _warn_once(f"numba cache of {name} cannot be written ({type(exc).__name__}: {exc}); running without it")
 
     cache.load_overload = load_overload
     cache.save_overload = save_overload

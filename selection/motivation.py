@@ -43,8 +43,8 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping, Optional
 
 import numpy as np
 
@@ -98,20 +98,40 @@ class MotivationParams(SectionParams):
 
     section = "motivation"
 
-    rho0: tuple = param(channels=ACTIONS, table="channels", gt=0, lt=1, source="ours",
-                        doc="initial ρ_i of g(s_i, ρ_i), chosen so that model NA survives in 1E1Ep")
+    rho0: tuple = param(
+        channels=ACTIONS,
+        table="channels",
+        gt=0,
+        lt=1,
+        source="ours",
+        doc="initial ρ_i of g(s_i, ρ_i), chosen so that model NA survives in 1E1Ep",
+    )
     period_s: float = param(ge=MIN_PERIOD_S, le=MAX_PERIOD_S, source="seed", doc="s, the counting period (25 s)")
-    window_periods: int = param(kind=int, ge=1, le=MAX_WINDOW_PERIODS, source="ours", doc="K, the moving-average length")
+    window_periods: int = param(
+        kind=int, ge=1, le=MAX_WINDOW_PERIODS, source="ours", doc="K, the moving-average length"
+    )
     count: str = param(choices=COUNT_MODES, source="ours", doc="what is counted as a sighting")
     normalise: str = param(choices=NORMALISE_MODES, source="ours", doc="per period, or per period of waking time")
     start_at_reference: bool = param(kind=bool, source="ours", doc="start the window full of a_ref")
-    a_ref_E: float = param(ge=A_REF_RANGE[0], le=A_REF_RANGE[1], source="measured",
-                           doc="reference availability of E, sightings per period (scenarios.calibrate)")
-    a_ref_Ep: float = param(ge=A_REF_RANGE[0], le=A_REF_RANGE[1], source="measured",
-                            doc="reference availability of Ep, sightings per period (scenarios.calibrate)")
+    a_ref_E: float = param(
+        ge=A_REF_RANGE[0],
+        le=A_REF_RANGE[1],
+        source="measured",
+        doc="reference availability of E, sightings per period (scenarios.calibrate)",
+    )
+    a_ref_Ep: float = param(
+        ge=A_REF_RANGE[0],
+        le=A_REF_RANGE[1],
+        source="measured",
+        doc="reference availability of Ep, sightings per period (scenarios.calibrate)",
+    )
     law: str = param(choices=LAWS, source="ours", doc="the form φ of the ρ laws")
-    k_appetitive: float = param(ge=0, le=100, source="ours", doc="slope of the appetitive ρ laws (>= 0: the seed fixes the direction)")
-    k_sleep: float = param(ge=0, le=100, source="ours", doc="slope of ρ_Sleep's law (>= 0: the seed fixes the direction)")
+    k_appetitive: float = param(
+        ge=0, le=100, source="ours", doc="slope of the appetitive ρ laws (>= 0: the seed fixes the direction)"
+    )
+    k_sleep: float = param(
+        ge=0, le=100, source="ours", doc="slope of ρ_Sleep's law (>= 0: the seed fixes the direction)"
+    )
     rho_min: float = param(gt=0, lt=1, source="ours", doc="lower bound of the appetitive ρ")
     rho_max: float = param(gt=0, lt=1, source="ours", doc="upper bound of the appetitive ρ")
     rho_min_sleep: float = param(gt=0, lt=1, source="ours", doc="lower bound of ρ_Sleep")
@@ -121,19 +141,30 @@ class MotivationParams(SectionParams):
     def _check(self) -> None:
         for lo, hi in (("rho_min", "rho_max"), ("rho_min_sleep", "rho_max_sleep")):
             if not getattr(self, lo) < getattr(self, hi):
-                raise ParameterError(f"must be > {lo} ({getattr(self, lo)!r}): 0 < {lo} < {hi} < 1 is required, "
-                                     f"got {getattr(self, hi)!r}", hi)
+                raise ParameterError(
+                    f"must be > {lo} ({getattr(self, lo)!r}): 0 < {lo} < {hi} < 1 is required, "
+                    f"got {getattr(self, hi)!r}",
+                    hi,
+                )
         for c, value in zip(self.channels, self.rho0):
             if c.kind == APPETITIVE and c.resource is not None and not self.rho_min <= value <= self.rho_max:
-                raise ParameterError(f"must lie within [rho_min, rho_max] = [{self.rho_min}, {self.rho_max}], "
-                                     f"got {value!r}", f"rho0.{c.name}")
+                raise ParameterError(
+                    f"must lie within [rho_min, rho_max] = [{self.rho_min}, {self.rho_max}], got {value!r}",
+                    f"rho0.{c.name}",
+                )
             if c.kind == REST and not self.rho_min_sleep <= value <= self.rho_max_sleep:
-                raise ParameterError(f"must lie within [rho_min_sleep, rho_max_sleep] = [{self.rho_min_sleep}, "
-                                     f"{self.rho_max_sleep}], got {value!r}", f"rho0.{c.name}")
+                raise ParameterError(
+                    f"must lie within [rho_min_sleep, rho_max_sleep] = [{self.rho_min_sleep}, "
+                    f"{self.rho_max_sleep}], got {value!r}",
+                    f"rho0.{c.name}",
+                )
         unknown = [r for r in self.channels.resources if not hasattr(self, f"a_ref_{r}")]
         if unknown:
-            raise ParameterError(f"no reference availability a_ref_{unknown[0]} for resource {unknown[0]!r} of the "
-                                 "channel table; known: a_ref_E, a_ref_Ep", "channels")
+            raise ParameterError(
+                f"no reference availability a_ref_{unknown[0]} for resource {unknown[0]!r} of the "
+                "channel table; known: a_ref_E, a_ref_Ep",
+                "channels",
+            )
 
     def reference(self, resource: str) -> float:
         """a_ref_X of resource X (a_ref_E, a_ref_Ep)."""
@@ -205,7 +236,7 @@ class AdaptiveMotivation:
     `import_state` move the whole state as plain JSON-able data.
     """
 
-    def __init__(self, params: Optional[MotivationParams] = None, adaptive: bool = True) -> None:
+    def __init__(self, params: MotivationParams | None = None, adaptive: bool = True) -> None:
         self.params = MotivationParams.default() if params is None else params
         self._initial_adaptive = bool(adaptive)
         self.resources = self.params.channels.resources
@@ -221,8 +252,10 @@ class AdaptiveMotivation:
         self._awake_s = 0.0
         self._previous_blobs = {r: 0 for r in self.resources}
         k = self.params.window_periods
-        self._history = {r: deque([self.params.reference(r)] * k if self.params.start_at_reference else [], maxlen=k)
-                         for r in self.resources}
+        self._history = {
+            r: deque([self.params.reference(r)] * k if self.params.start_at_reference else [], maxlen=k)
+            for r in self.resources
+        }
         self._update_availability()
         #: every completed period's sighting counts, one per resource (n_E, n_Ep), for calibration and reports
         self.period_counts: list[tuple[int, int]] = []

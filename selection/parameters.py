@@ -11,14 +11,15 @@ it; packaged values of channels not in the table are left out.
 Presets are partial parameter files in ``selection/presets/``, named by their file stem
 (``resolve_parameter_set("v0.2-table1")``); each says in its header what it is for. A set may
 also hold the robot's ``body:`` and ``behaviour:`` (`ROBOT_SECTIONS`); they are not read here
-but by the trial (``scenarios/parameter_sets.py``), under the scenario's own keys.
+but by the trial (``scenarios/core/parameter_sets.py``), under the scenario's own keys.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping, Optional
+from typing import Any
 
 from .arbitration_params import ArbitrationParams
 from .channels import DEFAULT_CHANNELS, ChannelTable
@@ -47,8 +48,9 @@ def resolve_parameter_set(value: str | Path) -> Path:
     path = Path(text)
     if path.suffix in (".yaml", ".yml") and path.is_file():
         return path
-    raise ParameterError(f"parameters {quote(text, 80)}: neither a preset ({', '.join(preset_names())}) "
-                         "nor an existing .yaml file")
+    raise ParameterError(
+        f"parameters {quote(text, 80)}: neither a preset ({', '.join(preset_names())}) nor an existing .yaml file"
+    )
 
 
 @dataclass(frozen=True)
@@ -88,9 +90,11 @@ def _defaults_for(cls, table: ChannelTable, layers: list) -> Any:
                 origin = where if new else origin
         missing = [name for name in table.names if name not in values]
         if missing:
-            raise ParameterError(f"{origin}: {cls.section}.{key} has no value for channel {missing[0]!r} of the channel "
-                                 f"table (it is not in {DEFAULT_PARAMETER_FILE.name}); give it, e.g. "
-                                 f"{cls.section}: {{{key}: {{{missing[0]}: ...}}}}")
+            raise ParameterError(
+                f"{origin}: {cls.section}.{key} has no value for channel {missing[0]!r} of the channel "
+                f"table (it is not in {DEFAULT_PARAMETER_FILE.name}); give it, e.g. "
+                f"{cls.section}: {{{key}: {{{missing[0]}: ...}}}}"
+            )
         data[key] = values
     try:
         return cls.from_complete_dict(data, table)
@@ -99,8 +103,9 @@ def _defaults_for(cls, table: ChannelTable, layers: list) -> Any:
 
 
 def load_parameters(
-    path: Optional[str | Path] = None, overrides: Optional[Mapping[str, Mapping[str, Any]]] = None,
-    channels: Optional[ChannelTable] = None,
+    path: str | Path | None = None,
+    overrides: Mapping[str, Mapping[str, Any]] | None = None,
+    channels: ChannelTable | None = None,
 ) -> SelectionParameters:
     """The packaged defaults, then the keys of the YAML file at `path`, then `overrides`, for the
     channel table ``channels`` (the packaged one by default; see the module docstring).
@@ -118,8 +123,9 @@ def load_parameters(
         layers.append(("overrides", overrides))
     for origin, data in layers:
         if not isinstance(data, Mapping):
-            raise ParameterError(f"{origin}: parameters must be a mapping of sections {list(SECTIONS)}, "
-                                 f"got {kind(data)}")
+            raise ParameterError(
+                f"{origin}: parameters must be a mapping of sections {list(SECTIONS)}, got {kind(data)}"
+            )
         for section in data:
             if section not in SECTIONS:
                 allowed = list(SECTIONS) + (list(ROBOT_SECTIONS) if origin != "overrides" else [])

@@ -16,10 +16,11 @@ modules import nothing but PyYAML: ``import selection`` still loads no simulator
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import fields
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
-from typing import Any, ClassVar, Mapping, Optional
+from typing import Any, ClassVar
 
 import yaml
 
@@ -30,8 +31,16 @@ from robot.params import ParameterError, Params, described, spec_of
 #: The packaged parameter file.
 DEFAULT_PARAMETER_FILE = Path(__file__).with_name("parameters.yaml")
 
-__all__ = ["DEFAULT_PARAMETER_FILE", "ParameterError", "SectionParams", "described", "kind", "packaged_section",
-           "quote", "read_yaml"]
+__all__ = [
+    "DEFAULT_PARAMETER_FILE",
+    "ParameterError",
+    "SectionParams",
+    "described",
+    "kind",
+    "packaged_section",
+    "quote",
+    "read_yaml",
+]
 
 
 def read_yaml(path: Path) -> dict:
@@ -46,8 +55,9 @@ def read_yaml(path: Path) -> dict:
     except yaml.YAMLError as exc:
         raise ParameterError(f"{path}: cannot read parameters: not valid YAML{strict_yaml.one_line(exc)}") from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise ParameterError(f"{path}: cannot read parameters: {exc.__class__.__name__}: "
-                             f"{quote(exc, 120, plain=True)}") from None
+        raise ParameterError(
+            f"{path}: cannot read parameters: {exc.__class__.__name__}: {quote(exc, 120, plain=True)}"
+        ) from None
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -55,7 +65,7 @@ def read_yaml(path: Path) -> dict:
     return data
 
 
-@lru_cache(maxsize=None)
+@cache
 def _packaged() -> dict:
     return read_yaml(DEFAULT_PARAMETER_FILE)
 
@@ -70,8 +80,15 @@ def packaged_section(section: str) -> dict:
 
 def kind(value: Any) -> str:
     """What a YAML value is, in words, for messages ("a mapping", "a list", "nothing", ...)."""
-    return {dict: "a mapping", list: "a list", str: "a string", type(None): "nothing (null)",
-            bool: "a bool", int: "a number", float: "a number"}.get(type(value), type(value).__name__)
+    return {
+        dict: "a mapping",
+        list: "a list",
+        str: "a string",
+        type(None): "nothing (null)",
+        bool: "a bool",
+        int: "a number",
+        float: "a number",
+    }.get(type(value), type(value).__name__)
 
 
 class SectionParams(Params):
@@ -121,17 +138,26 @@ class SectionParams(Params):
             return cls.from_mapping(data, complete=True)
         names = set(table.names)
         if isinstance(data, Mapping):
-            data = {k: ({n: x for n, x in v.items() if n in names} if k in cls.per_channel_keys()
-                        and isinstance(v, Mapping) else v) for k, v in data.items()}
+            data = {
+                k: (
+                    {n: x for n, x in v.items() if n in names}
+                    if k in cls.per_channel_keys() and isinstance(v, Mapping)
+                    else v
+                )
+                for k, v in data.items()
+            }
         return cls.from_mapping(data, complete=True, context={"channels": table})
 
     @classmethod
     def per_channel_keys(cls) -> frozenset[str]:
         """The keys given per channel."""
-        return frozenset(key for key, spec in ((f.name, spec_of(f)) for f in fields(cls))
-                         if spec is not None and spec.channels is not None)
+        return frozenset(
+            key
+            for key, spec in ((f.name, spec_of(f)) for f in fields(cls))
+            if spec is not None and spec.channels is not None
+        )
 
-    def override(self, changes: Optional[Mapping[str, Any]] = None, **keywords):
+    def override(self, changes: Mapping[str, Any] | None = None, **keywords):
         """A copy with some keys changed; per-channel keys take a partial {channel: value} mapping
         or a list of one number per channel (`robot.params.Params.from_mapping`). None is no change."""
         if changes is not None and not isinstance(changes, Mapping):
@@ -139,6 +165,6 @@ class SectionParams(Params):
         return type(self).from_mapping({**(changes or {}), **keywords}, base=self)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _default(cls, channels=None):
     return cls.from_complete_dict(packaged_section(cls.section), channels)

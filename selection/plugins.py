@@ -11,7 +11,7 @@ The protocol (`selection.decision.Selector`), which every built-in selector foll
   the ``n_channels`` saliences (float64), the `robot.percept.Percept` and the frontal-cortex
   input, and returns a `selection.Decision(gpi, efficiencies, active)`: ``gpi`` an array of
   ``n_channels`` or None, ``efficiencies`` in [0, 1], ``active`` booleans (several channels
-  may be active; the arbitration decides what the body does, `scenarios.arbitration`).
+  may be active; the arbitration decides what the body does, `scenarios.cycle.arbitration`).
 
 A plug-in is imported by its path and checked on every call (`CheckedSelector`): a wrong
 shape, a NaN, a value out of range or an exception inside it is a `SelectorError` naming the
@@ -38,7 +38,7 @@ import json
 import sys
 from dataclasses import replace
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
@@ -79,12 +79,14 @@ def load_plugin(path: str) -> type:
         raise SelectorError(f"selector {path!r}: {module_name} has no class {class_name}")
     missing = [m for m in ("decide", "reset", "feedback") if not hasattr(cls, m)]
     if missing:
-        raise SelectorError(f"selector {path!r}: {class_name} lacks {', '.join(missing)} (the protocol: "
-                            "Cls(n_channels), reset(), feedback, decide(saliences, percept, fc_input=None))")
+        raise SelectorError(
+            f"selector {path!r}: {class_name} lacks {', '.join(missing)} (the protocol: "
+            "Cls(n_channels), reset(), feedback, decide(saliences, percept, fc_input=None))"
+        )
     return cls
 
 
-def _module_file(name: str) -> Optional[Path]:
+def _module_file(name: str) -> Path | None:
     module = sys.modules.get(name)
     file = getattr(module, "__file__", None)
     return Path(file) if file else None
@@ -114,7 +116,7 @@ def source_files(path: str) -> dict[str, Path]:
     return files
 
 
-def source_digest(path: str) -> Optional[str]:
+def source_digest(path: str) -> str | None:
     """SHA-256 (hex) of the plug-in's source files (`source_files`), names and contents; None
     if it has no file (a module made in memory). SelectorError if a file cannot be read."""
     files = source_files(path)
@@ -129,7 +131,7 @@ def source_digest(path: str) -> Optional[str]:
     return hashlib.sha256(json.dumps(contents, sort_keys=True).encode()).hexdigest()
 
 
-def plugin_identity(path: str) -> dict[str, Optional[str]]:
+def plugin_identity(path: str) -> dict[str, str | None]:
     """What names a plug-in's code: its import path, version (the module's ``__version__``,
     else its top-level distribution's version, else None) and the hash of its source
     (`source_digest`). A plug-in with neither a version nor a source file cannot be told
@@ -144,8 +146,10 @@ def plugin_identity(path: str) -> dict[str, Optional[str]]:
             version = None
     source = source_digest(path)
     if source is None and version is None:
-        raise SelectorError(f"selector {path!r}: {module_name} has no source file and no __version__, so its "
-                            "results cannot be told from those of an edited copy; give the module a __version__")
+        raise SelectorError(
+            f"selector {path!r}: {module_name} has no source file and no __version__, so its "
+            "results cannot be told from those of an edited copy; give the module a __version__"
+        )
     return {"path": path, "version": None if version is None else str(version), "source": source}
 
 
@@ -168,8 +172,9 @@ class CheckedSelector:
         try:
             self.inner = cls(self.n_channels, **copy.deepcopy(settings))
         except Exception as err:
-            raise SelectorError(f"selector {path!r}: {cls.__name__}({self.n_channels}) raised "
-                                f"{type(err).__name__}: {err}") from None
+            raise SelectorError(
+                f"selector {path!r}: {cls.__name__}({self.n_channels}) raised {type(err).__name__}: {err}"
+            ) from None
         self.name = path
         self.feedback  # noqa: B018  (checked once at construction)
 

@@ -3,17 +3,16 @@ from a mapping (`selector_settings`, for a scenario's ``selectors:`` key)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from types import MappingProxyType
-from typing import Any, Mapping, Optional
+from typing import Any
 
 from robot.params import ParameterError, described
 
 from .basal_ganglia import BasalGangliaModel
-from .if_then_else import IfThenElseParams
-
 from .cbg import CBG
 from .gpr import GPR
-from .if_then_else import IfThenElse
+from .if_then_else import IfThenElse, IfThenElseParams
 from .winner_take_all import WTA, WTAParams
 
 #: Every selector class by its name.
@@ -34,7 +33,7 @@ def make_selector(name: str, n_channels: int = 8, **params):
         raise ValueError(f"bad parameters for selector {name!r}: {exc}") from None
 
 
-def selector_settings(name: str, overrides: Optional[Mapping[str, Any]]) -> dict[str, Any]:
+def selector_settings(name: str, overrides: Mapping[str, Any] | None) -> dict[str, Any]:
     """The keyword arguments of `make_selector` for selector ``name`` from a mapping of its
     parameters (None or {}: the defaults, i.e. no keyword). For the basal ganglia models the
     mapping may name a configuration (``config: paper``, `CBG_CONFIGURATIONS`) and change any
@@ -54,8 +53,7 @@ def selector_settings(name: str, overrides: Optional[Mapping[str, Any]]) -> dict
             raise ParameterError("is the loop's clock: set body.clocks.cbg_dt in the scenario instead", "dt", name)
         config = changes.pop("config", None)
         if config is not None and config not in cls.configurations:
-            raise ParameterError(f"unknown configuration; allowed: {', '.join(cls.configurations)}",
-                                 "config", name)
+            raise ParameterError(f"unknown configuration; allowed: {', '.join(cls.configurations)}", "config", name)
         base = cls.configurations[config] if config is not None else next(iter(cls.configurations.values()))
         return {"params": type(base).from_mapping(changes, base=base, root=name)}
     if cls is IfThenElse:

@@ -47,10 +47,22 @@ class SalienceParams(SectionParams):
 
     section = "saliences"
 
-    weights: tuple = param(channels=ACTIONS, table="channels", ge=0, le=100, source="2008",
-                           doc="w_i, 2008 Appendix B / 1000; WanderX: 2008's constant Wander, split [ours]")
-    persistence: tuple = param(channels=ACTIONS, table="channels", ge=0, le=100, source="2008",
-                               doc="c_i, gain of the channel's own FC output in its salience")
+    weights: tuple = param(
+        channels=ACTIONS,
+        table="channels",
+        ge=0,
+        le=100,
+        source="2008",
+        doc="w_i, 2008 Appendix B / 1000; WanderX: 2008's constant Wander, split [ours]",
+    )
+    persistence: tuple = param(
+        channels=ACTIONS,
+        table="channels",
+        ge=0,
+        le=100,
+        source="2008",
+        doc="c_i, gain of the channel's own FC output in its salience",
+    )
     avoid_distance_m: float = param(gt=0, le=100, source="2008", doc="d, m: nearer front readings raise AvoidObstacle")
     sleep_threshold: float = param(ge=0, lt=1, source="2008", doc="θ: with thresholded, Sleep needs E·Ep above this")
     sleep_input: str = param(choices=SLEEP_INPUTS, source="ours", doc="the Sleep input's form")

@@ -16,7 +16,7 @@ Every transcendental here is a scalar `math` call, never a NumPy ufunc: NumPy di
 ``tan``, ``power`` and ``tanh`` to CPU-specific SIMD kernels (SVML on AVX-512, its own FMA3
 ``tanh``) whose last bits differ from machine to machine, and a trial is chaotic enough for
 one bit to part two trajectories. `math` calls the C library, whose choice of variant the
-simulator's processes fix (`scenarios.portable`).
+simulator's processes fix (`scenarios.core.portable`).
 """
 
 from __future__ import annotations
@@ -62,8 +62,9 @@ def g_unchecked(s, exponent):
     for callers that already hold valid s and tan(ρπ/2)."""
     s, exponent = np.broadcast_arrays(np.asarray(s, dtype=np.float64), np.asarray(exponent, dtype=np.float64))
     pow_ = math.pow
-    return np.array([1.0 - pow_(1.0 - si, e) for si, e in zip(s.ravel().tolist(), exponent.ravel().tolist())],
-                    np.float64).reshape(s.shape)
+    return np.array(
+        [1.0 - pow_(1.0 - si, e) for si, e in zip(s.ravel().tolist(), exponent.ravel().tolist())], np.float64
+    ).reshape(s.shape)
 
 
 def g(s, rho):

@@ -8,11 +8,9 @@ threshold no channel is active. Ties go to the lowest channel index, determinist
 from __future__ import annotations
 
 import operator
-from typing import Optional
+from dataclasses import dataclass
 
 import numpy as np
-
-from dataclasses import dataclass
 
 from robot.params import Params, finite_number, param
 from robot.percept import Percept
@@ -29,8 +27,7 @@ class WTAParams(Params):
 
     group = "wta"
 
-    threshold: float = param(WTA_THRESHOLD, ge=0, le=1000, source="ours",
-                             doc="a salience must exceed this to win")
+    threshold: float = param(WTA_THRESHOLD, ge=0, le=1000, source="ours", doc="a salience must exceed this to win")
 
 
 class WTA:
@@ -53,13 +50,13 @@ class WTA:
     def reset(self) -> None:
         self._efficiencies = np.zeros(self.n_channels)
 
-    def winner(self, saliences) -> Optional[int]:
+    def winner(self, saliences) -> int | None:
         """Index of the winning channel, or None when no salience exceeds the threshold."""
         s = check_vector("saliences", saliences, self.n_channels)
         best = int(np.argmax(s))  # first maximum: ties go to the lowest index
         return best if s[best] > self.threshold else None
 
-    def decide(self, saliences, percept: Optional[Percept] = None, fc_input=None) -> Decision:
+    def decide(self, saliences, percept: Percept | None = None, fc_input=None) -> Decision:
         """One-hot decision on the winner (the percept and fc_input are not used)."""
         best = self.winner(saliences)
         efficiencies = np.zeros(self.n_channels)

@@ -14,7 +14,8 @@ def make_body(resources=(), position=(0.0, 0.0), yaw_deg=0.0, obstacles=(), E=1.
         "name": "test",
         "arena": {"size": size},
         "resources": {"placed": [{"type": t, "position": list(p)} for t, p in resources]}
-        if resources else {"random": {"E": 1}},
+        if resources
+        else {"random": {"E": 1}},
         "robot": {"position": list(position), "yaw_deg": yaw_deg, "E": E, "Ep": Ep},
         "obstacles": [dict(o) for o in obstacles],
     }

@@ -5,7 +5,7 @@ every refactor keeps) with ``--record`` and reduces the recording to one SHA-256
 plus the trial's JSON summary without wall-clock fields, and keeps the first `HEAD_CYCLES`
 cycles of the main signals for a tolerance check. ``python -m tests.golden --write`` writes
 them (tests/data/golden.json, golden_head.npz) with the versions of the packages that made
-them; ``--digests`` prints them. Both run as a portable process (`scenarios.portable`): the
+them; ``--digests`` prints them. Both run as a portable process (`scenarios.core.portable`): the
 digests are the same on every x86-64 machine with those versions. `tests/test_golden.py`
 recomputes them in a subprocess; `tests/test_portable.py` recomputes them with the CPU
 dispatch of NumPy, glibc, numba and OpenCV switched off.
@@ -37,24 +37,92 @@ LAYOUTS = ROOT / "scenarios" / "layouts"
 CASES: dict[str, list[str]] = {
     "1E1Ep-NA-cbg": ["--scenario", str(LAYOUTS / "1E1Ep.yaml"), "--seed", "3", "--duration", "150"],
     "4E1Ep-A-cbg": ["--scenario", str(LAYOUTS / "4E1Ep.yaml"), "--seed", "5", "--adaptive", "--duration", "200"],
-    "1E4Ep-A-gpr": ["--scenario", str(LAYOUTS / "1E4Ep.yaml"), "--seed", "7", "--adaptive", "--selector", "gpr",
-                    "--duration", "120"],
-    "4E1Ep-NA-wta": ["--scenario", str(LAYOUTS / "4E1Ep.yaml"), "--seed", "2", "--selector", "wta", "--duration", "120"],
-    "4E1Ep-NA-ite": ["--scenario", str(LAYOUTS / "4E1Ep.yaml"), "--seed", "2", "--selector", "ite", "--duration", "120"],
-    "1E1Ep-NA-noavoid": ["--scenario", str(LAYOUTS / "1E1Ep.yaml"), "--seed", "11", "--disable", "AvoidObstacle",
-                         "--duration", "120"],
-    "1E1Ep-A-v0.2": ["--scenario", str(LAYOUTS / "1E1Ep.yaml"), "--seed", "4", "--adaptive", "--parameters",
-                     "v0.2-table1", "--duration", "150"],
+    "1E4Ep-A-gpr": [
+        "--scenario",
+        str(LAYOUTS / "1E4Ep.yaml"),
+        "--seed",
+        "7",
+        "--adaptive",
+        "--selector",
+        "gpr",
+        "--duration",
+        "120",
+    ],
+    "4E1Ep-NA-wta": [
+        "--scenario",
+        str(LAYOUTS / "4E1Ep.yaml"),
+        "--seed",
+        "2",
+        "--selector",
+        "wta",
+        "--duration",
+        "120",
+    ],
+    "4E1Ep-NA-ite": [
+        "--scenario",
+        str(LAYOUTS / "4E1Ep.yaml"),
+        "--seed",
+        "2",
+        "--selector",
+        "ite",
+        "--duration",
+        "120",
+    ],
+    "1E1Ep-NA-noavoid": [
+        "--scenario",
+        str(LAYOUTS / "1E1Ep.yaml"),
+        "--seed",
+        "11",
+        "--disable",
+        "AvoidObstacle",
+        "--duration",
+        "120",
+    ],
+    "1E1Ep-A-v0.2": [
+        "--scenario",
+        str(LAYOUTS / "1E1Ep.yaml"),
+        "--seed",
+        "4",
+        "--adaptive",
+        "--parameters",
+        "v0.2-table1",
+        "--duration",
+        "150",
+    ],
     "choice-arena": ["--scenario", str(LAYOUTS / "choice.yaml"), "--seed", "0", "--duration", "60"],
     # the kinematic drive (robot/kinematic.py): the flag, and a layout that extends a shipped one
-    "4E1Ep-A-cbg-kinematic": ["--scenario", str(LAYOUTS / "4E1Ep.yaml"), "--seed", "5", "--adaptive", "--body",
-                              "kinematic", "--duration", "200"],
-    "1E1Ep-NA-cbg-kinematic": ["--scenario", str(LAYOUTS / "kinematic" / "1E1Ep.yaml"), "--seed", "3",
-                               "--duration", "150"],
-    "1E1Ep-NA-noavoid-kinematic": ["--scenario", str(LAYOUTS / "1E1Ep.yaml"), "--seed", "4", "--disable",
-                                   "AvoidObstacle", "--body", "kinematic", "--duration", "120"],  # stalls
+    "4E1Ep-A-cbg-kinematic": [
+        "--scenario",
+        str(LAYOUTS / "4E1Ep.yaml"),
+        "--seed",
+        "5",
+        "--adaptive",
+        "--body",
+        "kinematic",
+        "--duration",
+        "200",
+    ],
+    "1E1Ep-NA-cbg-kinematic": [
+        "--scenario",
+        str(LAYOUTS / "kinematic" / "1E1Ep.yaml"),
+        "--seed",
+        "3",
+        "--duration",
+        "150",
+    ],
+    "1E1Ep-NA-noavoid-kinematic": [
+        "--scenario",
+        str(LAYOUTS / "1E1Ep.yaml"),
+        "--seed",
+        "4",
+        "--disable",
+        "AvoidObstacle",
+        "--body",
+        "kinematic",
+        "--duration",
+        "120",
+    ],  # stalls
 }
-
 
 
 def _digest(array: np.ndarray) -> str:
@@ -65,7 +133,7 @@ def _digest(array: np.ndarray) -> str:
 def run_case(args: list[str], head: dict | None = None) -> dict:
     """The summary (no wall fields) and the per-signal digests of one survival run; with
     ``head``, its first `HEAD_CYCLES` cycles of `HEAD_SIGNALS` are put there too."""
-    from scenarios.recorder import load_recording
+    from scenarios.store.recorder import load_recording
     from scenarios.survival import main
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -85,7 +153,7 @@ def run_case(args: list[str], head: dict | None = None) -> dict:
 
 def versions() -> dict:
     """What the bits depend on, less the numerics mode (which `--digests` forces portable)."""
-    from scenarios.portable import environment
+    from scenarios.core.portable import environment
 
     env = environment()
     return {"python": env["python"], "packages": env["packages"]}
@@ -117,9 +185,34 @@ def comparable(record: dict) -> dict:
 
 #: NumPy's ufuncs whose float64 results depend on its SIMD dispatch (SVML kernels on AVX-512,
 #: its own AVX2/FMA3 ones): none may be on a trial's path (scalar `math` calls instead).
-DISPATCHED_UFUNCS = ("sin", "cos", "tan", "arcsin", "arccos", "arctan", "arctan2", "sinh", "cosh", "tanh",
-                     "arcsinh", "arccosh", "arctanh", "exp", "exp2", "expm1", "log", "log2", "log10", "log1p",
-                     "power", "float_power", "cbrt", "hypot", "logaddexp", "logaddexp2")
+DISPATCHED_UFUNCS = (
+    "sin",
+    "cos",
+    "tan",
+    "arcsin",
+    "arccos",
+    "arctan",
+    "arctan2",
+    "sinh",
+    "cosh",
+    "tanh",
+    "arcsinh",
+    "arccosh",
+    "arctanh",
+    "exp",
+    "exp2",
+    "expm1",
+    "log",
+    "log2",
+    "log10",
+    "log1p",
+    "power",
+    "float_power",
+    "cbrt",
+    "hypot",
+    "logaddexp",
+    "logaddexp2",
+)
 #: Set in the environment of ``--digests`` to make each of them raise when called.
 POISON = "GOLDEN_POISON_NUMPY"
 
@@ -135,8 +228,11 @@ def poison_numpy() -> None:
 
     def poisoned(name):
         def call(*args, **kwargs):
-            raise RuntimeError(f"numpy.{name} on a trial's path: its float64 result depends on the CPU's "
-                               f"SIMD dispatch (use math's function per element)")
+            raise RuntimeError(
+                f"numpy.{name} on a trial's path: its float64 result depends on the CPU's "
+                f"SIMD dispatch (use math's function per element)"
+            )
+
         return call
 
     for name in DISPATCHED_UFUNCS:
@@ -153,8 +249,12 @@ def digests_in_subprocesses(envs: dict[str, dict], heads: Path | None = None) ->
     procs = {}
     for name, env in envs.items():
         cmd = [sys.executable, "-m", "tests.golden", "--digests", *([str(heads / f"{name}.npz")] if heads else [])]
-        procs[name] = (cmd, subprocess.Popen(cmd, cwd=ROOT, env={**os.environ, **env}, stdout=subprocess.PIPE,
-                                             stderr=subprocess.PIPE, text=True))
+        procs[name] = (
+            cmd,
+            subprocess.Popen(
+                cmd, cwd=ROOT, env={**os.environ, **env}, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+            ),
+        )
     out = {}
     for name, (cmd, proc) in procs.items():
         stdout, stderr = proc.communicate(timeout=1200)
@@ -165,12 +265,15 @@ def digests_in_subprocesses(envs: dict[str, dict], heads: Path | None = None) ->
 
 
 def main(argv: list[str]) -> int:
-    from scenarios.portable import relaunch_portable
+    from scenarios.core.portable import relaunch_portable
 
     if not (argv == ["--write"] or argv[:1] == ["--digests"] and len(argv) <= 2):
-        print("usage: python -m tests.golden --write | --digests [HEAD.npz]   (rewrite tests/data/golden.json "
-              "and golden_head.npz from the current code | print every case's digests as JSON, and write "
-              "the first cycles to HEAD.npz)", file=sys.stderr)
+        print(
+            "usage: python -m tests.golden --write | --digests [HEAD.npz]   (rewrite tests/data/golden.json "
+            "and golden_head.npz from the current code | print every case's digests as JSON, and write "
+            "the first cycles to HEAD.npz)",
+            file=sys.stderr,
+        )
         return 2
     relaunch_portable()
     import os

@@ -6,10 +6,10 @@ import pytest
 from behaviours.command import STOP
 from behaviours.repertoire import Repertoire
 from robot.metabolism import Activity
-from selection.channels import DEFAULT_CHANNELS
 from robot.percept import Percept, ResourceView
-from scenarios.arbitration import NONE, arbitrate
+from scenarios.cycle.arbitration import NONE, arbitrate
 from selection import ACTIONS, Decision
+from selection.channels import DEFAULT_CHANNELS
 
 IDX = {a: i for i, a in enumerate(ACTIONS)}
 

@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from behaviours.approach import approach
 from behaviours.avoid import Avoid, avoid
@@ -13,8 +14,8 @@ from behaviours.params import BehaviourParams
 from behaviours.registry import BEHAVIOURS
 from behaviours.repertoire import Repertoire
 from behaviours.wander import Wander
-from selection.channels import DEFAULT_CHANNELS
 from robot.percept import Percept, ResourceView
+from selection.channels import DEFAULT_CHANNELS
 
 P = BehaviourParams()
 
@@ -23,6 +24,7 @@ def test_wander_is_random_but_reproducible():
     def run(seed):
         w = Wander(np.random.default_rng(seed), P)
         return [w(Percept(time_s=0.1 * i)) for i in range(300)]
+
     a, b, c = run(1), run(1), run(2)
     assert a == b and a != c
     omegas = np.array([cmd.omega for cmd in a])
@@ -72,6 +74,7 @@ def test_avoid_turns_away_from_the_nearer_side(sfl, sfr):
 def test_repertoire_covers_the_eight_actions_of_the_selection():
     from selection import ACTIONS
     from selection.channels import BEHAVIOURS as TABLE_BEHAVIOURS
+
     assert set(BEHAVIOURS) == set(TABLE_BEHAVIOURS)  # every behaviour a table may name is implemented
     rep = Repertoire(np.random.default_rng(0), channels=DEFAULT_CHANNELS)
     assert rep.actions == ACTIONS

@@ -12,23 +12,39 @@ from robot.errors import ScenarioError
 from robot.percept import Percept, ResourceView
 from robot.scenario import load_scenario, scenario_from_dict
 from scenarios import LAYOUTS
-from scenarios.figures import FALLBACK_COLOURS, NONE_COLOUR, channel_colour
-from scenarios.recorder import load_recording
-from scenarios.sweep import scenario_content
-from scenarios.agent import scenario_channels, validate_scenario
-from scenarios.trial import TrialConfig, run_trial
+from scenarios.analysis.figures import FALLBACK_COLOURS, NONE_COLOUR, channel_colour
+from scenarios.cycle.agent import scenario_channels, validate_scenario
+from scenarios.cycle.trial import TrialConfig, run_trial
+from scenarios.procedures.sweep import scenario_content
+from scenarios.store.recorder import load_recording
 from selection import ACTIONS, Action, IfThenElse, ParameterError, load_parameters
-from selection.channels import (BEHAVIOURS, DEFAULT_CHANNEL_FILE, DEFAULT_CHANNELS, KINDS, ChannelTable,
-                                channels_from_data, load_channels)
+from selection.channels import (
+    BEHAVIOURS,
+    DEFAULT_CHANNEL_FILE,
+    DEFAULT_CHANNELS,
+    KINDS,
+    ChannelTable,
+    channels_from_data,
+    load_channels,
+)
 from selection.inputs import INPUTS, NEEDS
 from selection.motivation import rho_bounds, rho_laws
 from selection.saliences import salience_inputs
 
-NINTH = {"name": "WanderConst", "kind": "appetitive", "behaviour": "wander", "input": "constant", "value": 1.0,
-         "resource": "Ep", "colour": "#e7298a"}
+NINTH = {
+    "name": "WanderConst",
+    "kind": "appetitive",
+    "behaviour": "wander",
+    "input": "constant",
+    "value": 1.0,
+    "resource": "Ep",
+    "colour": "#e7298a",
+}
 #: What the ninth channel needs besides its row: its per-channel parameters.
-NINTH_PARAMETERS = {"saliences": {"weights": {"WanderConst": 0.6}, "persistence": {"WanderConst": 0.0}},
-                    "motivation": {"rho0": {"WanderConst": 0.5}}}
+NINTH_PARAMETERS = {
+    "saliences": {"weights": {"WanderConst": 0.6}, "persistence": {"WanderConst": 0.0}},
+    "motivation": {"rho0": {"WanderConst": 0.5}},
+}
 
 
 def nine_channels() -> ChannelTable:
@@ -36,6 +52,7 @@ def nine_channels() -> ChannelTable:
 
 
 # -- conformance: every channel has everything -------------------------------------------------
+
 
 @pytest.mark.parametrize("channel", list(DEFAULT_CHANNELS), ids=lambda c: c.name)
 def test_every_channel_of_the_table_has_an_input_a_behaviour_a_colour_and_its_parameters(channel):
@@ -51,8 +68,11 @@ def test_every_channel_of_the_table_has_an_input_a_behaviour_a_colour_and_its_pa
 
 
 def test_the_table_is_the_papers_eight_channels_and_the_old_names_derive_from_it():
-    assert ACTIONS == DEFAULT_CHANNELS.names == ("WanderEp", "ApproachEp", "ReloadEp", "WanderE", "ApproachE",
-                                                 "ReloadE", "AvoidObstacle", "Sleep")
+    assert (
+        ACTIONS
+        == DEFAULT_CHANNELS.names
+        == ("WanderEp", "ApproachEp", "ReloadEp", "WanderE", "ApproachE", "ReloadE", "AvoidObstacle", "Sleep")
+    )
     assert [a.name for a in Action] == list(ACTIONS) and Action.ReloadE == DEFAULT_CHANNELS.index("ReloadE") == 5
     assert DEFAULT_CHANNELS.resources == ("E", "Ep")
     assert list(DEFAULT_CHANNELS.of_kind("appetitive")) == [0, 1, 3, 4]
@@ -70,23 +90,36 @@ def test_the_packaged_parameters_do_not_change_with_the_table():
 
 # -- the strict loader --------------------------------------------------------------------------
 
-@pytest.mark.parametrize("change, message", [
-    ({"kind": "hunting"}, r"t.yaml: channels\[8\] \(WanderConst\).kind: unknown kind 'hunting'; allowed: "
-                          r"appetitive, consumptive, avoidance, rest"),
-    ({"behaviour": "dance"}, r"\.behaviour: unknown behaviour 'dance'; allowed: wander, approach, avoid, stop"),
-    ({"input": "hope"}, r"\.input: unknown input 'hope'; allowed: need_wander, approach, reload, avoid, sleep, constant"),
-    ({"resource": "water"}, r"\.resource: unknown resource 'water'; allowed: E, Ep or null"),
-    ({"behaviour": "approach", "resource": None}, r"\.resource: behaviour approach needs a resource; allowed: E, Ep"),
-    ({"gain": 2.0}, r"\.gain: only transfer f takes a gain \(this transfer is g\)"),
-    ({"transfer": "f", "gain": 0}, r"\.gain: must be a number in \(0, 100\], got 0"),
-    ({"transfer": "sigmoid"}, r"\.transfer: unknown transfer 'sigmoid'; allowed: g, f, identity"),
-    ({"colour": "red"}, r"\.colour: must be a colour '#rrggbb', got 'red'"),
-    ({"value": 1.5}, r"\.value: input constant needs a value: a number in \[0, 1\], got 1.5"),
-    ({"value": None}, r"\.value: input constant needs a value"),
-    ({"input": "need_wander"}, r"\.value: only input constant takes a value"),
-    ({"name": "Sleep"}, r"channels\[8\].name: 'Sleep' is given twice"),
-    ({"speed": 3}, r"channels\[8\]: unknown key 'speed'; allowed: \['name', 'kind'"),
-])
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (
+            {"kind": "hunting"},
+            r"t.yaml: channels\[8\] \(WanderConst\).kind: unknown kind 'hunting'; allowed: "
+            r"appetitive, consumptive, avoidance, rest",
+        ),
+        ({"behaviour": "dance"}, r"\.behaviour: unknown behaviour 'dance'; allowed: wander, approach, avoid, stop"),
+        (
+            {"input": "hope"},
+            r"\.input: unknown input 'hope'; allowed: need_wander, approach, reload, avoid, sleep, constant",
+        ),
+        ({"resource": "water"}, r"\.resource: unknown resource 'water'; allowed: E, Ep or null"),
+        (
+            {"behaviour": "approach", "resource": None},
+            r"\.resource: behaviour approach needs a resource; allowed: E, Ep",
+        ),
+        ({"gain": 2.0}, r"\.gain: only transfer f takes a gain \(this transfer is g\)"),
+        ({"transfer": "f", "gain": 0}, r"\.gain: must be a number in \(0, 100\], got 0"),
+        ({"transfer": "sigmoid"}, r"\.transfer: unknown transfer 'sigmoid'; allowed: g, f, identity"),
+        ({"colour": "red"}, r"\.colour: must be a colour '#rrggbb', got 'red'"),
+        ({"value": 1.5}, r"\.value: input constant needs a value: a number in \[0, 1\], got 1.5"),
+        ({"value": None}, r"\.value: input constant needs a value"),
+        ({"input": "need_wander"}, r"\.value: only input constant takes a value"),
+        ({"name": "Sleep"}, r"channels\[8\].name: 'Sleep' is given twice"),
+        ({"speed": 3}, r"channels\[8\]: unknown key 'speed'; allowed: \['name', 'kind'"),
+    ],
+)
 def test_a_bad_row_is_one_line_naming_the_file_the_key_and_the_allowed_values(change, message):
     row = {**NINTH, **change}
     with pytest.raises(ParameterError, match=message) as err:
@@ -106,14 +139,19 @@ def test_a_missing_column_and_a_table_that_is_no_list_are_refused(tmp_path):
 
 # -- a ninth channel through every reader ---------------------------------------------------------
 
+
 def test_a_ninth_channel_gets_a_salience_a_rho_law_a_colour_and_no_if_then_else_rule():
     table = nine_channels()
     params = load_parameters(overrides=NINTH_PARAMETERS, channels=table)
     s = salience_inputs(Percept(E=0.5, Ep=0.5, views={"E": ResourceView(seen=True)}), params.saliences)
     assert s.shape == (9,) and s[8] == 1.0
-    np.testing.assert_array_equal(s[:8], salience_inputs(Percept(E=0.5, Ep=0.5, views={"E": ResourceView(seen=True)}),
-                                                         load_parameters().saliences))
-    rho = rho_laws(params.motivation, 0.48, 0.4)  # Ep scarcer than its reference: the appetitive channels of Ep rise, its ninth too
+    np.testing.assert_array_equal(
+        s[:8],
+        salience_inputs(Percept(E=0.5, Ep=0.5, views={"E": ResourceView(seen=True)}), load_parameters().saliences),
+    )
+    rho = rho_laws(
+        params.motivation, 0.48, 0.4
+    )  # Ep scarcer than its reference: the appetitive channels of Ep rise, its ninth too
     assert rho[8] > 0.5 and rho[8] - 0.5 == pytest.approx(rho[ACTIONS.index("WanderEp")] - 0.85)
     assert rho_bounds(params.motivation)[8] == (params.motivation.rho_min, params.motivation.rho_max)
     assert channel_colour("WanderConst", table) == "#e7298a"
@@ -125,8 +163,11 @@ def test_a_ninth_channel_gets_a_salience_a_rho_law_a_colour_and_no_if_then_else_
 
 
 def test_a_table_channel_without_its_parameters_is_refused_naming_the_channel():
-    with pytest.raises(ParameterError, match=r"overrides: saliences.persistence has no value for channel "
-                                             r"'WanderConst'.*saliences: \{persistence: \{WanderConst: ...\}\}"):
+    with pytest.raises(
+        ParameterError,
+        match=r"overrides: saliences.persistence has no value for channel "
+        r"'WanderConst'.*saliences: \{persistence: \{WanderConst: ...\}\}",
+    ):
         load_parameters(overrides={"saliences": {"weights": {"WanderConst": 0.6}}}, channels=nine_channels())
     with pytest.raises(ParameterError, match=r"saliences.weights.WanderConst: unknown channel; allowed: WanderEp"):
         load_parameters(overrides=NINTH_PARAMETERS)  # the packaged table has no such channel
@@ -173,8 +214,11 @@ def test_a_bad_scenario_table_is_a_scenario_error_naming_the_file_and_the_row(tm
     data = yaml.safe_load((LAYOUTS / "1E1Ep.yaml").read_text())
     data["channels"] = DEFAULT_CHANNELS.to_list() + [{**NINTH, "kind": "hunting"}]
     scenario = scenario_from_dict(data, source="nine.yaml")
-    with pytest.raises(ScenarioError, match=r"^nine.yaml: channels\[8\] \(WanderConst\).kind: unknown kind 'hunting'; "
-                                            r"allowed: appetitive"):
+    with pytest.raises(
+        ScenarioError,
+        match=r"^nine.yaml: channels\[8\] \(WanderConst\).kind: unknown kind 'hunting'; "
+        r"allowed: appetitive",
+    ):
         validate_scenario(scenario)
     data["channels"] = [r for r in DEFAULT_CHANNELS.to_list() if r["resource"] != "E"]
     with pytest.raises(ScenarioError, match=r"nine.yaml: channels: the table serves the resources \['Ep'\]"):

@@ -3,7 +3,7 @@
 Any ``OUT/choice/choice_*.json`` used to be scored as claim (e), e.g. one-cell WTA maps
 written there by ``choice_test --grid --selector wta --step 0.5 --out OUT/choice``, under a
 text that said "9 × 9 cells" whatever the grid. A map now carries the key of the experiment
-it was made for (`scenarios.report.choice_key`: the fingerprint of its selector, parameters
+it was made for (`scenarios.analysis.report.choice_key`: the fingerprint of its selector, parameters
 and grid); any other is left out with one warning naming it, and the text states the real grid.
 """
 
@@ -13,10 +13,10 @@ import json
 
 import pytest
 
-from scenarios import report
-from scenarios.protocols import choice, exposure
-from scenarios.results import read_manifest
-from scenarios.sweep import sweep
+from scenarios.analysis import report
+from scenarios.procedures import choice, exposure
+from scenarios.procedures.sweep import sweep
+from scenarios.store.results import read_manifest
 
 MAPS = ("1E1Ep", "4E1Ep", "1E4Ep")
 TINY_GRID = {"step": 0.5, "seed": 0, "time_limit_s": 2.0}
@@ -39,8 +39,9 @@ def test_maps_not_made_for_the_experiment_are_left_out_with_one_warning_each(fol
     for name in ("manifest.json", "results.jsonl"):
         (out / name).write_bytes((folder / name).read_bytes())
     for label in MAPS:  # what choice_test --grid --selector wta --step 0.5 --out OUT/choice writes
-        choice.choice_grid(out / "choice", label, exposure.rho_for(label), step=0.5, selector="wta",
-                           time_limit=2.0, workers=1)
+        choice.choice_grid(
+            out / "choice", label, exposure.rho_for(label), step=0.5, selector="wta", time_limit=2.0, workers=1
+        )
     warnings = []
     report.build_report(out, warn=warnings.append, echo=None)
     for label in MAPS:
@@ -58,8 +59,9 @@ def test_the_experiments_own_maps_are_scored_and_their_grid_stated(folder, tmp_p
     monkeypatch.setattr(report, "EXPERIMENT_GRID", TINY_GRID)  # the experiment's grid, made tiny
     key = report.choice_key(read_manifest(out)["settings"])
     for label in MAPS:
-        choice.choice_grid(out / "choice", label, exposure.rho_for(label), step=0.5, time_limit=2.0, workers=1,
-                           experiment=key)
+        choice.choice_grid(
+            out / "choice", label, exposure.rho_for(label), step=0.5, time_limit=2.0, workers=1, experiment=key
+        )
     warnings = []
     report.build_report(out, warn=warnings.append, echo=None)
     assert not [w for w in warnings if "choice_" in w], warnings

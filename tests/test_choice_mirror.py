@@ -9,7 +9,8 @@ import pytest
 
 from robot.errors import ScenarioError
 from robot.scenario import load_scenario, mirrored, scenario_from_dict
-from scenarios.protocols import choice as choice_test, exposure
+from scenarios.procedures import choice as choice_test
+from scenarios.procedures import exposure
 
 
 def _by_type(scenario):
@@ -31,20 +32,28 @@ def test_mirrored_choice_arena_swaps_sides_and_keeps_distances():
 
 
 def test_mirrored_reflects_obstacles_and_robot_pose():
-    s = scenario_from_dict({"name": "m", "obstacles": [{"position": [1.0, 2.0], "size": [0.5, 1.0], "yaw_deg": 30}],
-                            "resources": {"placed": [{"type": "E", "position": [3.0, 1.0]}]},
-                            "robot": {"position": [0.5, -1.0], "yaw_deg": 40}})
+    s = scenario_from_dict(
+        {
+            "name": "m",
+            "obstacles": [{"position": [1.0, 2.0], "size": [0.5, 1.0], "yaw_deg": 30}],
+            "resources": {"placed": [{"type": "E", "position": [3.0, 1.0]}]},
+            "robot": {"position": [0.5, -1.0], "yaw_deg": 40},
+        }
+    )
     m = mirrored(s)
     assert m.obstacles[0].position == (1.0, -2.0) and m.obstacles[0].yaw_deg == -30
     assert m.robot.position == (0.5, 1.0) and m.robot.yaw_deg == -40
     assert mirrored(m) == s
 
 
-@pytest.mark.parametrize("data", [
-    {"name": "r", "resources": {"random": {"E": 2}}, "robot": {"position": [0, 0], "yaw_deg": 0}},
-    {"name": "r", "resources": {"placed": [{"type": "E", "position": [3.0, 1.0]}]}, "robot": {"yaw_deg": 0}},
-    {"name": "r", "resources": {"placed": [{"type": "E", "position": [3.0, 1.0]}]}, "robot": {"position": [0, 0]}},
-])
+@pytest.mark.parametrize(
+    "data",
+    [
+        {"name": "r", "resources": {"random": {"E": 2}}, "robot": {"position": [0, 0], "yaw_deg": 0}},
+        {"name": "r", "resources": {"placed": [{"type": "E", "position": [3.0, 1.0]}]}, "robot": {"yaw_deg": 0}},
+        {"name": "r", "resources": {"placed": [{"type": "E", "position": [3.0, 1.0]}]}, "robot": {"position": [0, 0]}},
+    ],
+)
 def test_a_random_scenario_is_refused(data):
     with pytest.raises(ScenarioError):
         mirrored(scenario_from_dict(data))
@@ -76,21 +85,48 @@ def test_the_grid_summary_reports_the_split_share(tmp_path):
 
 
 def test_the_grid_fingerprint_marks_mirrored_maps():
-    from scenarios.fingerprint import digest
-    from scenarios.sweep import condition_settings
+    from scenarios.procedures.sweep import condition_settings
+    from scenarios.store.fingerprint import digest
 
     rho = exposure.rho_for("rho0")
-    old = digest({"kind": "choice-grid", "arena": condition_settings(load_scenario(choice_test.ARENA), "cbg", 60.0),
-                  "rho": [float(v) for v in rho.values()], "step": 0.1, "seed": 0})
+    old = digest(
+        {
+            "kind": "choice-grid",
+            "arena": condition_settings(load_scenario(choice_test.ARENA), "cbg", 60.0),
+            "rho": [float(v) for v in rho.values()],
+            "step": 0.1,
+            "seed": 0,
+        }
+    )
     assert choice_test.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0) != old
 
 
 def test_the_one_cell_command_says_whether_the_answers_agree():
-    out = subprocess.run([sys.executable, "-m", "scenarios.choice_test", "--E", "0.4", "--Ep", "0.7",
-                          "--time-limit", "10"], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-m", "scenarios.choice_test", "--E", "0.4", "--Ep", "0.7", "--time-limit", "10"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     assert "mirrored arena:" in out and ("same answer" in out or "DIFFERENT answer" in out)
-    js = json.loads(subprocess.run([sys.executable, "-m", "scenarios.choice_test", "--E", "0.4", "--Ep", "0.7",
-                                    "--time-limit", "10", "--json"], capture_output=True, text=True,
-                                   check=True).stdout)
+    js = json.loads(
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "scenarios.choice_test",
+                "--E",
+                "0.4",
+                "--Ep",
+                "0.7",
+                "--time-limit",
+                "10",
+                "--json",
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+    )
     assert set(js["mirror"]) == {"chosen", "time_s", "co_selected"}
     assert js["same_in_mirror"] == (js["chosen"] == js["mirror"]["chosen"])

@@ -1,4 +1,4 @@
-"""The claims scorecard (scenarios.claims): one passing and one failing fixture per claim, the
+"""The claims scorecard (scenarios.analysis.claims): one passing and one failing fixture per claim, the
 not-testable cases, and claims.md / claims.json written by the report of a tiny real sweep."""
 
 import json
@@ -9,20 +9,39 @@ from pathlib import Path
 
 import pytest
 
-from scenarios import claims
+from scenarios.analysis import claims
 
 REPO = Path(__file__).resolve().parents[1]
 ACTIONS = ("ApproachE", "ApproachEp", "AvoidObstacle", "ReloadE", "ReloadEp", "Sleep", "WanderE", "WanderEp")
 
 
-def rec(condition="1E1Ep", model="NA", seed=0, survived=True, T=1800.0, C=0.006, sleep=0.1, none=0.02,
-        a_E=0.5, a_Ep=0.5, ref=(0.5, 0.5), **shares):
+def rec(
+    condition="1E1Ep",
+    model="NA",
+    seed=0,
+    survived=True,
+    T=1800.0,
+    C=0.006,
+    sleep=0.1,
+    none=0.02,
+    a_E=0.5,
+    a_Ep=0.5,
+    ref=(0.5, 0.5),
+    **shares,
+):
     share = {a: (1.0 - sleep - none) / 7 for a in ACTIONS if a != "Sleep"}
     share.update(Sleep=sleep, none=none, **shares)
-    return {"condition": condition, "model": model, "seed": seed, "survived": survived,
-            "survival_time_s": T if not survived else 1800.0, "ep_consumption_rate": C, "action_share": share,
-            "final": {"a_E": a_E, "a_Ep": a_Ep, "E": 0.5, "Ep": 0.5},
-            "parameters": {"selection": {"motivation": {"a_ref_E": ref[0], "a_ref_Ep": ref[1]}}}}
+    return {
+        "condition": condition,
+        "model": model,
+        "seed": seed,
+        "survived": survived,
+        "survival_time_s": T if not survived else 1800.0,
+        "ep_consumption_rate": C,
+        "action_share": share,
+        "final": {"a_E": a_E, "a_Ep": a_Ep, "E": 0.5, "Ep": 0.5},
+        "parameters": {"selection": {"motivation": {"a_ref_E": ref[0], "a_ref_Ep": ref[1]}}},
+    }
 
 
 def pair(condition, n, **kw):
@@ -37,9 +56,11 @@ def by_name(claim, words):
 
 # ----------------------------------------------------------------------------- statistics
 
+
 def test_fisher_p_of_known_tables():
-    table, p = claims.fisher_survival([rec(survived=True)] * 3 + [rec(survived=False)],
-                                      [rec(survived=True)] + [rec(survived=False)] * 3)
+    table, p = claims.fisher_survival(
+        [rec(survived=True)] * 3 + [rec(survived=False)], [rec(survived=True)] + [rec(survived=False)] * 3
+    )
     assert table == [[3, 1], [1, 3]] and p == pytest.approx(34 / 70)  # the lady tasting tea
     _, p = claims.fisher_survival([rec(survived=True)] * 4, [rec(survived=False)] * 4)
     assert p == pytest.approx(2 / 70)
@@ -54,6 +75,7 @@ def test_seed_sets():
 
 # ----------------------------------------------------------------------------- (a)
 
+
 def test_a_passes_when_survivors_and_unsuccessful_durations_match():
     records = []
     for m in ("NA", "A"):
@@ -66,8 +88,9 @@ def test_a_passes_when_survivors_and_unsuccessful_durations_match():
 
 def test_a_fails_on_survivors_in_one_condition():
     records = pair("1E1Ep", 4)  # passes
-    records += [rec("4E1Ep", "NA", s) for s in range(4)] + [rec("4E1Ep", "A", s, survived=False, T=100.0 + s)
-                                                           for s in range(4)]
+    records += [rec("4E1Ep", "NA", s) for s in range(4)] + [
+        rec("4E1Ep", "A", s, survived=False, T=100.0 + s) for s in range(4)
+    ]
     a = claims.claim_a(records)
     assert a["pass"] is False and "4E1Ep" in a["note"]
     fisher = by_name(a, "4E1Ep: survivors")
@@ -98,6 +121,7 @@ def test_a_with_ks_not_testable_counts_on_fisher_alone():
 
 # ----------------------------------------------------------------------------- (b)
 
+
 def _stable(n=6, **a_kw):
     records = [rec("1E1Ep", "NA", s, C=0.006 + 1e-5 * s, a_E=0.48, a_Ep=0.49) for s in range(n)]
     kw = dict(a_E=0.52, a_Ep=0.55)
@@ -113,11 +137,14 @@ def test_b_passes_when_nothing_changes():
     assert "none share A vs NA" in names and "Sleep share A vs NA" in names and len(names) == 2 + 2 + 9
 
 
-@pytest.mark.parametrize("change, failing", [
-    (dict(a_Ep=0.61), "a_Ep under A"),  # 22 % above the reference
-    (dict(sleep=0.14), "Sleep share"),  # 4 points
-    (dict(none=0.06), "none share"),
-])
+@pytest.mark.parametrize(
+    "change, failing",
+    [
+        (dict(a_Ep=0.61), "a_Ep under A"),  # 22 % above the reference
+        (dict(sleep=0.14), "Sleep share"),  # 4 points
+        (dict(none=0.06), "none share"),
+    ],
+)
 def test_b_fails_on_availability_or_shares(change, failing):
     b = claims.claim_b(_stable(**change))
     assert b["pass"] is False and by_name(b, failing)["pass"] is False
@@ -133,9 +160,11 @@ def test_b_fails_on_consumption_and_is_not_testable_without_1e1ep():
 
 # ----------------------------------------------------------------------------- (c)
 
+
 def _economy(n=10, a_sleep=0.25):
-    return ([rec("4E1Ep", "NA", s, C=0.0060 + 1e-5 * s, sleep=0.10) for s in range(n)]
-            + [rec("4E1Ep", "A", s, C=0.0050 + 1e-5 * s, sleep=a_sleep) for s in range(n)])
+    return [rec("4E1Ep", "NA", s, C=0.0060 + 1e-5 * s, sleep=0.10) for s in range(n)] + [
+        rec("4E1Ep", "A", s, C=0.0050 + 1e-5 * s, sleep=a_sleep) for s in range(n)
+    ]
 
 
 def test_c_passes_with_more_sleep_and_lower_consumption():
@@ -174,10 +203,14 @@ def test_c_not_testable():
 
 # ----------------------------------------------------------------------------- (d)
 
+
 def test_d_passes_when_sleep_barely_changes_and_consumption_does_not():
     records = _economy()  # 4E1Ep Sleep +15 points
-    records += [rec("1E4Ep", m, s, C=0.0057 + 1e-5 * s, sleep=0.28 if m == "NA" else 0.30)
-                for s in range(10) for m in ("NA", "A")]
+    records += [
+        rec("1E4Ep", m, s, C=0.0057 + 1e-5 * s, sleep=0.28 if m == "NA" else 0.30)
+        for s in range(10)
+        for m in ("NA", "A")
+    ]
     d = claims.claim_d(records)
     assert d["pass"] is True
     assert by_name(d, "Sleep change")["value"] == pytest.approx(0.02 - 0.15)
@@ -205,6 +238,7 @@ def test_d_fails_when_sleep_changes_as_much_as_in_4e1ep():
 
 # ----------------------------------------------------------------------------- (e)
 
+
 def _maps(e=(0.15, 0.12, 0.08, 0.33), split=None):
     out = {}
     for label, share in zip(("rho0", "1E1Ep", "4E1Ep", "1E4Ep"), e):
@@ -229,10 +263,13 @@ def test_e_fails_unmirrored_even_when_the_directions_hold():
     assert by_name(e, "after 1E4Ep")["pass"] is True
 
 
-@pytest.mark.parametrize("maps, failing", [
-    (_maps(e=(0.15, 0.12, 0.20, 0.33), split=0.05), "after 4E1Ep"),  # wrong direction
-    (_maps(split=0.2), "map 1E1Ep"),  # the choice does not survive mirroring
-])
+@pytest.mark.parametrize(
+    "maps, failing",
+    [
+        (_maps(e=(0.15, 0.12, 0.20, 0.33), split=0.05), "after 4E1Ep"),  # wrong direction
+        (_maps(split=0.2), "map 1E1Ep"),  # the choice does not survive mirroring
+    ],
+)
 def test_e_fails_on_direction_or_split(maps, failing):
     e = claims.claim_e(maps)
     assert e["pass"] is False and by_name(e, failing)["pass"] is False
@@ -248,10 +285,14 @@ def test_e_not_testable_without_the_maps():
 
 # ----------------------------------------------------------------------------- the card
 
+
 def test_scorecard_effect_sizes_and_rendering():
     records = _economy() + [rec("1E4Ep", m, s, C=0.0057, sleep=0.3) for s in range(10) for m in ("NA", "A")]
-    card = claims.scorecard(records, _maps(), {"selector": "cbg", "duration_s": 1800.0, "seeds": list(range(1000, 1010)),
-                                               "version": "0.2.0"})
+    card = claims.scorecard(
+        records,
+        _maps(),
+        {"selector": "cbg", "duration_s": 1800.0, "seeds": list(range(1000, 1010)), "version": "0.2.0"},
+    )
     assert [c["id"] for c in card["claims"]] == ["a", "b", "c", "d", "e"]
     assert card["claims"][1]["pass"] is None  # no 1E1Ep
     fx = card["effect_sizes"]
@@ -272,15 +313,17 @@ def test_scorecard_effect_sizes_and_rendering():
 
 
 def test_claims_imports_no_simulator():
-    code = ("import sys, scenarios.claims; bad = [m for m in ('pybullet', 'cv2', 'numba', 'scenarios.trial', "
-            "'scenarios.sweep', 'robot') if m in sys.modules]; assert not bad, bad")
+    code = (
+        "import sys, scenarios.analysis.claims; bad = [m for m in ('pybullet', 'cv2', 'numba', 'scenarios.cycle.trial', "
+        "'scenarios.procedures.sweep', 'robot') if m in sys.modules]; assert not bad, bad"
+    )
     res = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=60)
     assert res.returncode == 0, res.stderr
 
 
 def test_the_report_writes_the_scorecard(tmp_path):
-    from scenarios import report
-    from scenarios.sweep import sweep
+    from scenarios.analysis import report
+    from scenarios.procedures.sweep import sweep
 
     sweep(tmp_path, conditions=["1E1Ep"], environments=2, duration=10.0, workers=1, progress=False)
     printed = []
@@ -295,8 +338,14 @@ def test_the_report_writes_the_scorecard(tmp_path):
     verdicts = {c["id"]: c["pass"] for c in card["claims"]}
     assert verdicts["a"] is not None and verdicts["b"] is not None
     assert verdicts["c"] is verdicts["d"] is verdicts["e"] is None  # 4E1Ep, 1E4Ep and the maps not run
-    assert card["settings"] == {**card["settings"], "selector": "cbg", "duration_s": 10.0, "seeds": [0, 1],
-                                "seed_set": "reported", "trials": 4}
+    assert card["settings"] == {
+        **card["settings"],
+        "selector": "cbg",
+        "duration_s": 10.0,
+        "seeds": [0, 1],
+        "seed_set": "reported",
+        "trials": 4,
+    }
     md = (tmp_path / "claims.md").read_text()
     assert "REPORTED seeds" in md and all(f"## ({i})" in md for i in "abcde")
     assert printed and "| (a) |" in printed[0]

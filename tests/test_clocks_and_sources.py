@@ -29,11 +29,11 @@ from robot.percept import Percept, ResourceView
 from robot.scenario import load_scenario
 from robot.senses import SensesParams
 from robot.vision import BlobDetector, VisionParams
-from scenarios import agent
-from scenarios import trial as trial_module
-from scenarios.recorder import load_recording
-from scenarios.agent import build_selector
-from scenarios.trial import TrialConfig, run_trial
+from scenarios.cycle import agent
+from scenarios.cycle import trial as trial_module
+from scenarios.cycle.agent import build_selector
+from scenarios.cycle.trial import TrialConfig, run_trial
+from scenarios.store.recorder import load_recording
 from selection import CBG, GPR, make_selector
 from selection.basal_ganglia import rest_steps
 
@@ -43,9 +43,11 @@ LAYOUT = REPO / "scenarios" / "layouts" / "1E1Ep.yaml"
 
 # -- clocks -----------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("name", ["cbg", "gpr"])
-@pytest.mark.parametrize("decision_dt, cbg_dt, steps", [(0.1, 0.001, 100), (0.2, 0.002, 100),
-                                                        (0.1, 0.0005, 200), (0.2, 0.001, 200)])
+@pytest.mark.parametrize(
+    "decision_dt, cbg_dt, steps", [(0.1, 0.001, 100), (0.2, 0.002, 100), (0.1, 0.0005, 200), (0.2, 0.001, 200)]
+)
 def test_a_model_selector_integrates_exactly_one_decision_period(name, decision_dt, cbg_dt, steps):
     clocks = Clocks(physics_dt=0.02, decision_dt=decision_dt, cbg_dt=cbg_dt)
     selector = build_selector(name, clocks)
@@ -79,8 +81,9 @@ def test_the_rest_level_is_read_after_one_second_of_the_models_dt():
 def _trial(tmp_path, name, clocks=None, selector="cbg", duration=20.0):
     body = BodyParams() if clocks is None else BodyParams(clocks=clocks)
     path = tmp_path / f"{name}.npz"
-    result = run_trial(TrialConfig(load_scenario(LAYOUT), seed=3, selector=selector, duration_s=duration,
-                                   record=path, body=body)).to_record()
+    result = run_trial(
+        TrialConfig(load_scenario(LAYOUT), seed=3, selector=selector, duration_s=duration, record=path, body=body)
+    ).to_record()
     return result, load_recording(path)
 
 
@@ -96,8 +99,9 @@ def _same_recording(a, b):
 @pytest.mark.parametrize("selector", ["cbg", "gpr"])
 def test_default_clocks_give_the_recording_of_the_selector_built_without_them(selector, tmp_path, monkeypatch):
     _, wired = _trial(tmp_path, "wired", selector=selector)
-    _, explicit = _trial(tmp_path, "explicit", Clocks(physics_dt=0.02, decision_dt=0.1, cbg_dt=0.001),
-                         selector=selector)
+    _, explicit = _trial(
+        tmp_path, "explicit", Clocks(physics_dt=0.02, decision_dt=0.1, cbg_dt=0.001), selector=selector
+    )
     monkeypatch.setattr(agent, "build_selector", lambda name, clocks, *channels: make_selector(name, 8))  # the old loop
     _, legacy = _trial(tmp_path, "legacy", selector=selector)
     assert len(wired["time_s"]) == 200
@@ -123,11 +127,13 @@ def test_a_trial_with_other_clocks_hands_them_to_the_selector(tmp_path, monkeypa
 
 # -- one field of view, one on-resource width ----------------------------------------------
 
+
 def test_the_vision_has_no_field_of_view_of_its_own():
     assert "hfov_deg" not in {f.name for f in fields(VisionParams)}
     wide = BlobDetector(CameraParams(width=80, hfov_deg=90.0))
-    assert math.isclose(wide._edge_angle[0], math.radians(45.0)) and math.isclose(wide._edge_angle[-1],
-                                                                                  -math.radians(45.0))
+    assert math.isclose(wide._edge_angle[0], math.radians(45.0)) and math.isclose(
+        wide._edge_angle[-1], -math.radians(45.0)
+    )
     default = BlobDetector(80)  # a bare width: the camera's default field of view
     half = math.radians(CameraParams().hfov_deg) / 2
     assert math.isclose(default._edge_angle[0], half)
@@ -151,7 +157,9 @@ def test_the_on_resource_width_has_one_source():
     at_on = approach(Percept(views={"E": ResourceView(seen=True, width=ON_WIDTH)}), "E", p)
     assert math.isclose(at_on.v, p.cruise_speed * p.approach_min_speed_factor)
     halfway = (p.approach_slow_width + ON_WIDTH) / 2
-    assert math.isclose(approach(Percept(views={"E": ResourceView(seen=True, width=halfway)}), "E", p).v, p.cruise_speed * 0.5)
+    assert math.isclose(
+        approach(Percept(views={"E": ResourceView(seen=True, width=halfway)}), "E", p).v, p.cruise_speed * 0.5
+    )
 
 
 def test_the_recorded_parameters_keep_one_copy_of_each():
@@ -163,8 +171,10 @@ def test_the_recorded_parameters_keep_one_copy_of_each():
 
 
 def test_behaviours_import_neither_pybullet_nor_opencv():
-    script = ("import sys, behaviours.approach, behaviours.repertoire\n"
-              "print(sorted(m for m in ('pybullet', 'cv2') if m in sys.modules))")
+    script = (
+        "import sys, behaviours.approach, behaviours.repertoire\n"
+        "print(sorted(m for m in ('pybullet', 'cv2') if m in sys.modules))"
+    )
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH", "")]))
     out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=60)

@@ -8,10 +8,10 @@ import json
 import numpy as np
 import pytest
 
-from scenarios.compare import CSV_COLUMNS, STATS
+from scenarios.analysis.compare import CSV_COLUMNS, STATS
+from scenarios.analysis.report import build_report
 from scenarios.experiment import main as experiment_main
-from scenarios.metrics import selection_stats
-from scenarios.report import build_report
+from scenarios.store.metrics import selection_stats
 
 
 def test_switches_bouts_and_dithering_are_counted_from_the_effects():
@@ -35,11 +35,33 @@ def test_the_winner_efficiency_and_distortion_follow_the_efficiencies():
 
 def test_a_tiny_comparison_has_every_column(tmp_path, capsys):
     out = tmp_path / "cmp"
-    code = experiment_main(["--conditions", "1E1Ep", "--seeds", "0-1", "--duration", "15", "--selectors", "cbg", "gpr",
-                            "wta", "ite", "--models", "NA", "--out", str(out), "--workers", "1", "--quiet"])
+    code = experiment_main(
+        [
+            "--conditions",
+            "1E1Ep",
+            "--seeds",
+            "0-1",
+            "--duration",
+            "15",
+            "--selectors",
+            "cbg",
+            "gpr",
+            "wta",
+            "ite",
+            "--models",
+            "NA",
+            "--out",
+            str(out),
+            "--workers",
+            "1",
+            "--quiet",
+        ]
+    )
     assert code == 0
     manifest = json.loads((out / "manifest.json").read_text())
-    assert manifest["settings"]["selectors"] == ["cbg", "gpr", "wta", "ite"] and manifest["settings"]["models"] == ["NA"]
+    assert manifest["settings"]["selectors"] == ["cbg", "gpr", "wta", "ite"] and manifest["settings"]["models"] == [
+        "NA"
+    ]
     rows = list(csv.DictReader((out / "compare.csv").open()))
     assert [r["selector"] for r in rows] == ["cbg", "gpr", "wta", "ite"]
     assert set(CSV_COLUMNS) <= set(rows[0]) and any(k.startswith("share_") for k in rows[0])
@@ -47,8 +69,18 @@ def test_a_tiny_comparison_has_every_column(tmp_path, capsys):
         assert r["trials"] == "2" and all(r[k] != "" for k in ("survival_mean_s", "c_ep_mean", *STATS))
     assert rows[0]["vs"] == "" and all(r["vs"] == "cbg" and r["ks_survival_p"] != "" for r in rows[1:])
     text = (out / "compare.md").read_text()
-    for header in ("T mean (sd)", "survived", "C_Ep mean (sd)", "switches/min", "dithering", "e_w", "distortion",
-                   "KS T vs ref", "KS C_Ep vs ref", "Action shares"):
+    for header in (
+        "T mean (sd)",
+        "survived",
+        "C_Ep mean (sd)",
+        "switches/min",
+        "dithering",
+        "e_w",
+        "distortion",
+        "KS T vs ref",
+        "KS C_Ep vs ref",
+        "Action shares",
+    ):
         assert header in text
     assert (out / "compare_survival.png").stat().st_size > 0
     assert not (out / "table1.md").exists()  # a comparison folder gets the comparison, not Table 1
@@ -58,7 +90,7 @@ def test_a_tiny_comparison_has_every_column(tmp_path, capsys):
 
 
 def test_one_selector_and_both_models_keep_the_old_settings():
-    from scenarios.sweep import make_plan
+    from scenarios.procedures.sweep import make_plan
 
     plan = make_plan(["1E1Ep"], [0, 1])
     assert "selectors" not in plan.settings and plan.settings["selector"] == "cbg"
@@ -74,13 +106,28 @@ def test_selector_flags_are_checked(capsys):
     from scenarios.cli import UsageError
 
     with pytest.raises(UsageError, match="--selector and --selectors"):
-        experiment_main(["--conditions", "1E1Ep", "--seeds", "0", "--selector", "cbg", "--selectors", "cbg", "ite",
-                         "--out", "/tmp/never-written"])
+        experiment_main(
+            [
+                "--conditions",
+                "1E1Ep",
+                "--seeds",
+                "0",
+                "--selector",
+                "cbg",
+                "--selectors",
+                "cbg",
+                "ite",
+                "--out",
+                "/tmp/never-written",
+            ]
+        )
     with pytest.raises(UsageError, match="named twice"):
         experiment_main(["--conditions", "1E1Ep", "--seeds", "0", "--selectors", "cbg", "cbg", "--out", "/tmp/x"])
 
 
-@pytest.mark.parametrize("folder", ["results/compare", "results/girard2008/layouts-20", "results/girard2008/layouts-200"])
+@pytest.mark.parametrize(
+    "folder", ["results/compare", "results/girard2008/layouts-20", "results/girard2008/layouts-200"]
+)
 def test_a_committed_comparison_is_rebuilt_from_its_results_files(tmp_path, folder):
     import shutil
     from pathlib import Path

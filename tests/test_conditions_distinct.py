@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 
 from robot.scenario import load_scenario
+from scenarios.core.errors import InputError
+from scenarios.procedures.sweep import make_plan
 from tests.helpers import refused
-from scenarios.errors import InputError
-from scenarios.sweep import make_plan
 
 REPO = Path(__file__).resolve().parents[1]
 LAYOUT = REPO / "scenarios" / "layouts" / "1E1Ep.yaml"
@@ -25,16 +25,25 @@ def here(monkeypatch):
     monkeypatch.chdir(REPO)  # the issue's spellings are relative to the checkout
 
 
-@pytest.mark.parametrize("spellings", [
-    ["1E1Ep", "scenarios/layouts/1E1Ep.yaml"],
-    ["scenarios/layouts/1E1Ep.yaml", "./scenarios/layouts/1E1Ep.yaml"],
-    ["1E1Ep", "scenarios/layouts/1E1Ep.yaml", "./scenarios/layouts/1E1Ep.yaml"],
-])
+@pytest.mark.parametrize(
+    "spellings",
+    [
+        ["1E1Ep", "scenarios/layouts/1E1Ep.yaml"],
+        ["scenarios/layouts/1E1Ep.yaml", "./scenarios/layouts/1E1Ep.yaml"],
+        ["1E1Ep", "scenarios/layouts/1E1Ep.yaml", "./scenarios/layouts/1E1Ep.yaml"],
+    ],
+)
 def test_one_layout_under_two_spellings_is_refused_naming_both(here, tmp_path, capsys, spellings):
     out = tmp_path / "X"
-    line = refused("experiment", ["--conditions", *spellings, "--seeds", "0", "--duration", "5", "--models", "NA",
-                                  "--out", str(out)], capsys, "--conditions", spellings[0], spellings[1],
-                   "the same scenario file")
+    line = refused(
+        "experiment",
+        ["--conditions", *spellings, "--seeds", "0", "--duration", "5", "--models", "NA", "--out", str(out)],
+        capsys,
+        "--conditions",
+        spellings[0],
+        spellings[1],
+        "the same scenario file",
+    )
     assert "Traceback" not in line
     assert not out.exists()  # refused before anything was written
 
@@ -43,8 +52,15 @@ def test_a_copy_under_another_name_is_refused_not_merged(here, tmp_path, capsys)
     copy = tmp_path / "copy.yaml"
     shutil.copy(LAYOUT, copy)
     out = tmp_path / "X"
-    refused("experiment", ["--conditions", "1E1Ep", "4E1Ep", "1E4Ep", str(copy), "--seeds", "0", "--duration", "5",
-                           "--out", str(out)], capsys, "--conditions", "'1E1Ep'", str(copy), "same trials")
+    refused(
+        "experiment",
+        ["--conditions", "1E1Ep", "4E1Ep", "1E4Ep", str(copy), "--seeds", "0", "--duration", "5", "--out", str(out)],
+        capsys,
+        "--conditions",
+        "'1E1Ep'",
+        str(copy),
+        "same trials",
+    )
     assert not out.exists()
 
 
@@ -73,8 +89,8 @@ def test_a_folder_made_before_the_refusal_says_its_rows_were_merged(tmp_path, ca
     are one row."""
     import json
 
-    from scenarios.report import build_report
-    from scenarios.sweep import run_sweep
+    from scenarios.analysis.report import build_report
+    from scenarios.procedures.sweep import run_sweep
 
     out = tmp_path / "old"
     run_sweep(out, make_plan(["1E1Ep"], [0], "cbg", 2.0, models=["NA"]), workers=1, progress=False)

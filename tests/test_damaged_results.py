@@ -10,11 +10,13 @@ from pathlib import Path
 
 import pytest
 
-from scenarios import experiment, migrate, report, repath, study, verify
+from scenarios import experiment, migrate, repath, study, verify
+from scenarios import report as report_cli  # the command lines
+from scenarios.analysis import report
 from scenarios.cli import run
-from scenarios.errors import ResultsFileError
-from scenarios.results import JsonlAppender, read_log, read_manifest
-from scenarios.sweep import make_plan, write_manifest
+from scenarios.core.errors import ResultsFileError
+from scenarios.procedures.sweep import make_plan, write_manifest
+from scenarios.store.results import JsonlAppender, read_log, read_manifest
 
 #: What a damaged JSON file can hold instead of its content (None: a folder in its place).
 DAMAGE = {
@@ -46,7 +48,7 @@ def no_work(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("work started although a results file was damaged")
 
-    from scenarios import sweep
+    from scenarios.procedures import sweep
 
     monkeypatch.setattr(sweep, "run_one", refuse)
     monkeypatch.setattr(sweep, "_guarded", refuse)
@@ -76,8 +78,9 @@ def test_experiment_refuses_a_damaged_manifest_in_one_line(how, tmp_path, capsys
     assert tree(tmp_path) == {**before, ".lock": b""}  # the lock file is left, empty: nothing else
 
 
-@pytest.mark.parametrize("shape", ['{"settings": {}, "fingerprints": [[1]]}', '{"settings": [], "fingerprints": []}',
-                                   '{"fingerprints": []}'])
+@pytest.mark.parametrize(
+    "shape", ['{"settings": {}, "fingerprints": [[1]]}', '{"settings": [], "fingerprints": []}', '{"fingerprints": []}']
+)
 def test_a_manifest_of_the_wrong_shape_is_refused_naming_what_is_wrong(shape, tmp_path):
     (tmp_path / "manifest.json").write_text(shape)
     with pytest.raises(ResultsFileError, match="manifest.json: .*not a sweep manifest"):
@@ -94,7 +97,7 @@ def test_experiment_refuses_a_folder_in_place_of_its_results_or_errors_file(name
     assert tree(tmp_path) == {**before, ".lock": b""}
 
 
-@pytest.mark.parametrize("main", [report.main, verify.main], ids=["report", "verify"])
+@pytest.mark.parametrize("main", [report_cli.main, verify.main], ids=["report", "verify"])
 @pytest.mark.parametrize("how", ["a folder", "not UTF-8", "a list", "cut short"])
 def test_report_and_verify_refuse_a_damaged_manifest_in_one_line(main, how, tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(report, "build_report", report.build_report)  # the real one: it reads the manifest
@@ -111,11 +114,11 @@ BAD_LINES = {
     "not UTF-8": b'{"condition": "1E1Ep\xff", "seed": 0}',
     "a list": b'[{"condition": "1E1Ep"}]',
     "a condition that is a list": b'{"condition": ["1E1Ep"], "seed": 0, "model": "NA", "selector": "cbg", '
-                                  b'"duration_s": 5}',
+    b'"duration_s": 5}',
     "a duration that is text": b'{"condition": "1E1Ep", "seed": 0, "model": "NA", "selector": "cbg", '
-                               b'"duration_s": "long"}',
+    b'"duration_s": "long"}',
     "parameters that are a list": b'{"condition": "1E1Ep", "seed": 0, "model": "NA", "selector": "cbg", '
-                                  b'"duration_s": 5, "parameters": []}',
+    b'"duration_s": 5, "parameters": []}',
 }
 
 
@@ -123,18 +126,23 @@ BAD_LINES = {
 def test_migrate_refuses_a_damaged_results_file_naming_its_line_and_changes_nothing(how, tmp_path, capsys):
     (tmp_path / "results.jsonl").write_bytes(BAD_LINES[how] + (b"" if how == "torn" else b"\n"))
     before = tree(tmp_path)
-    one_line(migrate.main, [tmp_path, "--conditions", "1E1Ep", "--environments", 1, "--duration", 5], capsys,
-             "results.jsonl", "line 1")
+    one_line(
+        migrate.main,
+        [tmp_path, "--conditions", "1E1Ep", "--environments", 1, "--duration", 5],
+        capsys,
+        "results.jsonl",
+        "line 1",
+    )
     assert tree(tmp_path) == before
 
 
 @pytest.mark.parametrize("how", sorted(DAMAGE))
 def test_a_damaged_study_row_is_left_out_and_a_damaged_summary_is_refused(how, tmp_path, capsys, monkeypatch):
-    """A study reads an earlier variant through its fingerprinted row.json (scenarios.protocols.study):
+    """A study reads an earlier variant through its fingerprinted row.json (scenarios.procedures.study):
     a damaged one is a stale row (the variant is left out of the summary, named in a warning, its
     trials reused when it is run again), never a traceback; ``--report`` on a damaged summary.json
     is one line and exit 2, nothing written."""
-    from scenarios.protocols.study import ROW, reused_row
+    from scenarios.procedures.study import ROW, reused_row
 
     no_work(monkeypatch)
     (tmp_path / "earlier").mkdir()

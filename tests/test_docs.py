@@ -13,8 +13,14 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_the_manual_builds_strictly(tmp_path):
     env = {**os.environ, "NO_MKDOCS_2_WARNING": "1"}
-    res = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
-                         cwd=ROOT, capture_output=True, text=True, env=env, timeout=600)
+    res = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
     assert res.returncode == 0, res.stderr[-3000:]
     assert (tmp_path / "site" / "index.html").is_file()
     api = (tmp_path / "site" / "reference" / "selection" / "index.html").read_text()
@@ -33,6 +39,8 @@ def test_the_readme_is_a_short_front_page_whose_links_exist():
     links = re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", text)
     local = [link for link in links if not link.startswith(("http://", "https://"))]
     assert local and [link for link in local if not (ROOT / link).exists()] == []
-    for command in ('pip install -c constraints.txt . && python -m scenarios.choice_test',
-                    'pip install -c constraints.txt ".[test]" && python -m pytest -q tests'):
+    for command in (
+        "pip install -c constraints.txt . && python -m scenarios.choice_test",
+        'pip install -c constraints.txt ".[test]" && python -m pytest -q tests',
+    ):
         assert command in text

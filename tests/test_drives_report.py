@@ -1,23 +1,31 @@
-"""scenarios.drives: the two drive models side by side, from records alone."""
+"""scenarios.analysis.drives: the two drive models side by side, from records alone."""
 
 import pytest
 
-from scenarios.drives import drive_of, markdown, rows_of
+from scenarios.analysis.drives import drive_of, markdown, rows_of
 
 
 def record(seed, model, drive, survived, T, C=0.006, sleep=0.1, stall=None):
     body = {"drive": {"model": drive}} if drive != "dynamic" else {"drive": {"track": 0.33}}
-    out = {"scenario": "1E1Ep", "model": model, "seed": seed, "survived": survived, "survival_time_s": T,
-           "ep_consumption_rate": C, "action_share": {"Sleep": sleep, "none": 0.02}, "parameters": {"body": body}}
+    out = {
+        "scenario": "1E1Ep",
+        "model": model,
+        "seed": seed,
+        "survived": survived,
+        "survival_time_s": T,
+        "ep_consumption_rate": C,
+        "action_share": {"Sleep": sleep, "none": 0.02},
+        "parameters": {"body": body},
+    }
     if stall is not None:
         out["stall_share"] = stall
     return out
 
 
 def test_rows_pair_the_drives_and_test_the_kinematic_one_against_the_wheeled():
-    records = ([record(s, "NA", "dynamic", True, 1800.0) for s in range(10)]
-               + [record(s, "NA", "kinematic", s < 2, 1800.0 if s < 2 else 300.0 + s, C=0.004, stall=0.01)
-                  for s in range(10)])
+    records = [record(s, "NA", "dynamic", True, 1800.0) for s in range(10)] + [
+        record(s, "NA", "kinematic", s < 2, 1800.0 if s < 2 else 300.0 + s, C=0.004, stall=0.01) for s in range(10)
+    ]
     rows = rows_of(records)
     assert [(r["drive"], r["survived"]) for r in rows] == [("dynamic", 10), ("kinematic", 2)]
     wheeled, kinematic = rows

@@ -7,10 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from scenarios import sweep as sweep_module
-from scenarios.results import read_records
-from scenarios.results import without_wall_fields
-from scenarios.sweep import TrialKey, plan, sweep
+from scenarios.procedures import sweep as sweep_module
+from scenarios.procedures.sweep import TrialKey, plan, sweep
+from scenarios.store.results import read_records, without_wall_fields
 
 
 def read_results(path):
@@ -70,8 +69,9 @@ def test_a_crashing_trial_is_reported_and_the_rest_go_on(tmp_path, monkeypatch):
 
 def test_the_report_is_rebuilt_from_results_jsonl_alone(tmp_path):
     sweep(tmp_path, workers=2, progress=False, **TINY)
-    res = subprocess.run([sys.executable, "-m", "scenarios.report", str(tmp_path)], cwd=REPO,
-                         capture_output=True, text=True, timeout=120)
+    res = subprocess.run(
+        [sys.executable, "-m", "scenarios.report", str(tmp_path)], cwd=REPO, capture_output=True, text=True, timeout=120
+    )
     assert res.returncode == 0, res.stderr
     md = (tmp_path / "table1.md").read_text()
     assert "| 1E1Ep | NA | 2 |" in md and "| 1E1Ep | A | 2 |" in md and "[926.5]" in md
@@ -83,29 +83,39 @@ def test_the_report_is_rebuilt_from_results_jsonl_alone(tmp_path):
         assert (tmp_path / name).stat().st_size > 5_000
 
 
-@pytest.mark.parametrize("args, words", [
-    (["--conditions", "9E9Ep", "--out", "{tmp}/x"], "unknown condition"),
-    (["--environments", "0", "--out", "{tmp}/x"], "--environments"),
-    (["--workers", "-1", "--out", "{tmp}/x"], "--workers"),  # 0 is every core
-    (["--scheduler", "localhost", "--out", "{tmp}/x"], "--scheduler: expected an address"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["--conditions", "9E9Ep", "--out", "{tmp}/x"], "unknown condition"),
+        (["--environments", "0", "--out", "{tmp}/x"], "--environments"),
+        (["--workers", "-1", "--out", "{tmp}/x"], "--workers"),  # 0 is every core
+        (["--scheduler", "localhost", "--out", "{tmp}/x"], "--scheduler: expected an address"),
+    ],
+)
 def test_bad_sweep_arguments(tmp_path, args, words):
-    res = subprocess.run([sys.executable, "-m", "scenarios.experiment", *[a.format(tmp=tmp_path) for a in args]],
-                         cwd=REPO, capture_output=True, text=True, timeout=120)
+    res = subprocess.run(
+        [sys.executable, "-m", "scenarios.experiment", *[a.format(tmp=tmp_path) for a in args]],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert res.returncode == 2 and words in res.stderr and len(res.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "x").exists()
 
 
 def test_report_of_a_folder_without_results(tmp_path):
-    res = subprocess.run([sys.executable, "-m", "scenarios.report", str(tmp_path)], cwd=REPO,
-                         capture_output=True, text=True, timeout=120)
+    res = subprocess.run(
+        [sys.executable, "-m", "scenarios.report", str(tmp_path)], cwd=REPO, capture_output=True, text=True, timeout=120
+    )
     assert res.returncode == 2 and "no results.jsonl" in res.stderr
 
 
 def test_a_dask_cluster_on_loopback_gives_the_same_results(tmp_path):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
         assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
         counts = sweep(tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False, **TINY)
     assert counts["ran"] == 4
@@ -126,11 +136,29 @@ def test_a_sweep_every_trial_of_which_crashed_ends_with_one_line(tmp_path, monke
 
     monkeypatch.setattr(sweep_module, "run_one", broken)
     with pytest.raises(SystemExit) as exit_:
-        run(main, ["--conditions", "1E1Ep", "--seeds", "0", "--duration", "2", "--models", "NA", "--out",
-                   str(tmp_path), "--workers", "1", "--quiet"])
+        run(
+            main,
+            [
+                "--conditions",
+                "1E1Ep",
+                "--seeds",
+                "0",
+                "--duration",
+                "2",
+                "--models",
+                "NA",
+                "--out",
+                str(tmp_path),
+                "--workers",
+                "1",
+                "--quiet",
+            ],
+        )
     err = capsys.readouterr().err.splitlines()
     assert exit_.value.code == 1, err
-    assert err[-1] == (f"error: every one of the 1 trials crashed, nothing to report (the first: RuntimeError: a bug "
-                       f"over two lines); see {tmp_path / 'errors.jsonl'}")
+    assert err[-1] == (
+        f"error: every one of the 1 trials crashed, nothing to report (the first: RuntimeError: a bug "
+        f"over two lines); see {tmp_path / 'errors.jsonl'}"
+    )
     assert len((tmp_path / "errors.jsonl").read_text().splitlines()) == 1
     assert not (tmp_path / "table1.md").exists()

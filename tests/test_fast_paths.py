@@ -14,8 +14,8 @@ from behaviours.command import STOP, Command
 from behaviours.repertoire import Repertoire
 from robot.metabolism import Activity
 from robot.percept import Percept, ResourceView
-from scenarios.agent import Agent
-from scenarios.arbitration import NONE, Arbiter, Classes, Outcome, arbitrate
+from scenarios.cycle.agent import Agent
+from scenarios.cycle.arbitration import NONE, Arbiter, Classes, Outcome, arbitrate
 from selection import CBG, GPR, AdaptiveMotivation, Decision, SalienceParams, compute_saliences, load_parameters
 from selection.arbitration_params import BLENDS, IDLE_MODES, ArbitrationParams
 from selection.channels import DEFAULT_CHANNELS
@@ -25,10 +25,18 @@ from selection.transfer import g_exponent, g_unchecked
 N = len(DEFAULT_CHANNELS)
 unit = st.floats(0.0, 1.0, allow_nan=False)
 open_unit = st.floats(1e-6, 1.0 - 1e-6, allow_nan=False)
-views = st.builds(ResourceView, st.booleans(), st.booleans(), st.floats(-0.6, 0.6), st.floats(0.0, 1.0),
-                  st.integers(0, 3))
-percepts = st.builds(Percept, E=unit, Ep=unit, views=st.fixed_dictionaries({"E": views, "Ep": views}),
-                     sfl=st.floats(0.0, 5.0), sfr=st.floats(0.0, 5.0), time_s=st.floats(0.0, 100.0))
+views = st.builds(
+    ResourceView, st.booleans(), st.booleans(), st.floats(-0.6, 0.6), st.floats(0.0, 1.0), st.integers(0, 3)
+)
+percepts = st.builds(
+    Percept,
+    E=unit,
+    Ep=unit,
+    views=st.fixed_dictionaries({"E": views, "Ep": views}),
+    sfl=st.floats(0.0, 5.0),
+    sfr=st.floats(0.0, 5.0),
+    time_s=st.floats(0.0, 100.0),
+)
 vectors = st.lists(unit, min_size=N, max_size=N)
 
 
@@ -56,11 +64,19 @@ def test_g_unchecked_is_one_minus_the_power_as_written(s, exponent):
     assert same_bits(g_unchecked(s, exponent), 1.0 - np.power(1.0 - s, exponent))
 
 
-@pytest.mark.parametrize("bad", [
-    dict(rho=[0.5] * (N - 1)), dict(rho=[0.0] + [0.5] * (N - 1)), dict(rho=[np.nan] * N),
-    dict(feedback=[np.inf] + [0.0] * (N - 1)), dict(feedback=[0.0] * (N + 1)),
-    dict(percept=Percept(E=1.5)), dict(percept=Percept(Ep=np.nan)), dict(percept=Percept(sfl=-1.0)),
-])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        dict(rho=[0.5] * (N - 1)),
+        dict(rho=[0.0] + [0.5] * (N - 1)),
+        dict(rho=[np.nan] * N),
+        dict(feedback=[np.inf] + [0.0] * (N - 1)),
+        dict(feedback=[0.0] * (N + 1)),
+        dict(percept=Percept(E=1.5)),
+        dict(percept=Percept(Ep=np.nan)),
+        dict(percept=Percept(sfl=-1.0)),
+    ],
+)
 def test_compute_saliences_still_refuses_bad_input(bad):
     args = {"percept": Percept(), "rho": [0.5] * N, "feedback": [0.0] * N, **bad}
     with pytest.raises(ValueError):
@@ -90,6 +106,7 @@ def test_decide_still_refuses_bad_saliences(bad):
 
 
 # -- arbitration: the Arbiter against the rules as first written (NumPy, one call each) ------------------------
+
 
 def _most_disinhibited_reference(channels, decision, saliences):
     e = decision.efficiencies[channels]
@@ -153,13 +170,25 @@ def _decision(e, gpi, on, with_gpi, still):
     return Decision(np.array(gpi) if with_gpi else None, np.array(e), on)
 
 
-decisions = st.builds(_decision, st.lists(levels, min_size=N, max_size=N), st.lists(levels, min_size=N, max_size=N),
-                      st.lists(st.booleans(), min_size=N, max_size=N), st.booleans(), st.booleans())
+decisions = st.builds(
+    _decision,
+    st.lists(levels, min_size=N, max_size=N),
+    st.lists(levels, min_size=N, max_size=N),
+    st.lists(st.booleans(), min_size=N, max_size=N),
+    st.booleans(),
+    st.booleans(),
+)
 
 
 @settings(max_examples=300, deadline=None)
-@given(decisions, percepts, st.one_of(st.none(), st.lists(levels, min_size=N, max_size=N)),
-       st.sampled_from(BLENDS), st.sampled_from(IDLE_MODES), st.integers(0, 2**32 - 1))
+@given(
+    decisions,
+    percepts,
+    st.one_of(st.none(), st.lists(levels, min_size=N, max_size=N)),
+    st.sampled_from(BLENDS),
+    st.sampled_from(IDLE_MODES),
+    st.integers(0, 2**32 - 1),
+)
 def test_the_arbiter_follows_the_rules_as_first_written(decision, percept, saliences, blend, idle, seed):
     params = ArbitrationParams(blend=blend, idle=idle, idle_wander_factor=0.5)
     s = None if saliences is None else np.array(saliences)
@@ -171,25 +200,31 @@ def test_the_arbiter_follows_the_rules_as_first_written(decision, percept, salie
     assert same_bits([got.command.v, got.command.omega], [want.command.v, want.command.omega])
     assert isinstance(got.command, Command)
     assert fast_rep.wander.omega == reference_rep.wander.omega  # the behaviours were called alike
-    public = arbitrate(decision, percept, Repertoire(np.random.default_rng(seed), channels=DEFAULT_CHANNELS),
-                       params, saliences)
+    public = arbitrate(
+        decision, percept, Repertoire(np.random.default_rng(seed), channels=DEFAULT_CHANNELS), params, saliences
+    )
     assert (public.effect, public.activity, public.command) == (got.effect, got.activity, got.command)
 
 
 # -- motivation and agent ----------------------------------------------------------------------------------------
 
+
 @settings(max_examples=40, deadline=None)
-@given(st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3), st.booleans()), min_size=1, max_size=600),
-       st.sampled_from(("period", "waking_time")))
+@given(
+    st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3), st.booleans()), min_size=1, max_size=600),
+    st.sampled_from(("period", "waking_time")),
+)
 def test_cached_availability_and_rho_array_follow_the_history(steps, normalise):
     params = dataclasses.replace(load_parameters().motivation, period_s=2.0, window_periods=3, normalise=normalise)
     m = AdaptiveMotivation(params, adaptive=True)
     seen = m.rho_array
     for n_e, n_ep, awake in steps:
-        m.observe(Percept(views={"E": ResourceView(n_e > 0, count=n_e), "Ep": ResourceView(n_ep > 0, count=n_ep)}),
-                  0.1, awake)
-        fresh = tuple(sum(m._history[r]) / len(m._history[r]) if m._history[r] else params.reference(r)
-                      for r in m.resources)
+        m.observe(
+            Percept(views={"E": ResourceView(n_e > 0, count=n_e), "Ep": ResourceView(n_ep > 0, count=n_ep)}), 0.1, awake
+        )
+        fresh = tuple(
+            sum(m._history[r]) / len(m._history[r]) if m._history[r] else params.reference(r) for r in m.resources
+        )
         assert m.availability == fresh
         assert not m.rho_array.flags.writeable and same_bits(m.rho_array, m.rho)
         if not same_bits(m.rho_array, seen):
@@ -211,8 +246,8 @@ def test_set_rho_gives_a_new_read_only_array():
 
 
 def test_agent_act_still_refuses_a_bad_percept():
-    from robot.clocks import Clocks
     from behaviours.params import BehaviourParams
+    from robot.clocks import Clocks
 
     agent = Agent.build(load_parameters(), "cbg", Clocks(), np.random.default_rng(0), BehaviourParams())
     agent.act(Percept())

@@ -20,10 +20,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from scenarios import choice_test, figures, render, survival
+from scenarios import choice_test, render, survival
+from scenarios import figures as figures_cli  # the command lines
+from scenarios import report as report_cli
 from scenarios.cli import BROKEN_PIPE, OUTPUT_ERROR, USAGE_ERROR, check_duration, run
-from scenarios.errors import InputError
-from scenarios.files import atomic_path, write_text
+from scenarios.core.errors import InputError
+from scenarios.store.files import atomic_path, write_text
 
 REPO = Path(__file__).resolve().parents[1]
 LAYOUT = REPO / "scenarios" / "layouts" / "1E1Ep.yaml"
@@ -68,6 +70,7 @@ def no_simulation(monkeypatch):
 
 # -- 1. atomic writes: unique temporary names ---------------------------------------------
 
+
 def test_threads_writing_the_same_file_at_once_all_succeed_and_leave_no_temp_file(tmp_path):
     target = tmp_path / "survival.png"
     errors, texts = [], [f"writer {k} " * 2000 for k in range(8)]
@@ -93,15 +96,19 @@ def test_two_processes_writing_the_same_png_at_once_both_succeed(tmp_path):
     script = (
         "import sys, numpy as np\n"
         "from robot.frames import write_png\n"
-        "from scenarios.files import atomic_path\n"
+        "from scenarios.store.files import atomic_path\n"
         "img = np.full((16, 80, 3), int(sys.argv[2]), np.uint8)\n"
         "for _ in range(150):\n"
         "    write_png(sys.argv[1] + '/frame.png', img)\n"
         "    with atomic_path(sys.argv[1] + '/survival.png') as tmp:\n"
         "        tmp.write_bytes(bytes(5000))\n"
     )
-    procs = [subprocess.Popen([sys.executable, "-c", script, str(tmp_path), str(v)], env=_env(),
-                              stderr=subprocess.PIPE, text=True) for v in (10, 200)]
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-c", script, str(tmp_path), str(v)], env=_env(), stderr=subprocess.PIPE, text=True
+        )
+        for v in (10, 200)
+    ]
     for p in procs:
         _, err = p.communicate(timeout=120)
         assert p.returncode == 0, err
@@ -139,6 +146,7 @@ def test_atomic_files_get_the_mode_of_a_plain_file(tmp_path):
 
 # -- 2. output paths checked before anything runs -----------------------------------------
 
+
 def _bad_file_outputs(tmp_path: Path) -> dict[str, str]:
     (tmp_path / "a_file").write_text("keep me")
     (tmp_path / "a_folder").mkdir()
@@ -151,8 +159,7 @@ def _bad_file_outputs(tmp_path: Path) -> dict[str, str]:
 
 
 @pytest.mark.parametrize("flag, suffix", [("--record", ".npz"), ("--figure", ".png")])
-def test_survival_refuses_an_output_file_it_cannot_write_before_simulating(flag, suffix, tmp_path, capsys,
-                                                                            monkeypatch):
+def test_survival_refuses_an_output_file_it_cannot_write_before_simulating(flag, suffix, tmp_path, capsys, monkeypatch):
     no_simulation(monkeypatch)
     for why, path in _bad_file_outputs(tmp_path).items():
         path = path.replace("out.x", "out" + suffix)
@@ -188,7 +195,7 @@ def test_render_and_the_choice_grid_refuse_a_bad_output_folder(tmp_path, capsys,
 
 def test_figures_refuses_an_output_it_cannot_write(tmp_path, capsys):
     rec = _recording(tmp_path / "ok.npz")
-    code, out, err = call(figures.main, [str(rec), "--out", str(tmp_path / "nope" / "x.png")], capsys)
+    code, out, err = call(figures_cli.main, [str(rec), "--out", str(tmp_path / "nope" / "x.png")], capsys)
     assert code == USAGE_ERROR and "--out" in one_error_line(err)
     assert tree(tmp_path) == ["ok.npz"]
 
@@ -203,9 +210,21 @@ def test_a_result_is_printed_when_its_recording_cannot_be_written_at_the_end(tmp
         return real(cfg)
 
     monkeypatch.setattr(survival, "run_trial", folder_removed_during_the_run)
-    code, out, err = call(survival.main, ["--scenario", str(LAYOUT), "--duration", "3", "--json",
-                                          "--record", str(out_dir / "trial.npz"),
-                                          "--figure", str(tmp_path / "trial.png")], capsys)
+    code, out, err = call(
+        survival.main,
+        [
+            "--scenario",
+            str(LAYOUT),
+            "--duration",
+            "3",
+            "--json",
+            "--record",
+            str(out_dir / "trial.npz"),
+            "--figure",
+            str(tmp_path / "trial.png"),
+        ],
+        capsys,
+    )
     assert code == OUTPUT_ERROR
     line = one_error_line(err)
     assert "cannot write the recording" in line and "trial.npz" in line
@@ -224,8 +243,9 @@ def test_the_summary_is_printed_when_the_figure_cannot_be_written_at_the_end(tmp
         return real(cfg)
 
     monkeypatch.setattr(survival, "run_trial", folder_removed_during_the_run)
-    code, out, err = call(survival.main, ["--scenario", str(LAYOUT), "--duration", "2",
-                                          "--figure", str(fig_dir / "trial.png")], capsys)
+    code, out, err = call(
+        survival.main, ["--scenario", str(LAYOUT), "--duration", "2", "--figure", str(fig_dir / "trial.png")], capsys
+    )
     assert code == OUTPUT_ERROR and "cannot write the figure" in one_error_line(err)
     assert "survived at 2.0 s" in out
     assert tree(tmp_path) == []
@@ -236,14 +256,12 @@ def test_the_summary_is_printed_when_the_figure_cannot_be_written_at_the_end(tmp
 CBG_SCRIPT = "from selection import CBG; print(repr(float(CBG(8).decide([0.5, 0.2] * 4).gpi[0])))"
 
 
-@pytest.mark.skipif(os.environ.get("SELECTION_NO_JIT", "") not in ("", "0", "false", "no"),
-                    reason="numba disabled")
+@pytest.mark.skipif(os.environ.get("SELECTION_NO_JIT", "") not in ("", "0", "false", "no"), reason="numba disabled")
 def test_garbage_or_empty_numba_cache_files_are_rebuilt_with_one_warning(tmp_path):
     env = _env(NUMBA_CACHE_DIR=str(tmp_path))
 
     def py(*args):
-        return subprocess.run([sys.executable, *args], env=env, cwd=REPO, capture_output=True, text=True,
-                              timeout=300)
+        return subprocess.run([sys.executable, *args], env=env, cwd=REPO, capture_output=True, text=True, timeout=300)
 
     first = py("-c", CBG_SCRIPT)
     assert first.returncode == 0 and first.stderr == "", first.stderr
@@ -272,13 +290,21 @@ def test_garbage_or_empty_numba_cache_files_are_rebuilt_with_one_warning(tmp_pat
 
 # -- 4. figures on corrupt recordings --------------------------------------------------------
 
+
 def _recording(path: Path, drop: str | None = None, **replace) -> Path:
     from selection import ACTIONS
 
     n, k = 5, len(ACTIONS)
-    arrays = {"actions": np.array(ACTIONS), "meta": np.array(json.dumps({"seed": 1})),
-              "time_s": np.arange(n) * 0.1, "E": np.ones(n), "Ep": np.zeros(n), "effect": np.zeros(n, np.int8),
-              "gpi": np.full((n, k), 0.1), "rho": np.full((n, k), 0.5)}
+    arrays = {
+        "actions": np.array(ACTIONS),
+        "meta": np.array(json.dumps({"seed": 1})),
+        "time_s": np.arange(n) * 0.1,
+        "E": np.ones(n),
+        "Ep": np.zeros(n),
+        "effect": np.zeros(n, np.int8),
+        "gpi": np.full((n, k), 0.1),
+        "rho": np.full((n, k), 0.5),
+    }
     arrays.update(replace)
     arrays.pop(drop, None)
     np.savez(path, **arrays)
@@ -306,33 +332,41 @@ def _corrupt(kind: str, folder: Path) -> Path:
     return path
 
 
-@pytest.mark.parametrize("kind", ["empty", "garbage", "truncated", "missing_key", "bad_meta", "bad_shape",
-                                  "json_text"])
+@pytest.mark.parametrize("kind", ["empty", "garbage", "truncated", "missing_key", "bad_meta", "bad_shape", "json_text"])
 def test_figures_on_a_corrupt_recording_is_one_line_and_writes_nothing(kind, tmp_path, capsys):
     bad = _corrupt(kind, tmp_path)
     before = bad.read_bytes()
-    code, out, err = call(figures.main, [str(bad), "--out", str(tmp_path / "x.png")], capsys)
+    code, out, err = call(figures_cli.main, [str(bad), "--out", str(tmp_path / "x.png")], capsys)
     assert code == USAGE_ERROR and out == ""
     assert str(bad) in one_error_line(err) and "not a trial recording" in err
     assert tree(tmp_path) == [bad.name] and bad.read_bytes() == before
 
 
 def test_figures_draws_a_good_recording(tmp_path, capsys):
-    code, out, err = call(figures.main, [str(_recording(tmp_path / "ok.npz")), "--out", str(tmp_path / "x.png")],
-                          capsys)
+    code, out, err = call(
+        figures_cli.main, [str(_recording(tmp_path / "ok.npz")), "--out", str(tmp_path / "x.png")], capsys
+    )
     assert code == 0 and err == "" and (tmp_path / "x.png").stat().st_size > 1000
     assert tree(tmp_path) == ["ok.npz", "x.png"]
 
 
 # -- 5. a closed pipe -------------------------------------------------------------------------
 
+
 def _with_closed_stdout(*args, timeout=300):
     """Run python with a stdout pipe whose reader is gone before the first write."""
     read, write = os.pipe()
     os.close(read)
     try:
-        proc = subprocess.run([sys.executable, *args], stdout=write, stderr=subprocess.PIPE, env=_env(),
-                              cwd=REPO, text=True, timeout=timeout)
+        proc = subprocess.run(
+            [sys.executable, *args],
+            stdout=write,
+            stderr=subprocess.PIPE,
+            env=_env(),
+            cwd=REPO,
+            text=True,
+            timeout=timeout,
+        )
     finally:
         os.close(write)
     return proc
@@ -390,9 +424,15 @@ def test_check_duration_is_the_one_rule():
 
 # -- 7. render validates the whole scenario ------------------------------------------------
 
-@pytest.mark.parametrize("extra, key", [("selector: softmax\n", "selector"),
-                                        ("selection:\n  motivation:\n    bogus: 1\n", "selection"),
-                                        ("selection:\n  motivation:\n    rho0: {WanderE: 7}\n", "selection")])
+
+@pytest.mark.parametrize(
+    "extra, key",
+    [
+        ("selector: softmax\n", "selector"),
+        ("selection:\n  motivation:\n    bogus: 1\n", "selection"),
+        ("selection:\n  motivation:\n    rho0: {WanderE: 7}\n", "selection"),
+    ],
+)
 def test_render_refuses_a_bad_selector_or_selection_naming_file_and_key(extra, key, tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text(LAYOUT.read_text() + extra)
@@ -409,9 +449,11 @@ def test_render_refuses_a_bad_selector_or_selection_naming_file_and_key(extra, k
 
 # -- every command that writes checks its output paths before anything runs -----------------------
 
+
 def _refuse_work(monkeypatch):
     """Every procedure the writing commands start raises: a refusal must come before any of them."""
-    from scenarios import calibrate, migrate, report, sensitivity, study
+    from scenarios import calibrate, migrate, sensitivity, study
+    from scenarios.analysis import report
 
     no_simulation(monkeypatch)
 
@@ -429,13 +471,17 @@ def _refuse_work(monkeypatch):
 
 def _bad_folders(tmp_path: Path) -> dict[str, str]:
     (tmp_path / "a_file").write_text("keep me")
-    return {"a file": str(tmp_path / "a_file"), "under a file": str(tmp_path / "a_file" / "out"),
-            "unwritable (proc)": "/proc/out"}
+    return {
+        "a file": str(tmp_path / "a_file"),
+        "under a file": str(tmp_path / "a_file" / "out"),
+        "unwritable (proc)": "/proc/out",
+    }
 
 
 @pytest.mark.parametrize("command", ["study", "sensitivity"])
-def test_a_study_refuses_an_output_folder_that_is_a_file_or_unwritable_before_anything(command, tmp_path, capsys,
-                                                                                         monkeypatch):
+def test_a_study_refuses_an_output_folder_that_is_a_file_or_unwritable_before_anything(
+    command, tmp_path, capsys, monkeypatch
+):
     from scenarios import sensitivity, study
 
     _refuse_work(monkeypatch)
@@ -450,13 +496,17 @@ def test_a_study_refuses_an_output_folder_that_is_a_file_or_unwritable_before_an
     assert (tmp_path / "a_file").read_text() == "keep me"
 
 
-@pytest.mark.parametrize("argv, flag, allowed", [
-    (["--figure", "{tmp}/x.npz"], "--figure", ".png, .pdf or .svg"),
-    (["--figure", "{tmp}/x"], "--figure", "no suffix"),
-    (["--record", "{tmp}/x.png"], "--record", ".npz"),
-])
-def test_survival_refuses_an_output_whose_suffix_names_no_format_it_writes(argv, flag, allowed, tmp_path, capsys,
-                                                                          monkeypatch):
+@pytest.mark.parametrize(
+    "argv, flag, allowed",
+    [
+        (["--figure", "{tmp}/x.npz"], "--figure", ".png, .pdf or .svg"),
+        (["--figure", "{tmp}/x"], "--figure", "no suffix"),
+        (["--record", "{tmp}/x.png"], "--record", ".npz"),
+    ],
+)
+def test_survival_refuses_an_output_whose_suffix_names_no_format_it_writes(
+    argv, flag, allowed, tmp_path, capsys, monkeypatch
+):
     """``--figure x.npz`` used to run the trial, then fail in matplotlib with a traceback."""
     _refuse_work(monkeypatch)
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
@@ -470,19 +520,18 @@ def test_survival_refuses_an_output_whose_suffix_names_no_format_it_writes(argv,
 def test_figures_refuses_a_time_course_whose_suffix_names_no_image_format(tmp_path, capsys):
     rec = _recording(tmp_path / "ok.npz")
     for name in ("x.npz", "x"):
-        code, out, err = call(figures.main, [str(rec), "--out", str(tmp_path / name)], capsys)
+        code, out, err = call(figures_cli.main, [str(rec), "--out", str(tmp_path / name)], capsys)
         assert code == USAGE_ERROR and "--out" in one_error_line(err) and ".png" in err and out == ""
     assert tree(tmp_path) == ["ok.npz"]
 
 
-def test_commands_writing_into_a_given_file_or_folder_refuse_an_unwritable_one_first(tmp_path, capsys,
-                                                                                     monkeypatch):
+def test_commands_writing_into_a_given_file_or_folder_refuse_an_unwritable_one_first(tmp_path, capsys, monkeypatch):
     """calibrate --write (the parameter file), report, migrate and repath (the folder they read): a folder
     that cannot be written is refused before the work, not after it (simulated with a probe
     that fails there: root writes anywhere but on read-only mounts)."""
     import tempfile
 
-    from scenarios import calibrate, migrate, repath, report
+    from scenarios import calibrate, migrate, repath
 
     _refuse_work(monkeypatch)
     locked = tmp_path / "locked"
@@ -497,10 +546,12 @@ def test_commands_writing_into_a_given_file_or_folder_refuse_an_unwritable_one_f
         return real(*args, dir=dir, **kwargs)
 
     monkeypatch.setattr(tempfile, "mkstemp", mkstemp)
-    cases = [(calibrate.main, ["--parameters", str(locked / "mine.yaml"), "--write"], "--write"),
-             (report.main, [str(locked)], "cannot write"),
-             (migrate.main, [str(locked)], "cannot write"),
-             (repath.main, [str(locked)], "cannot write")]
+    cases = [
+        (calibrate.main, ["--parameters", str(locked / "mine.yaml"), "--write"], "--write"),
+        (report_cli.main, [str(locked)], "cannot write"),
+        (migrate.main, [str(locked)], "cannot write"),
+        (repath.main, [str(locked)], "cannot write"),
+    ]
     for main, argv, word in cases:
         code, out, err = call(main, argv, capsys)
         assert code == USAGE_ERROR and word in one_error_line(err) and out == "", (main.__module__, err)

@@ -11,10 +11,10 @@ pytest.importorskip("optuna")
 
 from robot.scenario import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
+from scenarios.analysis.intervals import mean_half_width, wilson  # noqa: E402
 from scenarios.fit import evaluation_files, fit, parameter_set, read_plan  # noqa: E402
 from scenarios.fit_check import judge, main, moves, survivor_interval  # noqa: E402
-from scenarios.intervals import mean_half_width, wilson  # noqa: E402
-from scenarios.sweep import condition_settings  # noqa: E402
+from scenarios.procedures.sweep import condition_settings  # noqa: E402
 
 TINY = """name: tiny-check
 conditions: [1E1Ep, 4E1Ep]
@@ -40,8 +40,16 @@ def plan(tmp_path):
 
 
 def column(n, survivors, T, C, sleep, sd=10.0):
-    return {"n": n, "survivors": survivors, "T": T, "T_sd": sd, "C_Ep": C, "C_Ep_sd": 1e-4, "sleep": sleep,
-            "sleep_sd": 0.01}
+    return {
+        "n": n,
+        "survivors": survivors,
+        "T": T,
+        "T_sd": sd,
+        "C_Ep": C,
+        "C_Ep_sd": 1e-4,
+        "sleep": sleep,
+        "sleep_sd": 0.01,
+    }
 
 
 def test_the_survivor_interval_is_the_central_95_percent_of_the_papers_binomial():
@@ -59,9 +67,13 @@ def test_the_survivor_interval_is_the_central_95_percent_of_the_papers_binomial(
 def test_the_criterion_blocks_on_survivors_T_and_sleep_but_not_on_C_Ep(plan):
     on = {"1E1Ep": column(50, 11, 926.5, 0.0062, 0.1), "4E1Ep": column(50, 37, 1591.4, 0.0060, 0.174)}
     assert judge(plan, on)["default"] and judge(plan, on)["c_ep"]
-    for c, key, value, blocks in [("1E1Ep", "survivors", 25, True), ("4E1Ep", "T", 1591.4 + 151, True),
-                                  ("4E1Ep", "T", 1591.4 - 149, False), ("4E1Ep", "sleep", 0.174 + 0.051, True),
-                                  ("1E1Ep", "C_Ep", 0.0062 - 0.0004, False)]:
+    for c, key, value, blocks in [
+        ("1E1Ep", "survivors", 25, True),
+        ("4E1Ep", "T", 1591.4 + 151, True),
+        ("4E1Ep", "T", 1591.4 - 149, False),
+        ("4E1Ep", "sleep", 0.174 + 0.051, True),
+        ("1E1Ep", "C_Ep", 0.0062 - 0.0004, False),
+    ]:
         off = {k: dict(v) for k, v in on.items()}
         off[c][key] = value
         verdict = judge(plan, off)
@@ -84,6 +96,7 @@ def test_a_setting_as_a_parameter_set_is_the_setting_of_its_evaluation(plan, tmp
     values = {"drive": "kinematic", "sleep_weight": 0.7, "far": 12.0}
     pset = tmp_path / "set.yaml"
     import yaml
+
     pset.write_text(yaml.safe_dump(parameter_set(plan, values)))
     for path in evaluation_files(plan, tmp_path, values):
         fitted = condition_settings(load_scenario(path), "cbg", 4.0)
@@ -95,7 +108,7 @@ def test_a_setting_as_a_parameter_set_is_the_setting_of_its_evaluation(plan, tmp
 def test_wilson_interval_holds_the_share():
     lo, hi = wilson(11, 50)
     assert lo < 0.22 < hi and 0.0 <= lo and hi <= 1.0
-    assert wilson(0, 20)[0] == 0.0 and wilson(0, 20)[1] > 0.1 and wilson(20, 20) [1] == 1.0
+    assert wilson(0, 20)[0] == 0.0 and wilson(0, 20)[1] > 0.1 and wilson(20, 20)[1] == 1.0
     assert mean_half_width([1.0]) == 0.0
     assert mean_half_width([0.0, 2.0] * 50) == pytest.approx(1.96 * 1.005 / 10, rel=1e-3)
 
@@ -103,8 +116,26 @@ def test_wilson_interval_holds_the_share():
 def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
     out = tmp_path / "fit"
     fit(plan, out, workers=1, progress=False)
-    assert main([plan.source, "--out", str(out), "--workers", "1", "--validation-seeds", "3100-3102",
-                 "--ten-best-seeds", "3200-3201", "--tolerance", "1e9", "--most", "2"]) == 0
+    assert (
+        main(
+            [
+                plan.source,
+                "--out",
+                str(out),
+                "--workers",
+                "1",
+                "--validation-seeds",
+                "3100-3102",
+                "--ten-best-seeds",
+                "3200-3201",
+                "--tolerance",
+                "1e9",
+                "--most",
+                "2",
+            ]
+        )
+        == 0
+    )
     validation = json.loads((out / "validation.json").read_text())
     assert validation["seeds"] == [3100, 3101, 3102] and len(validation["rows"]) == 7
     assert {r["condition"] for r in validation["rows"]} == {"1E1Ep", "4E1Ep"}
@@ -118,29 +149,42 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
     for e in best["settings"]:
         assert set(e["columns"]) == {"1E1Ep/NA", "1E1Ep/A", "4E1Ep/NA", "4E1Ep/A"}
         assert set(e["verdicts"]) == {"a", "b", "c", "d", "e"} and e["verdicts"]["e"] is None
-        records = [json.loads(line) for line in (out / "ten-best" / e["parameter_set"].split("/")[-1][:-5]
-                                                 / "results.jsonl").open()]
+        records = [
+            json.loads(line)
+            for line in (out / "ten-best" / e["parameter_set"].split("/")[-1][:-5] / "results.jsonl").open()
+        ]
         assert {r["model"] for r in records} == {"NA", "A"} and {r["seed"] for r in records} == {3200, 3201}
     reach = (out / "reach.md").read_text()
     rows = [line.split(" | ")[0][2:] for line in reach.splitlines() if line.startswith(("| 1E1Ep.", "| 4E1Ep."))]
-    assert rows == ["1E1Ep.C_Ep", "1E1Ep.T", "1E1Ep.survivors", "4E1Ep.C_Ep", "4E1Ep.T", "4E1Ep.sleep",
-                    "4E1Ep.survivors"] and "Unreached by every evaluation" in reach
+    assert (
+        rows == ["1E1Ep.C_Ep", "1E1Ep.T", "1E1Ep.survivors", "4E1Ep.C_Ep", "4E1Ep.T", "4E1Ep.sleep", "4E1Ep.survivors"]
+        and "Unreached by every evaluation" in reach
+    )
     assert (out / "fit-trajectory.png").stat().st_size > 1000 and (out / "fit-targets.png").stat().st_size > 1000
 
 
-@pytest.mark.parametrize("flags, word", [
-    (["--validation-seeds", "0-49"], "--validation-seeds"),
-    (["--ten-best-seeds", "3000-3001"], "--ten-best-seeds"),  # the fit's own seeds
-    (["--step", "1.5"], "--step"),
-    (["--stage", "everything"], "--stage"),
-])
+@pytest.mark.parametrize(
+    "flags, word",
+    [
+        (["--validation-seeds", "0-49"], "--validation-seeds"),
+        (["--ten-best-seeds", "3000-3001"], "--ten-best-seeds"),  # the fit's own seeds
+        (["--step", "1.5"], "--step"),
+        (["--stage", "everything"], "--stage"),
+    ],
+)
 def test_bad_flags_are_one_line_exit_2(plan, tmp_path, flags, word):
-    res = subprocess.run([sys.executable, "-m", "scenarios.fit_check", plan.source, "--out", str(tmp_path / "o"),
-                          *flags], capture_output=True, text=True)
+    res = subprocess.run(
+        [sys.executable, "-m", "scenarios.fit_check", plan.source, "--out", str(tmp_path / "o"), *flags],
+        capture_output=True,
+        text=True,
+    )
     assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1 and word in res.stderr, res.stderr
 
 
 def test_checking_before_the_fit_says_so(plan, tmp_path):
-    res = subprocess.run([sys.executable, "-m", "scenarios.fit_check", plan.source, "--out", str(tmp_path / "o"),
-                          "--stage", "validate"], capture_output=True, text=True)
+    res = subprocess.run(
+        [sys.executable, "-m", "scenarios.fit_check", plan.source, "--out", str(tmp_path / "o"), "--stage", "validate"],
+        capture_output=True,
+        text=True,
+    )
     assert res.returncode == 2 and "no fit here" in res.stderr and len(res.stderr.strip().splitlines()) == 1

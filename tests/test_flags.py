@@ -17,8 +17,8 @@ import pytest
 
 from scenarios import MAX_FRAMES, MAX_RUNS, MAX_SEEDS, options
 from scenarios.cli import ArgumentParser, run
-from scenarios.recorder import Recorder
-from scenarios.seeding import MAX_SEED, MAX_SEED_COUNT
+from scenarios.core.seeding import MAX_SEED, MAX_SEED_COUNT
+from scenarios.store.recorder import Recorder
 from selection.decision import Decision
 
 #: Every command with a ``main`` (``python -m scenarios.X``) and the arguments it needs
@@ -95,8 +95,11 @@ def parser_of(command: str) -> argparse.ArgumentParser:
 
 def checked_flags(parser: argparse.ArgumentParser) -> dict[str, argparse.Action]:
     """Every option whose value is checked as it is read (a ``type=`` or the seed-list action)."""
-    return {a.option_strings[-1]: a for a in parser._actions
-            if a.option_strings and (a.type is not None or isinstance(a, options.SeedList))}
+    return {
+        a.option_strings[-1]: a
+        for a in parser._actions
+        if a.option_strings and (a.type is not None or isinstance(a, options.SeedList))
+    }
 
 
 PARSERS = {command: parser_of(command) for command in COMMANDS}
@@ -106,8 +109,12 @@ def bad_values(command: str, flag: str) -> list[str]:
     return BAD.get((command, flag), BAD.get(flag, []))
 
 
-CASES = [(command, flag, value) for command in COMMANDS for flag in checked_flags(PARSERS[command])
-         for value in bad_values(command, flag)]
+CASES = [
+    (command, flag, value)
+    for command in COMMANDS
+    for flag in checked_flags(PARSERS[command])
+    for value in bad_values(command, flag)
+]
 
 
 @pytest.fixture
@@ -160,6 +167,7 @@ def test_a_bad_value_is_one_line_exit_2_before_anything_is_written(folder, capsy
 # What the flags accept, and what they mean
 # ---------------------------------------------------------------------------------------------
 
+
 def parse(command: str, *argv: str) -> argparse.Namespace:
     return PARSERS[command].parse_args(list(argv))
 
@@ -175,8 +183,21 @@ def test_workers_zero_or_omitted_is_every_core(folder, command):
 
 def test_the_bounds_themselves_are_accepted(folder):
     out = str(folder / "out")
-    args = parse("choice_test", "--E", "0", "--Ep", "1", "--seed", str(MAX_SEED), "--time-limit", "86400",
-                 "--step", "0.5", "--out", out)
+    args = parse(
+        "choice_test",
+        "--E",
+        "0",
+        "--Ep",
+        "1",
+        "--seed",
+        str(MAX_SEED),
+        "--time-limit",
+        "86400",
+        "--step",
+        "0.5",
+        "--out",
+        out,
+    )
     assert (args.E, args.Ep, args.seed, args.time_limit, args.step) == (0.0, 1.0, MAX_SEED, 86400.0, 0.5)
     assert parse("choice_test", "--step", "0.25").step == 0.25
     assert parse("choice_test", "--step", str(1 / 707)).step == 1 / 707  # 2 x 706**2 runs: within MAX_RUNS
@@ -196,6 +217,7 @@ def test_the_bounds_themselves_are_accepted(folder):
 # Plans and videos too large for one command are refused with their size
 # ---------------------------------------------------------------------------------------------
 
+
 def refused(command: str, argv: list[str], folder: Path, capsys, *words: str) -> str:
     """``command argv`` exits 2 with one line holding ``words``, and adds nothing to ``folder``."""
     before = sorted(p.name for p in folder.iterdir())
@@ -207,43 +229,92 @@ def refused(command: str, argv: list[str], folder: Path, capsys, *words: str) ->
 
 
 def test_an_experiment_of_more_than_max_runs_is_refused_with_its_size(folder, capsys):
-    line = refused("experiment", ["--out", str(folder / "out"), "--environments", str(MAX_SEED_COUNT),
-                                  "--selectors", "cbg", "gpr"], folder, capsys,
-                   f"the plan is {3 * MAX_SEED_COUNT * 2 * 2} runs",
-                   "3 conditions x 100000 seeds x 2 models x 2 selectors", str(MAX_RUNS))
+    line = refused(
+        "experiment",
+        ["--out", str(folder / "out"), "--environments", str(MAX_SEED_COUNT), "--selectors", "cbg", "gpr"],
+        folder,
+        capsys,
+        f"the plan is {3 * MAX_SEED_COUNT * 2 * 2} runs",
+        "3 conditions x 100000 seeds x 2 models x 2 selectors",
+        str(MAX_RUNS),
+    )
     assert line.startswith("error: --conditions, --environments/--seeds, --models, --selectors: ")
 
 
 def test_a_sensitivity_study_of_more_than_max_runs_is_refused_with_its_size(folder, capsys):
     pytest.importorskip("SALib")
-    refused("sensitivity", ["--out", str(folder / "out"), "--seeds", "1000-50999"], folder, capsys,
-            "the plan is", "50000 seeds x 2 models x 3 conditions", str(MAX_RUNS))
+    refused(
+        "sensitivity",
+        ["--out", str(folder / "out"), "--seeds", "1000-50999"],
+        folder,
+        capsys,
+        "the plan is",
+        "50000 seeds x 2 models x 3 conditions",
+        str(MAX_RUNS),
+    )
 
 
 def test_a_study_of_more_than_max_runs_is_refused_with_its_size(folder, capsys):
     plan = folder / "plan.yaml"
     plan.write_text("base: v0.2-table1\nseeds: 1000-100999\nvariants: {a: {}, b: {}, c: {}}\n")
-    refused("study", [str(plan), "--out", str(folder / "out")], folder, capsys,
-            f"the plan is {3 * 100_000 * 3 * 2} runs", "3 variants x (100000 seeds x 3 conditions x 2 models")
-    refused("study", [str(plan), "--out", str(folder / "out"), "--only", "a", "b"], folder, capsys,
-            f"the plan is {2 * 100_000 * 3 * 2} runs", "2 variants x")
+    refused(
+        "study",
+        [str(plan), "--out", str(folder / "out")],
+        folder,
+        capsys,
+        f"the plan is {3 * 100_000 * 3 * 2} runs",
+        "3 variants x (100000 seeds x 3 conditions x 2 models",
+    )
+    refused(
+        "study",
+        [str(plan), "--out", str(folder / "out"), "--only", "a", "b"],
+        folder,
+        capsys,
+        f"the plan is {2 * 100_000 * 3 * 2} runs",
+        "2 variants x",
+    )
 
 
 def test_a_choice_grid_of_more_than_max_runs_is_refused_with_its_size(folder, capsys):
-    refused("choice_test", ["--grid", "--step", "0.001", "--out", str(folder / "out")], folder, capsys,
-            "argument --step: step 0.001 makes a grid of 1996002 runs (2 per cell)", str(MAX_RUNS))
+    refused(
+        "choice_test",
+        ["--grid", "--step", "0.001", "--out", str(folder / "out")],
+        folder,
+        capsys,
+        "argument --step: step 0.001 makes a grid of 1996002 runs (2 per cell)",
+        str(MAX_RUNS),
+    )
 
 
 def test_a_video_of_more_than_max_frames_is_refused_with_its_size(folder, capsys):
     video = str(folder / "v.mp4")
-    refused("render", ["1E1Ep", "--video", video, "--duration", "86400", "--speed", "0.5", "--fps", "60"], folder,
-            capsys, "error: --speed, --fps: ", f"would be {86400 * 120 + 1} frames", str(MAX_FRAMES))
-    refused("survival", ["--scenario", "1E1Ep", "--video", video, "--speed", "0.001", "--fps", "60"], folder, capsys,
-            "error: --speed, --fps: ", "frames, more than")  # the scenario's own duration
+    refused(
+        "render",
+        ["1E1Ep", "--video", video, "--duration", "86400", "--speed", "0.5", "--fps", "60"],
+        folder,
+        capsys,
+        "error: --speed, --fps: ",
+        f"would be {86400 * 120 + 1} frames",
+        str(MAX_FRAMES),
+    )
+    refused(
+        "survival",
+        ["--scenario", "1E1Ep", "--video", video, "--speed", "0.001", "--fps", "60"],
+        folder,
+        capsys,
+        "error: --speed, --fps: ",
+        "frames, more than",
+    )  # the scenario's own duration
     recording = folder / "trial.npz"
     _recording(recording, cycles=5)
-    refused("figures", [str(recording), "--video", video, "--speed", "1e-9"], folder, capsys,
-            "error: --speed, --fps: ", "frames, more than")
+    refused(
+        "figures",
+        [str(recording), "--video", video, "--speed", "1e-9"],
+        folder,
+        capsys,
+        "error: --speed, --fps: ",
+        "frames, more than",
+    )
 
 
 def _recording(path: Path, cycles: int) -> None:
@@ -252,13 +323,14 @@ def _recording(path: Path, cycles: int) -> None:
         active = np.zeros(8, dtype=bool)
         active[i % 8] = True
         decision = Decision(np.full(8, 0.5), np.full(8, 0.1), active)
-        recorder.record(i * 0.1, (0.0, 0.0, 0.0), 1.0, 0.0, np.full(8, 0.5), decision, 0, (0.0, 0.0),
-                        np.full(8, 0.5), (0.0, 0.0))
+        recorder.record(
+            i * 0.1, (0.0, 0.0, 0.0), 1.0, 0.0, np.full(8, 0.5), decision, 0, (0.0, 0.0), np.full(8, 0.5), (0.0, 0.0)
+        )
     recorder.save(path, {"scenario": "x", "seed": 0})
 
 
 def test_write_video_refuses_too_many_frames_from_code(folder):
-    from scenarios import video
+    from scenarios.analysis import video
 
     with pytest.raises(ValueError, match="more than 1000000"):
         video.check_video_frames(86400.0, 0.01, 5)

@@ -12,13 +12,12 @@ import pytest
 from robot.body import Body, BodyParams
 from robot.camera import CameraParams
 from robot.frustum import MARGIN_DEG, MARGIN_M, ViewFrustum, resource_boxes
-from robot.scenario import scenario_from_dict
+from robot.scenario import load_scenario, scenario_from_dict
 from robot.senses import Senses
 from robot.vision import BlobDetector
 from scenarios import LAYOUTS
-from scenarios.recorder import load_recording
-from scenarios.trial import TrialConfig, run_trial
-from robot.scenario import load_scenario
+from scenarios.cycle.trial import TrialConfig, run_trial
+from scenarios.store.recorder import load_recording
 
 
 def random_world(rng: np.random.Generator) -> tuple[Body, list[tuple[float, float]]]:
@@ -33,11 +32,21 @@ def random_world(rng: np.random.Generator) -> tuple[Body, list[tuple[float, floa
     while len(obstacles) < 3:
         o = tuple(float(v) for v in rng.uniform(-6.0, 6.0, 2))
         if all(math.dist(o, q) > 1.5 for q in placed):
-            obstacles.append({"position": list(o), "size": [1.2, 0.3], "height": float(rng.uniform(0.3, 1.0)),
-                              "yaw_deg": float(rng.uniform(0.0, 180.0))})
-    data = {"name": "frustum", "arena": {"size": 15.0}, "obstacles": obstacles,
-            "resources": {"placed": [{"type": ("E", "Ep")[i % 2], "position": list(p)} for i, p in enumerate(placed)]},
-            "robot": {"position": [7.0, 7.0], "yaw_deg": 0.0}}
+            obstacles.append(
+                {
+                    "position": list(o),
+                    "size": [1.2, 0.3],
+                    "height": float(rng.uniform(0.3, 1.0)),
+                    "yaw_deg": float(rng.uniform(0.0, 180.0)),
+                }
+            )
+    data = {
+        "name": "frustum",
+        "arena": {"size": 15.0},
+        "obstacles": obstacles,
+        "resources": {"placed": [{"type": ("E", "Ep")[i % 2], "position": list(p)} for i, p in enumerate(placed)]},
+        "robot": {"position": [7.0, 7.0], "yaw_deg": 0.0},
+    }
     scenario = scenario_from_dict(data, source="frustum.yaml")
     return Body(scenario, scenario.layout(np.random.default_rng(0)), BodyParams(render_walls=True)), placed
 
@@ -180,8 +189,15 @@ def _trial(tmp_path, name: str, skip: bool, monkeypatch, frames: bool = False):
 
     monkeypatch.setattr(Senses, "perceive", counting)
     record = tmp_path / f"{name}.npz"
-    cfg = TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), seed=3, adaptive=True, duration_s=60.0, record=record,
-                      frames=tmp_path / name if frames else None, frame_every=25)
+    cfg = TrialConfig(
+        load_scenario(LAYOUTS / "1E1Ep.yaml"),
+        seed=3,
+        adaptive=True,
+        duration_s=60.0,
+        record=record,
+        frames=tmp_path / name if frames else None,
+        frame_every=25,
+    )
     result = run_trial(cfg).to_record()
     return result, load_recording(record), calls
 

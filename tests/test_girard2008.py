@@ -12,9 +12,9 @@ import pytest
 from robot.percept import NOT_SEEN, Percept, ResourceView
 from robot.scenario import load_scenario
 from scenarios import LAYOUTS
-from scenarios.agent import scenario_channels, selection_parameters, validate_scenario
-from scenarios.results import without_wall_fields
-from scenarios.trial import TrialConfig, run_trial
+from scenarios.cycle.agent import scenario_channels, selection_parameters, validate_scenario
+from scenarios.cycle.trial import TrialConfig, run_trial
+from scenarios.store.results import without_wall_fields
 from selection.if_then_else import IfThenElse
 from selection.saliences import compute_saliences
 
@@ -46,15 +46,23 @@ def test_the_preset_loads_and_validates_with_the_2008_world(scenario):
 
 
 def _percept(E=0.5, Ep=0.5, seeE=False, onE=False, seeEp=False, onEp=False, sfl=5.0, sfr=5.0):
-    views = {"E": ResourceView(seen=seeE or onE, on=onE, count=int(seeE or onE)),
-             "Ep": ResourceView(seen=seeEp or onEp, on=onEp, count=int(seeEp or onEp))}
+    views = {
+        "E": ResourceView(seen=seeE or onE, on=onE, count=int(seeE or onE)),
+        "Ep": ResourceView(seen=seeEp or onEp, on=onEp, count=int(seeEp or onEp)),
+    }
     return Percept(E=E, Ep=Ep, views={k: (v if v.seen else NOT_SEEN) for k, v in views.items()}, sfl=sfl, sfr=sfr)
 
 
-@pytest.mark.parametrize("state", [
-    dict(E=0.3, Ep=0.8, onE=True), dict(E=0.9, Ep=0.2, onEp=True), dict(E=0.6, Ep=0.9, seeE=True),
-    dict(E=0.9, Ep=0.1, seeEp=True, sfl=0.7, sfr=1.2), dict(E=0.95, Ep=0.9),
-])
+@pytest.mark.parametrize(
+    "state",
+    [
+        dict(E=0.3, Ep=0.8, onE=True),
+        dict(E=0.9, Ep=0.2, onEp=True),
+        dict(E=0.6, Ep=0.9, seeE=True),
+        dict(E=0.9, Ep=0.1, seeEp=True, sfl=0.7, sfr=1.2),
+        dict(E=0.95, Ep=0.9),
+    ],
+)
 def test_the_saliences_are_those_of_appendix_b(scenario, state):
     params = selection_parameters(scenario).saliences
     p = _percept(**state)
@@ -81,8 +89,11 @@ ROWS = [
     ("E < 0.8 and Ep > 0 and seeE -> ApproachE", dict(E=0.7, Ep=0.3, seeE=True, seeEp=True), "ApproachE"),
     ("Ep < 0.8 and seeEp -> ApproachEp", dict(E=0.9, Ep=0.7, seeEp=True, sfl=0.5), "ApproachEp"),
     ("E > 0.7 and Ep > 0.7 -> Rest", dict(E=0.75, Ep=0.85, sfl=0.5, sfr=0.5), "Rest"),
-    ("SFL < 1 or SFR < 1 or (SFL < 1.5 and SFR < 1.5) -> AvoidObstacle", dict(E=0.5, Ep=0.5, sfl=1.4, sfr=1.4),
-     "AvoidObstacle"),
+    (
+        "SFL < 1 or SFR < 1 or (SFL < 1.5 and SFR < 1.5) -> AvoidObstacle",
+        dict(E=0.5, Ep=0.5, sfl=1.4, sfr=1.4),
+        "AvoidObstacle",
+    ),
     ("otherwise -> Wander", dict(E=0.9, Ep=0.0, seeE=True, sfl=1.6, sfr=1.0001), "Wander"),
 ]
 

@@ -1,7 +1,7 @@
 """Refactors, and other machines, reproduce the trials bit for bit (tests/golden.py says how).
 
 The cases run in a fresh interpreter, as a user's command would: a portable process
-(`scenarios.portable`), whose bits do not depend on the CPU. With other package versions
+(`scenarios.core.portable`), whose bits do not depend on the CPU. With other package versions
 than the golden file's, the bit-for-bit cases say so in one line and
 `test_the_first_cycles_agree_within_a_tolerance` is what holds.
 """
@@ -44,8 +44,9 @@ def _versions_differ(got: dict) -> str | None:
     want = GOLDEN["versions"]
     if got["versions"] == want:
         return None
-    changed = {k: (want["packages"].get(k), v) for k, v in got["versions"]["packages"].items()
-               if want["packages"].get(k) != v}
+    changed = {
+        k: (want["packages"].get(k), v) for k, v in got["versions"]["packages"].items() if want["packages"].get(k) != v
+    }
     if got["versions"]["python"] != want["python"]:
         changed["python"] = (want["python"], got["versions"]["python"])
     return ", ".join(f"{k} {a} (golden) vs {b}" for k, (a, b) in changed.items())
@@ -56,8 +57,10 @@ def test_a_golden_trial_is_reproduced_bit_for_bit(run, name):
     got, _ = run
     differ = _versions_differ(got)
     if differ:
-        pytest.skip(f"bit-for-bit digests hold for the golden file's versions only: {differ} "
-                    f"(pip install -c constraints.txt); the tolerance check runs instead")
+        pytest.skip(
+            f"bit-for-bit digests hold for the golden file's versions only: {differ} "
+            f"(pip install -c constraints.txt); the tolerance check runs instead"
+        )
     case, want = got["cases"][name], GOLDEN["cases"][name]
     changed = [k for k in want["signals"] if case["signals"].get(k) != want["signals"][k]]
     assert not changed, f"{name}: signals changed: {changed}"
@@ -79,8 +82,11 @@ def test_the_first_cycles_agree_within_a_tolerance(run, name):
 
 def test_the_constraints_pin_the_versions_the_goldens_were_made_with():
     """`pip install -c constraints.txt` (the README's commands, .ci/run) installs what the golden file holds for."""
-    pins = dict(line.split("==") for line in (golden.ROOT / "constraints.txt").read_text().splitlines()
-                if line and not line.startswith("#"))
+    pins = dict(
+        line.split("==")
+        for line in (golden.ROOT / "constraints.txt").read_text().splitlines()
+        if line and not line.startswith("#")
+    )
     pins = {k.lower(): v for k, v in pins.items()}
     for name, version in GOLDEN["versions"]["packages"].items():
         assert pins.get(name.lower()) == version, name

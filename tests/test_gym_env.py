@@ -1,4 +1,4 @@
-"""The Gymnasium environment of the survival task (scenarios.gym_env): the trial's own loop."""
+"""The Gymnasium environment of the survival task (scenarios.cycle.gym_env): the trial's own loop."""
 
 import os
 import shutil
@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from scenarios import LAYOUTS
-from scenarios.gym_env import ENV_ID, SurvivalEnv
-from scenarios.trial import TrialConfig, execute
 from robot.scenario import load_scenario
+from scenarios import LAYOUTS
+from scenarios.cycle.gym_env import ENV_ID, SurvivalEnv
+from scenarios.cycle.trial import TrialConfig, execute
 
 
 def _rollout(env, seed, actions):
@@ -48,7 +48,16 @@ def test_env_checker_passes(mode):
 def test_spaces_follow_the_channel_table():
     env = SurvivalEnv(action_mode="saliences", duration_s=1.0, camera_image=True)
     assert env.action_space.shape == (8,)
-    assert env.channels == ("WanderEp", "ApproachEp", "ReloadEp", "WanderE", "ApproachE", "ReloadE", "AvoidObstacle", "Sleep")
+    assert env.channels == (
+        "WanderEp",
+        "ApproachEp",
+        "ReloadEp",
+        "WanderE",
+        "ApproachE",
+        "ReloadE",
+        "AvoidObstacle",
+        "Sleep",
+    )
     assert SurvivalEnv(duration_s=1.0).action_space.n == 8
     obs, _ = env.reset(seed=0)
     assert env.observation_space.contains(obs)
@@ -162,13 +171,18 @@ def test_custom_reward_and_rendering():
     env.close()
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"action_mode": "joystick"}, "action_mode: 'joystick' is not allowed; allowed: discrete, saliences, agent"),
-    ({"render_mode": "ansi"}, "render_mode: 'ansi' is not allowed; allowed: None, "
-                              + ", ".join(SurvivalEnv.metadata["render_modes"])),
-    ({"scenario": "5E5Ep"}, "scenario: no shipped layout '5E5Ep'; allowed: "),
-    ({"reward": 1.0}, "reward: must be a callable"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"action_mode": "joystick"}, "action_mode: 'joystick' is not allowed; allowed: discrete, saliences, agent"),
+        (
+            {"render_mode": "ansi"},
+            "render_mode: 'ansi' is not allowed; allowed: None, " + ", ".join(SurvivalEnv.metadata["render_modes"]),
+        ),
+        ({"scenario": "5E5Ep"}, "scenario: no shipped layout '5E5Ep'; allowed: "),
+        ({"reward": 1.0}, "reward: must be a callable"),
+    ],
+)
 def test_bad_arguments_are_one_line_errors(kwargs, message):
     with pytest.raises(ValueError) as err:
         SurvivalEnv(**kwargs)
@@ -178,6 +192,7 @@ def test_bad_arguments_are_one_line_errors(kwargs, message):
 def test_the_manuals_example_runs(capsys):
     import re
     from pathlib import Path
+
     page = (Path(__file__).resolve().parents[1] / "docs" / "guides" / "gym.md").read_text()
     code = re.search(r"# Gymnasium environment.*?```python\n(.*?)```", page, re.S).group(1)
     exec(compile(code.replace("duration_s=60.0", "duration_s=2.0"), "docs/guides/gym.md", "exec"), {})
@@ -187,27 +202,36 @@ def test_the_manuals_example_runs(capsys):
 @pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="needs Xvfb (Debian package xvfb) for PyBullet's window")
 def test_the_human_mode_opens_pybullets_window_under_xvfb(tmp_path):
     root = Path(__file__).resolve().parents[1]
-    run = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", sys.executable,
-                          str(root / "examples" / "gym_human.py")], capture_output=True, text=True, cwd=root,
-                         timeout=300, env={**os.environ, "PYTHONPATH": str(root)})
+    run = subprocess.run(
+        ["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", sys.executable, str(root / "examples" / "gym_human.py")],
+        capture_output=True,
+        text=True,
+        cwd=root,
+        timeout=300,
+        env={**os.environ, "PYTHONPATH": str(root)},
+    )
     assert run.returncode == 0, run.stderr[-1500:]
     assert "stepped 14.8" in run.stdout or "stepped 14.9" in run.stdout, run.stdout[-500:]
 
 
 # -- issue 18: the environment checks what it is given, frees its client, refuses to share it ------
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"E": 2}, "E must be a number in [0, 1] or None (the scenario's start state), got 2"),
-    ({"E": "x"}, "E must be a number in [0, 1] or None (the scenario's start state), got 'x'"),
-    ({"Ep": float("nan")}, "Ep must be a number in [0, 1] or None"),
-    ({"E": True}, "E must be a number in [0, 1] or None"),
-    ({"parameters": "bogus"}, "parameters 'bogus': neither a preset"),
-    ({"parameters": 5}, "parameters: must be None, a preset name or a YAML file, got 5"),
-    ({"adaptive": "no"}, "adaptive: must be True or False (True: model A, rho adapts; False: model NA), got 'no'"),
-    ({"camera_image": 1}, "camera_image: must be True or False"),
-    ({"selector": "nope"}, "unknown selector 'nope'; allowed: "),
-    ({"duration_s": -1}, "duration_s must be a number in (0, "),
-])
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"E": 2}, "E must be a number in [0, 1] or None (the scenario's start state), got 2"),
+        ({"E": "x"}, "E must be a number in [0, 1] or None (the scenario's start state), got 'x'"),
+        ({"Ep": float("nan")}, "Ep must be a number in [0, 1] or None"),
+        ({"E": True}, "E must be a number in [0, 1] or None"),
+        ({"parameters": "bogus"}, "parameters 'bogus': neither a preset"),
+        ({"parameters": 5}, "parameters: must be None, a preset name or a YAML file, got 5"),
+        ({"adaptive": "no"}, "adaptive: must be True or False (True: model A, rho adapts; False: model NA), got 'no'"),
+        ({"camera_image": 1}, "camera_image: must be True or False"),
+        ({"selector": "nope"}, "unknown selector 'nope'; allowed: "),
+        ({"duration_s": -1}, "duration_s must be a number in (0, "),
+    ],
+)
 def test_bad_constructor_arguments_are_refused_naming_them(kwargs, message):
     with pytest.raises(ValueError) as err:
         SurvivalEnv(**kwargs)
@@ -250,17 +274,21 @@ def test_reset_options_set_the_start_state_of_that_episode_only():
     obs, info = env.reset(seed=0, options={"E": 0.1, "Ep": 0.7})
     assert (info["E"], info["Ep"]) == (0.1, 0.7) and obs["E"][0] == np.float32(0.1)
     assert env.reset(seed=0)[1]["E"] == 0.9  # the constructor's again
-    for options, message in [({"e": 0.1}, "options: unknown key 'e'; allowed: E, Ep"),
-                             ({"E": 1.5}, "options: E must be a number in [0, 1]"),
-                             ([("E", 0.1)], "options: must be None or a mapping with keys among E, Ep")]:
+    for options, message in [
+        ({"e": 0.1}, "options: unknown key 'e'; allowed: E, Ep"),
+        ({"E": 1.5}, "options: E must be a number in [0, 1]"),
+        ([("E", 0.1)], "options: must be None or a mapping with keys among E, Ep"),
+    ]:
         with pytest.raises(ValueError) as err:
             env.reset(seed=0, options=options)
         assert str(err.value).startswith(message), str(err.value)
     env.close()
 
 
-@pytest.mark.parametrize("action", [np.zeros((2, 4)), np.full(8, -5.0), np.full(8, 1e6), np.zeros(9),
-                                    np.array(["a"] * 8), [0.5] * 7, None, 3])
+@pytest.mark.parametrize(
+    "action",
+    [np.zeros((2, 4)), np.full(8, -5.0), np.full(8, 1e6), np.zeros(9), np.array(["a"] * 8), [0.5] * 7, None, 3],
+)
 def test_a_saliences_action_outside_its_box_is_refused(action):
     env = SurvivalEnv(action_mode="saliences", duration_s=1.0)
     env.reset(seed=0)
@@ -271,8 +299,18 @@ def test_a_saliences_action_outside_its_box_is_refused(action):
     env.close()
 
 
-@pytest.mark.parametrize("mode, action", [("discrete", 8), ("discrete", -1), ("discrete", True), ("discrete", 1.0),
-                                          ("discrete", "0"), ("agent", 1), ("agent", None)])
+@pytest.mark.parametrize(
+    "mode, action",
+    [
+        ("discrete", 8),
+        ("discrete", -1),
+        ("discrete", True),
+        ("discrete", 1.0),
+        ("discrete", "0"),
+        ("agent", 1),
+        ("agent", None),
+    ],
+)
 def test_a_discrete_action_outside_its_space_is_refused(mode, action):
     env = SurvivalEnv(action_mode=mode, duration_s=1.0)
     env.reset(seed=0)
@@ -308,7 +346,7 @@ def test_an_env_mid_episode_refuses_to_be_copied_and_copies_outside_one():
 def test_human_mode_without_a_display_is_an_exception_not_the_end_of_the_interpreter():
     root = Path(__file__).resolve().parents[1]
     script = (
-        "from scenarios.gym_env import SurvivalEnv\n"
+        "from scenarios.cycle.gym_env import SurvivalEnv\n"
         "print('modes', SurvivalEnv.metadata['render_modes'])\n"
         "try:\n"
         "    SurvivalEnv(render_mode='human', duration_s=1.0).reset(seed=0)\n"
@@ -317,21 +355,24 @@ def test_human_mode_without_a_display_is_an_exception_not_the_end_of_the_interpr
         "from robot.scenario import load_scenario\n"
         "from robot.world import World\n"
         "from scenarios import LAYOUTS\n"
-        "from scenarios.seeding import streams\n"
+        "from scenarios.core.seeding import streams\n"
         "s = load_scenario(LAYOUTS / '1E1Ep.yaml')\n"
         "try:\n"
         "    World(s, s.layout(streams(0).layout), gui=True)\n"
         "except RuntimeError as err:\n"
-        "    print('world:', err)\n")
+        "    print('world:', err)\n"
+    )
     for display in (None, ":87"):  # none set, and one that is not there
         env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
         if display is not None:
             env["DISPLAY"] = display
-        run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=root, env=env,
-                             timeout=120)
+        run = subprocess.run(
+            [sys.executable, "-c", script], capture_output=True, text=True, cwd=root, env=env, timeout=120
+        )
         assert run.returncode == 0, run.stderr[-800:]
         lines = [line for line in run.stdout.splitlines() if not line.startswith("pybullet build")]
         assert lines[0] == "modes ['rgb_array']"
-        assert lines[1].startswith("env: render_mode: 'human' needs PyBullet's window, which cannot open here "
-                                   "(no display: DISPLAY"), lines
+        assert lines[1].startswith(
+            "env: render_mode: 'human' needs PyBullet's window, which cannot open here (no display: DISPLAY"
+        ), lines
         assert lines[2].startswith("world: PyBullet's window cannot open: no display"), lines

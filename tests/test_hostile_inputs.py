@@ -21,20 +21,22 @@ from robot.clocks import Clocks
 from robot.errors import ScenarioError, quote
 from robot.scenario import MAX_DURATION_S, MAX_RESOURCES, load_scenario, max_random_resources
 from scenarios.cli import run
-from scenarios.recorder import INITIAL_ROWS, Recorder
-from scenarios.agent import selection_parameters
+from scenarios.cycle.agent import selection_parameters
+from scenarios.store.recorder import INITIAL_ROWS, Recorder
 from selection import ParameterError, load_parameters
 from selection.decision import Decision
-from selection.motivation import MAX_WINDOW_PERIODS, MIN_PERIOD_S
+from selection.motivation import MIN_PERIOD_S
 
 REPO = Path(__file__).resolve().parents[1]
 LAYOUTS = REPO / "scenarios" / "layouts"
 OK = "name: x\nresources: {random: {E: 1, Ep: 1}}\n"
 
 #: "Billion laughs": 9 levels of 9 aliases, a few hundred bytes, 9**9 strings once expanded.
-BOMB = "a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n" + "".join(
-    f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join([f'*{chr(97 + i)}'] * 9)}]\n" for i in range(8)
-) + "name: bomb\nresources: {random: {E: 1}}\n"
+BOMB = (
+    "a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n"
+    + "".join(f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join([f'*{chr(97 + i)}'] * 9)}]\n" for i in range(8))
+    + "name: bomb\nresources: {random: {E: 1}}\n"
+)
 
 
 def write(tmp_path: Path, text: str, name: str = "bad.yaml") -> Path:
@@ -62,8 +64,11 @@ def run_cli(module: str, argv: list[str], capsys) -> tuple[int, list[str]]:
 def assert_refused_by_clis(tmp_path: Path, scenario: Path, key: str, capsys) -> None:
     """survival and render both exit 2 with one line naming ``key`` and write nothing."""
     record, frames, out = tmp_path / "trial.npz", tmp_path / "frames", tmp_path / "render"
-    code, err = run_cli("survival", ["--scenario", str(scenario), "--duration", "1", "--record", str(record),
-                                     "--frames", str(frames)], capsys)
+    code, err = run_cli(
+        "survival",
+        ["--scenario", str(scenario), "--duration", "1", "--record", str(record), "--frames", str(frames)],
+        capsys,
+    )
     assert code == 2 and len(err) == 1 and err[0].startswith(f"error: {scenario}: ") and key in err[0], err
     assert not record.exists() and not frames.exists()
     if key.startswith("selection"):
@@ -77,13 +82,29 @@ def assert_refused_by_clis(tmp_path: Path, scenario: Path, key: str, capsys) -> 
 # 1. YAML: alias bombs, anchors, duplicate keys, deep nesting
 # ---------------------------------------------------------------------------------------------
 
+
 def test_an_alias_bomb_is_refused_at_once_by_the_cli(tmp_path):
     path = write(tmp_path, BOMB)
     assert len(BOMB) < 600
     record = tmp_path / "trial.npz"
     start = time.perf_counter()
-    result = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario", str(path), "--duration", "1",
-                             "--record", str(record)], cwd=REPO, capture_output=True, text=True, timeout=120)
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "scenarios.survival",
+            "--scenario",
+            str(path),
+            "--duration",
+            "1",
+            "--record",
+            str(record),
+        ],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert time.perf_counter() - start < 60
     assert result.returncode == 2, result.stderr
     lines = result.stderr.splitlines()
@@ -94,26 +115,42 @@ def test_an_alias_bomb_is_refused_at_once_by_the_cli(tmp_path):
 
 
 def test_an_alias_bomb_in_a_parameter_file_is_refused(tmp_path):
-    path = write(tmp_path, "saliences:\n  weights: {Sleep: 0.5}\n" + BOMB.replace("name: bomb\n", "")
-                 .replace("resources: {random: {E: 1}}\n", ""), "params.yaml")
-    with pytest.raises(ParameterError, match=r"params.yaml: cannot read parameters: not valid YAML at line 3, "
-                                             r"column 4: anchor &a in a: anchors and aliases"):
+    path = write(
+        tmp_path,
+        "saliences:\n  weights: {Sleep: 0.5}\n"
+        + BOMB.replace("name: bomb\n", "").replace("resources: {random: {E: 1}}\n", ""),
+        "params.yaml",
+    )
+    with pytest.raises(
+        ParameterError,
+        match=r"params.yaml: cannot read parameters: not valid YAML at line 3, "
+        r"column 4: anchor &a in a: anchors and aliases",
+    ):
         load_parameters(path)
 
 
-@pytest.mark.parametrize("text, line, problem", [
-    (OK + "robot: {E: 1.0}\nother: *nowhere\n", 4, "alias *nowhere in other: anchors and aliases"),
-    (OK + "arena: &arena {size: 10}\n", 3, "anchor &arena in arena: anchors and aliases"),
-    (OK + "obstacles:\n  - &o {position: [1, 1], size: [1, 1]}\n", 4, "anchor &o in obstacles[0]"),
-    (OK + "name: y\n", 3, "duplicate key 'name' in (top level) (first given at line 1)"),
-    ("name: x\nresources:\n  random: {E: 1, Ep: 1, E: 4}\n", 3,
-     "duplicate key 'E' in resources.random (first given at line 3)"),
-    (OK + "obstacles:\n  - position: [1, 1]\n    size: [1, 1]\n    position: [2, 2]\n", 6,
-     "duplicate key 'position' in obstacles[0] (first given at line 4)"),
-    (OK + "arena: {<<: {size: 10}, wall_height: 1}\n", 3, "merge key << in arena is not allowed"),
-    (OK + "selection: " + "{a: " * 25 + "1" + "}" * 25 + "\n", 3, "is nested deeper than 20 levels"),
-    (OK + "obstacles: " + "[" * 40 + "]" * 40 + "\n", 3, "is nested deeper than 20 levels"),
-])
+@pytest.mark.parametrize(
+    "text, line, problem",
+    [
+        (OK + "robot: {E: 1.0}\nother: *nowhere\n", 4, "alias *nowhere in other: anchors and aliases"),
+        (OK + "arena: &arena {size: 10}\n", 3, "anchor &arena in arena: anchors and aliases"),
+        (OK + "obstacles:\n  - &o {position: [1, 1], size: [1, 1]}\n", 4, "anchor &o in obstacles[0]"),
+        (OK + "name: y\n", 3, "duplicate key 'name' in (top level) (first given at line 1)"),
+        (
+            "name: x\nresources:\n  random: {E: 1, Ep: 1, E: 4}\n",
+            3,
+            "duplicate key 'E' in resources.random (first given at line 3)",
+        ),
+        (
+            OK + "obstacles:\n  - position: [1, 1]\n    size: [1, 1]\n    position: [2, 2]\n",
+            6,
+            "duplicate key 'position' in obstacles[0] (first given at line 4)",
+        ),
+        (OK + "arena: {<<: {size: 10}, wall_height: 1}\n", 3, "merge key << in arena is not allowed"),
+        (OK + "selection: " + "{a: " * 25 + "1" + "}" * 25 + "\n", 3, "is nested deeper than 20 levels"),
+        (OK + "obstacles: " + "[" * 40 + "]" * 40 + "\n", 3, "is nested deeper than 20 levels"),
+    ],
+)
 def test_anchors_duplicate_keys_and_deep_nesting_are_refused_with_the_line(tmp_path, text, line, problem):
     path = write(tmp_path, text)
     message = scenario_error(path)
@@ -129,8 +166,11 @@ def test_yaml_refusals_reach_the_cli_as_one_line(tmp_path, capsys):
 
 def test_parameter_files_refuse_duplicate_keys_and_deep_nesting(tmp_path):
     path = write(tmp_path, "motivation:\n  period_s: 10\n  period_s: 20\n", "params.yaml")
-    with pytest.raises(ParameterError, match=r"params.yaml: cannot read parameters: not valid YAML at line 3, "
-                                             r"column 3: duplicate key 'period_s' in motivation"):
+    with pytest.raises(
+        ParameterError,
+        match=r"params.yaml: cannot read parameters: not valid YAML at line 3, "
+        r"column 3: duplicate key 'period_s' in motivation",
+    ):
         load_parameters(path)
     write(tmp_path, "saliences: " + "[" * 30 + "]" * 30 + "\n", "params.yaml")
     with pytest.raises(ParameterError, match="nested deeper than 20 levels") as err:
@@ -180,8 +220,10 @@ BAD_OVERRIDES = [
     ({"saliences": {"weights": {"Sleep": None}}}, "saliences.weights.Sleep: must be a number in [0, 100], got None"),
     ({"saliences": {"weights": {"Sleep": "0.5"}}}, "saliences.weights.Sleep: must be a number in [0, 100], got '0.5'"),
     ({"saliences": {"weights": {"Sleep": -0.1}}}, "saliences.weights.Sleep: must be a number in [0, 100], got -0.1"),
-    ({"saliences": {"persistence": {"ReloadE": -1}}},
-     "saliences.persistence.ReloadE: must be a number in [0, 100], got -1"),
+    (
+        {"saliences": {"persistence": {"ReloadE": -1}}},
+        "saliences.persistence.ReloadE: must be a number in [0, 100], got -1",
+    ),
     ({"saliences": {"weights": {1: 0.5}}}, "saliences.weights.1: unknown channel; allowed: WanderEp"),
     ({"saliences": {"avoid_distance_m": "far"}}, "saliences.avoid_distance_m: must be a number in (0, 100], got 'far'"),
     ({"saliences": {"sleep_threshold": False}}, "saliences.sleep_threshold: must be a number in [0, 1), got False"),
@@ -189,8 +231,10 @@ BAD_OVERRIDES = [
     ({"saliences": {"fc_input": ["raw"]}}, "saliences.fc_input: must be one of ['raw', 'full'], got ['raw']"),
     ({"motivation": {"rho0": None}}, "motivation.rho0: must be a mapping {channel: number}"),
     ({"motivation": {"rho0": {"Sleep": 1.0}}}, "motivation.rho0.Sleep: must be a number in (0, 1), got 1.0"),
-    ({"motivation": {"rho0": {"Sleep": 0.95}}},
-     "motivation.rho0.Sleep: must lie within [rho_min_sleep, rho_max_sleep] = [0.1, 0.9], got 0.95"),
+    (
+        {"motivation": {"rho0": {"Sleep": 0.95}}},
+        "motivation.rho0.Sleep: must lie within [rho_min_sleep, rho_max_sleep] = [0.1, 0.9], got 0.95",
+    ),
     ({"motivation": {"rho0": {"Sleep": 0}}}, "motivation.rho0.Sleep: must be a number in (0, 1), got 0"),
     ({"motivation": {"rho_min": 0.0}}, "motivation.rho_min: must be a number in (0, 1), got 0.0"),
     ({"motivation": {"rho_max": 1.5}}, "motivation.rho_max: must be a number in (0, 1), got 1.5"),
@@ -198,12 +242,18 @@ BAD_OVERRIDES = [
     ({"motivation": {"period_s": 1e300}}, "motivation.period_s: must be a number in [0.1, 86400], got 1e+300"),
     ({"motivation": {"period_s": float("inf")}}, "motivation.period_s: must be a number in [0.1, 86400], got inf"),
     ({"motivation": {"period_s": "25"}}, "motivation.period_s: must be a number in [0.1, 86400], got '25'"),
-    ({"motivation": {"window_periods": 10 ** 12}},
-     "motivation.window_periods: must be an integer >= 1 and <= 10000, got 1000000000000"),
-    ({"motivation": {"window_periods": 2.0}},
-     "motivation.window_periods: must be an integer >= 1 and <= 10000, got 2.0"),
-    ({"motivation": {"window_periods": None}},
-     "motivation.window_periods: must be an integer >= 1 and <= 10000, got None"),
+    (
+        {"motivation": {"window_periods": 10**12}},
+        "motivation.window_periods: must be an integer >= 1 and <= 10000, got 1000000000000",
+    ),
+    (
+        {"motivation": {"window_periods": 2.0}},
+        "motivation.window_periods: must be an integer >= 1 and <= 10000, got 2.0",
+    ),
+    (
+        {"motivation": {"window_periods": None}},
+        "motivation.window_periods: must be an integer >= 1 and <= 10000, got None",
+    ),
     ({"motivation": {"count": None}}, "motivation.count: must be one of ['appearances', 'frames'], got None"),
     ({"motivation": {"a_ref_E": 1e-300}}, "motivation.a_ref_E: must be a number in [1e-06, 1e+06], got 1e-300"),
     ({"motivation": {"a_ref_Ep": None}}, "motivation.a_ref_Ep: must be a number in [1e-06, 1e+06], got None"),
@@ -225,12 +275,15 @@ def test_a_null_section_changes_nothing():
     assert load_parameters(overrides={"saliences": None}) == load_parameters()
 
 
-@pytest.mark.parametrize("selection, key", [
-    ("{saliences: {weights: null}}", "saliences.weights"),
-    ("{saliences: 3}", "saliences: must be a mapping"),
-    ("{motivation: {period_s: 0.01}}", "motivation.period_s"),
-    ("{saliences: {weights: {Sleep: -1}}}", "saliences.weights.Sleep"),
-])
+@pytest.mark.parametrize(
+    "selection, key",
+    [
+        ("{saliences: {weights: null}}", "saliences.weights"),
+        ("{saliences: 3}", "saliences: must be a mapping"),
+        ("{motivation: {period_s: 0.01}}", "motivation.period_s"),
+        ("{saliences: {weights: {Sleep: -1}}}", "saliences.weights.Sleep"),
+    ],
+)
 def test_bad_overrides_in_a_scenario_are_refused_by_the_cli(tmp_path, capsys, selection, key):
     path = write(tmp_path, OK + f"selection: {selection}\n")
     scenario = load_scenario(path)  # the overrides are checked by selection, not by the scenario reader
@@ -255,15 +308,21 @@ NONSENSE = [
     ("obstacles: [{position: [1, 1], size: [1.0e+300, 1]}]\n", "obstacles[0].size", "at most the arena size 15 m"),
     ("obstacles: [{position: [1, 1], size: [1, 1], height: 1.0e+300}]\n", "obstacles[0].height", "in (0, 10]"),
     ("obstacles: [{position: [1, 1], size: [1, 1], height: .inf}]\n", "obstacles[0].height", "in (0, 10]"),
-    ("obstacles: [" + ", ".join(["{position: [1, 1], size: [0.1, 0.1]}"] * 1001) + "]\n", "obstacles",
-     "at most 1000 obstacles"),
+    (
+        "obstacles: [" + ", ".join(["{position: [1, 1], size: [0.1, 0.1]}"] * 1001) + "]\n",
+        "obstacles",
+        "at most 1000 obstacles",
+    ),
     ("resources: {random: {E: 1}, height: 1.0e+300}\n", "resources.height", "in (0, 10]"),
     ("resources: {random: {E: 1}, size: 1.0e+300}\n", "resources.size", "in [0.05, 5]"),
     ("resources: {random: {E: 1}, min_separation: 1.0e+300}\n", "resources.min_separation", "in [0, 15]"),
     ("resources: {random: {E: 1000000000}}\n", "resources.random.E", f"integer >= 0 and <= {MAX_RESOURCES}"),
     ("resources: {random: {E: 600, Ep: 600}}\n", "resources.random", f"at most {MAX_RESOURCES} resources"),
-    ("resources: {placed: [" + ", ".join(["{type: E, position: [0, 0]}"] * 1001) + "]}\n", "resources.placed",
-     f"at most {MAX_RESOURCES} resources"),
+    (
+        "resources: {placed: [" + ", ".join(["{type: E, position: [0, 0]}"] * 1001) + "]}\n",
+        "resources.placed",
+        f"at most {MAX_RESOURCES} resources",
+    ),
     ("duration_s: 1.0e+15\n", "duration_s", "> 0 and at most 86400 (24 h)"),
     ("duration_s: .inf\n", "duration_s", "> 0 and at most 86400"),
     ("duration_s: .nan\n", "duration_s", "> 0 and at most 86400"),
@@ -271,7 +330,7 @@ NONSENSE = [
     ("duration_s: '1800'\n", "duration_s", "number of seconds"),
     ("duration_s: true\n", "duration_s", "number of seconds"),
     ("name: '" + "n" * 500 + "'\n", "name", "at most 100 printable characters"),
-    ("name: \"two\\nlines\"\n", "name", "on one line"),
+    ('name: "two\\nlines"\n', "name", "on one line"),
 ]
 
 
@@ -286,11 +345,14 @@ def test_physically_absurd_scenarios_are_refused(tmp_path, extra, key, allowed):
     assert allowed in message, message
 
 
-@pytest.mark.parametrize("extra, key", [
-    ("arena: {size: 10, wall_thickness: 6}\n", "arena.wall_thickness"),
-    ("obstacles: [{position: [1, 1], size: [1.0e+300, 1]}]\n", "obstacles[0].size"),
-    ("duration_s: 1.0e+15\n", "duration_s"),
-])
+@pytest.mark.parametrize(
+    "extra, key",
+    [
+        ("arena: {size: 10, wall_thickness: 6}\n", "arena.wall_thickness"),
+        ("obstacles: [{position: [1, 1], size: [1.0e+300, 1]}]\n", "obstacles[0].size"),
+        ("duration_s: 1.0e+15\n", "duration_s"),
+    ],
+)
 def test_absurd_scenarios_are_refused_by_the_clis(tmp_path, capsys, extra, key):
     assert_refused_by_clis(tmp_path, write(tmp_path, OK + extra), key, capsys)
 
@@ -302,15 +364,16 @@ def test_the_longest_duration_is_a_named_constant(tmp_path):
 
 def test_random_counts_that_cannot_fit_are_refused_before_any_sampling(tmp_path, capsys):
     most = max_random_resources(15.0, 1.0, 1.0, 0.5)
-    assert most == math.floor(13.0 ** 2 / (math.pi / 4))
+    assert most == math.floor(13.0**2 / (math.pi / 4))
     path = write(tmp_path, f"name: x\nresources: {{random: {{E: {most}, Ep: 1}}}}\n")
     scenario = load_scenario(path)  # a count within MAX_RESOURCES loads; the layout refuses it at once
     start = time.perf_counter()
     with pytest.raises(ScenarioError) as err:
         scenario.layout(np.random.default_rng(0))
     assert time.perf_counter() - start < 0.1
-    assert str(err.value).startswith(f"{path}: resources.random: cannot place {most + 1} random resources: "
-                                     f"at most {most} fit in this arena")
+    assert str(err.value).startswith(
+        f"{path}: resources.random: cannot place {most + 1} random resources: at most {most} fit in this arena"
+    )
     assert_refused_by_clis(tmp_path, path, "resources.random: cannot place", capsys)
 
 
@@ -324,12 +387,23 @@ def test_the_packing_bound():
 # 4. The recorder allocates what it records
 # ---------------------------------------------------------------------------------------------
 
+
 def _cycle(recorder: Recorder, i: int, gpi: bool = True) -> None:
     active = np.zeros(8, dtype=bool)
     active[i % 8] = True
     decision = Decision(np.full(8, i + 0.5) if gpi else None, np.full(8, (i % 10) / 10.0), active)
-    recorder.record(i * 0.1, (i, -i, 0.5 * i), 1.0 - i * 1e-6, i * 1e-6, np.full(8, float(i)), decision,
-                    i % 9 - 1, (i / 7.0, i / 11.0), np.full(8, 0.5), (0.1 * i, -0.2 * i))
+    recorder.record(
+        i * 0.1,
+        (i, -i, 0.5 * i),
+        1.0 - i * 1e-6,
+        i * 1e-6,
+        np.full(8, float(i)),
+        decision,
+        i % 9 - 1,
+        (i / 7.0, i / 11.0),
+        np.full(8, 0.5),
+        (0.1 * i, -0.2 * i),
+    )
 
 
 def _nbytes(recorder: Recorder) -> int:
@@ -337,17 +411,22 @@ def _nbytes(recorder: Recorder) -> int:
 
 
 def test_a_huge_recorder_allocates_little_and_grows_past_its_first_chunk():
-    recorder = Recorder(10 ** 13)
-    assert _nbytes(recorder) < 10 * 2 ** 20
+    recorder = Recorder(10**13)
+    assert _nbytes(recorder) < 10 * 2**20
     n = INITIAL_ROWS * 2 + 17
     for i in range(n):
         _cycle(recorder, i, gpi=i % 3 != 0)
-    assert recorder.n == n and _nbytes(recorder) < 10 * 2 ** 20
+    assert recorder.n == n and _nbytes(recorder) < 10 * 2**20
     arrays = recorder.arrays()
     assert all(len(v) == n for v in arrays.values())
-    assert np.array_equal(recorder.effect[:recorder.n], [i % 9 - 1 for i in range(n)])  # as scenarios.trial reads it
+    assert np.array_equal(
+        recorder.effect[: recorder.n], [i % 9 - 1 for i in range(n)]
+    )  # as scenarios.cycle.trial reads it
     assert arrays["time_s"][n - 1] == (n - 1) * 0.1 and tuple(arrays["pose"][INITIAL_ROWS]) == (
-        INITIAL_ROWS, -INITIAL_ROWS, 0.5 * INITIAL_ROWS)
+        INITIAL_ROWS,
+        -INITIAL_ROWS,
+        0.5 * INITIAL_ROWS,
+    )
     assert np.isnan(arrays["gpi"][0]).all() and (arrays["gpi"][1] == 1.5).all()
     assert arrays["active"].dtype == bool and arrays["effect"].dtype == np.int8
 
@@ -358,7 +437,7 @@ def test_the_recorder_stops_at_max_cycles_and_saves_what_it_recorded(tmp_path):
         _cycle(recorder, i)
     with pytest.raises(IndexError, match="at most 5 cycles"):
         _cycle(recorder, 5)
-    from scenarios.recorder import load_recording
+    from scenarios.store.recorder import load_recording
 
     path = recorder.save(tmp_path / "r.npz", {"seed": 1})
     loaded = load_recording(path)
@@ -373,7 +452,7 @@ def test_the_recorder_stops_at_max_cycles_and_saves_what_it_recorded(tmp_path):
 def test_a_trial_config_refuses_absurd_durations_given_in_code(duration):
     from robot.scenario import load_scenario
     from scenarios import LAYOUTS
-    from scenarios.trial import TrialConfig
+    from scenarios.cycle.trial import TrialConfig
 
     with pytest.raises(ValueError, match="duration_s must be a number in"):
         TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), duration_s=duration)

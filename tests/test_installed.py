@@ -29,8 +29,24 @@ def test_every_module_imports_from_outside_the_checkout(tmp_path):
 
 
 def test_the_quick_start_runs_from_outside_the_checkout(tmp_path):
-    run = subprocess.run([sys.executable, "-m", "scenarios.choice_test", "--E", "0.4", "--Ep", "0.7", "--exposure",
-                          "4E1Ep", "--time-limit", "8"], capture_output=True, text=True, cwd=tmp_path)
+    run = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "scenarios.choice_test",
+            "--E",
+            "0.4",
+            "--Ep",
+            "0.7",
+            "--exposure",
+            "4E1Ep",
+            "--time-limit",
+            "8",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert run.returncode == 0, run.stderr[-2000:]
     assert run.stdout.startswith("E=0.4, Ep=0.7, rho 4E1Ep: "), run.stdout
     assert list(tmp_path.iterdir()) == []  # nothing written where it was run

@@ -1,6 +1,5 @@
 """Issue 9: the choices the paper leaves open, as named options, each tested; parameter sets."""
 
-import json
 import math
 import subprocess
 import sys
@@ -12,13 +11,13 @@ import pytest
 from behaviours.command import STOP
 from behaviours.repertoire import Repertoire
 from robot.metabolism import Activity
-from selection.channels import DEFAULT_CHANNELS
 from robot.percept import Percept, ResourceView
-from scenarios.arbitration import NONE, arbitrate
-from scenarios.errors import InputError
-from scenarios.seeding import parse_seeds
+from scenarios.core.errors import InputError
+from scenarios.core.seeding import parse_seeds
+from scenarios.cycle.arbitration import NONE, arbitrate
 from selection import ACTIONS, Action, AdaptiveMotivation, Decision, ParameterError, load_parameters
 from selection.arbitration_params import ArbitrationParams
+from selection.channels import DEFAULT_CHANNELS
 from selection.motivation import MotivationParams, law_form, period_availabilities, rho_laws
 from selection.parameters import preset_names, resolve_parameter_set
 from selection.saliences import SalienceParams, salience_inputs
@@ -29,6 +28,7 @@ SLEEP = Action.Sleep
 
 
 # -- Sleep's input ----------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("E, Ep", [(0.6, 0.7), (0.9, 0.9), (0.3, 0.5), (1.0, 1.0)])
 def test_sleep_input_thresholded_is_2008_and_product_is_E_times_Ep(E, Ep):
@@ -57,14 +57,23 @@ def test_unknown_sleep_input_is_one_clear_error():
 
 # -- the rho laws ---------------------------------------------------------------------------------------
 
+
 def _motivation(**keys):
     return MotivationParams.default().override(keys)
 
 
-@pytest.mark.parametrize("law, x, expected", [
-    ("linear", 2.0, 1.0), ("linear", 0.5, -0.5), ("log", 2.0, math.log(2.0)), ("log", 0.5, math.log(0.5)),
-    ("log", 0.0, math.log(1e-3)), ("saturating", 2.0, math.tanh(1.0)), ("saturating", 100.0, math.tanh(99.0)),
-])
+@pytest.mark.parametrize(
+    "law, x, expected",
+    [
+        ("linear", 2.0, 1.0),
+        ("linear", 0.5, -0.5),
+        ("log", 2.0, math.log(2.0)),
+        ("log", 0.5, math.log(0.5)),
+        ("log", 0.0, math.log(1e-3)),
+        ("saturating", 2.0, math.tanh(1.0)),
+        ("saturating", 100.0, math.tanh(99.0)),
+    ],
+)
 def test_law_forms(law, x, expected):
     assert law_form(law, x) == pytest.approx(expected)
 
@@ -85,7 +94,7 @@ def test_every_law_is_rho0_at_the_reference_and_moves_the_right_way(law):
 def test_log_law_gives_equal_steps_for_equal_ratios_and_saturating_is_bounded():
     m = _motivation(law="log", k_appetitive=0.1, rho_min=0.01, rho_max=0.99)
     a = m.a_ref_E
-    steps = [rho_laws(m, a * 2 ** k, m.a_ref_Ep)[Action.WanderE] for k in range(4)]
+    steps = [rho_laws(m, a * 2**k, m.a_ref_Ep)[Action.WanderE] for k in range(4)]
     np.testing.assert_allclose(np.diff(steps), -0.1 * math.log(2.0))
     s = _motivation(law="saturating", k_appetitive=0.1, rho_min=0.01, rho_max=0.99)
     far = rho_laws(s, 1000 * a, s.a_ref_Ep)[Action.WanderE]
@@ -101,19 +110,29 @@ def test_bounds_are_per_group():
     assert poor[Action.WanderE] == 0.9 and poor[SLEEP] == 0.2
 
 
-@pytest.mark.parametrize("keys, message", [
-    ({"law": "quadratic"}, r"motivation.law: must be one of \['linear', 'log', 'saturating'\]"),
-    ({"rho_min_sleep": 0.7, "rho_max_sleep": 0.6}, r"motivation.rho_max_sleep: must be > rho_min_sleep \(0.7\): 0 < rho_min_sleep < rho_max_sleep < 1"),
-    ({"rho_min_sleep": 0.6}, r"motivation.rho0.Sleep: must lie within \[rho_min_sleep, rho_max_sleep\] = \[0.6, 0.9\], got 0.3"),
-    ({"normalise": "hour"}, r"motivation.normalise: must be one of \['period', 'waking_time'\]"),
-    ({"start_at_reference": "yes"}, "motivation.start_at_reference: must be true or false, got 'yes'"),
-])
+@pytest.mark.parametrize(
+    "keys, message",
+    [
+        ({"law": "quadratic"}, r"motivation.law: must be one of \['linear', 'log', 'saturating'\]"),
+        (
+            {"rho_min_sleep": 0.7, "rho_max_sleep": 0.6},
+            r"motivation.rho_max_sleep: must be > rho_min_sleep \(0.7\): 0 < rho_min_sleep < rho_max_sleep < 1",
+        ),
+        (
+            {"rho_min_sleep": 0.6},
+            r"motivation.rho0.Sleep: must lie within \[rho_min_sleep, rho_max_sleep\] = \[0.6, 0.9\], got 0.3",
+        ),
+        ({"normalise": "hour"}, r"motivation.normalise: must be one of \['period', 'waking_time'\]"),
+        ({"start_at_reference": "yes"}, "motivation.start_at_reference: must be true or false, got 'yes'"),
+    ],
+)
 def test_bad_law_and_estimator_options_are_one_clear_error(keys, message):
     with pytest.raises(ParameterError, match=message):
         load_parameters(overrides={"motivation": keys})
 
 
 # -- the availability estimator ----------------------------------------------------------------------------
+
 
 def _sightings(m: AdaptiveMotivation, periods: int, per_period: int, asleep_s: float = 0.0, dt: float = 0.1):
     """Feed ``periods`` periods, each with ``per_period`` E appearances and ``asleep_s``
@@ -122,7 +141,11 @@ def _sightings(m: AdaptiveMotivation, periods: int, per_period: int, asleep_s: f
     for _ in range(periods):
         for k in range(cycles):
             n = 1 if (k % 2 == 0 and k // 2 < per_period) else 0
-            m.observe(Percept(views={"E": ResourceView(count=n, seen=bool(n))}), dt, awake=(k * dt < m.params.period_s - asleep_s))
+            m.observe(
+                Percept(views={"E": ResourceView(count=n, seen=bool(n))}),
+                dt,
+                awake=(k * dt < m.params.period_s - asleep_s),
+            )
 
 
 def test_start_at_reference_fills_the_window_with_a_ref():
@@ -151,7 +174,8 @@ def test_waking_time_normalisation_does_not_read_sleep_as_scarcity():
     _sightings(waking, 1, 0, asleep_s=10.0)
     assert waking.availability[0] == pytest.approx(4.0)
     assert period_availabilities(waking.params, waking.period_counts, waking.period_awake_s) == [
-        (pytest.approx(4.0), 0.0)]
+        (pytest.approx(4.0), 0.0)
+    ]
 
 
 def test_count_frames_counts_cycles_in_view_appearances_counts_rising_edges():
@@ -164,6 +188,7 @@ def test_count_frames_counts_cycles_in_view_appearances_counts_rising_edges():
 
 
 # -- what the robot does when nothing is selected ------------------------------------------------------------
+
 
 def _decision(gpi=None, **eff):
     e = np.zeros(len(ACTIONS))
@@ -198,7 +223,15 @@ def test_idle_wander_does_not_override_sleep_or_reload(rep):
 
 # -- the blend rule and ties ----------------------------------------------------------------------------------
 
-TWO_SIDES = Percept(E=0.1, Ep=0.7, views={"E": ResourceView(seen=True, bearing=0.26, width=0.1), "Ep": ResourceView(seen=True, bearing=-0.26, width=0.1)}, time_s=1.0)
+TWO_SIDES = Percept(
+    E=0.1,
+    Ep=0.7,
+    views={
+        "E": ResourceView(seen=True, bearing=0.26, width=0.1),
+        "Ep": ResourceView(seen=True, bearing=-0.26, width=0.1),
+    },
+    time_s=1.0,
+)
 
 
 def _blend(rule):
@@ -243,11 +276,14 @@ def test_mean_blend_is_the_efficiency_weighted_mean(rep):
 
 
 def test_unknown_blend_is_one_clear_error():
-    with pytest.raises(ParameterError, match=r"arbitration.blend: must be one of \['sum', 'mean', 'most_disinhibited'\]"):
+    with pytest.raises(
+        ParameterError, match=r"arbitration.blend: must be one of \['sum', 'mean', 'most_disinhibited'\]"
+    ):
         load_parameters(overrides={"arbitration": {"blend": "max"}})
 
 
 # -- parameter sets (presets) ---------------------------------------------------------------------------
+
 
 def test_presets_resolve_by_name_and_files_by_path(tmp_path):
     assert "v0.2-table1" in preset_names()
@@ -263,29 +299,54 @@ def test_the_v02_preset_pins_every_key():
     import yaml
 
     data = yaml.safe_load(resolve_parameter_set("v0.2-table1").read_text())
-    for section, cls in (("saliences", SalienceParams), ("motivation", MotivationParams),
-                         ("arbitration", ArbitrationParams)):
+    for section, cls in (
+        ("saliences", SalienceParams),
+        ("motivation", MotivationParams),
+        ("arbitration", ArbitrationParams),
+    ):
         assert set(data[section]) == set(cls.allowed_keys()), section
     p = load_parameters(resolve_parameter_set("v0.2-table1"))
     assert (p.saliences.sleep_input, p.motivation.law, p.arbitration.blend, p.arbitration.idle) == (
-        "thresholded", "linear", "sum", "stand_still")
+        "thresholded",
+        "linear",
+        "sum",
+        "stand_still",
+    )
 
 
 def test_a_bad_parameter_set_on_the_command_line_is_one_line_exit_2(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("motivation: {law: cubic}\n")
     for value in ("nope", str(bad)):
-        res = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario",
-                              str(REPO / "scenarios/layouts/1E1Ep.yaml"), "--duration", "1", "--parameters", value],
-                             capture_output=True, text=True, cwd=REPO)
+        res = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "scenarios.survival",
+                "--scenario",
+                str(REPO / "scenarios/layouts/1E1Ep.yaml"),
+                "--duration",
+                "1",
+                "--parameters",
+                value,
+            ],
+            capture_output=True,
+            text=True,
+            cwd=REPO,
+        )
         assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1, res.stderr
         assert res.stderr.startswith("error: --parameters: ")
 
 
-@pytest.mark.parametrize("given, seeds", [
-    (["0-4"], [0, 1, 2, 3, 4]), (["1000", "1003"], [1000, 1003]), (["3,5,7"], [3, 5, 7]),
-    (["10-12", "11-13"], [10, 11, 12, 13]),
-])
+@pytest.mark.parametrize(
+    "given, seeds",
+    [
+        (["0-4"], [0, 1, 2, 3, 4]),
+        (["1000", "1003"], [1000, 1003]),
+        (["3,5,7"], [3, 5, 7]),
+        (["10-12", "11-13"], [10, 11, 12, 13]),
+    ],
+)
 def test_seed_ranges_and_lists(given, seeds):
     assert parse_seeds(given) == seeds
 
@@ -298,20 +359,25 @@ def test_bad_seeds_are_usage_errors(given):
 
 # -- whole trials ---------------------------------------------------------------------------------------------
 
+
 def test_the_v02_preset_still_gives_the_committed_table1_v02_settings_and_layouts():
     """The committed results/table1-v0.2 trials were made with the numerics before version 0.4.0
     (tests/test_portable.py says why those part a trajectory in its last bits; their folder is rerun
     once the fit issue settles the default). What holds across that change: the preset resolves to
     the parameters those records hold (every one they name; options added since are additions), and
     the seed to the same layout."""
-    from scenarios.results import read_records
-    from scenarios.sweep import TrialKey, run_one
+    from scenarios.procedures.sweep import TrialKey, run_one
+    from scenarios.store.results import read_records
 
-    stored = next(r for r in read_records(REPO / "results/table1-v0.2/results.jsonl").records
-                  if (r["condition"], r["seed"], r["model"]) == ("1E1Ep", 0, "NA"))
+    stored = next(
+        r
+        for r in read_records(REPO / "results/table1-v0.2/results.jsonl").records
+        if (r["condition"], r["seed"], r["model"]) == ("1E1Ep", 0, "NA")
+    )
     again = run_one(TrialKey("1E1Ep", 0, "NA", "cbg", 1.0, "", "v0.2-table1"))
     assert again["parameter_set"] == "v0.2-table1"
     assert again["layout"] == stored["layout"]
+
     def shared(a, b, path=""):
         if isinstance(a, dict) and isinstance(b, dict):
             for k in set(a) & set(b):
@@ -324,18 +390,25 @@ def test_the_v02_preset_still_gives_the_committed_table1_v02_settings_and_layout
     assert weights == stored["parameters"]["selection"]["saliences"]["weights"]
 
 
-OPTIONS = {"saliences": {"sleep_input": "product"},
-           "motivation": {"rho0": {"Sleep": 0.3}, "law": "log", "normalise": "waking_time",
-                          "start_at_reference": True, "period_s": 5.0},
-           "arbitration": {"blend": "most_disinhibited", "idle": "wander"}}
+OPTIONS = {
+    "saliences": {"sleep_input": "product"},
+    "motivation": {
+        "rho0": {"Sleep": 0.3},
+        "law": "log",
+        "normalise": "waking_time",
+        "start_at_reference": True,
+        "period_s": 5.0,
+    },
+    "arbitration": {"blend": "most_disinhibited", "idle": "wander"},
+}
 
 
 def test_a_trial_with_every_new_option_runs_and_is_deterministic(tmp_path):
     import yaml
 
     from robot.scenario import load_scenario
-    from scenarios.results import without_wall_fields
-    from scenarios.trial import TrialConfig, run_trial
+    from scenarios.cycle.trial import TrialConfig, run_trial
+    from scenarios.store.results import without_wall_fields
 
     preset = tmp_path / "options.yaml"
     preset.write_text(yaml.safe_dump(OPTIONS))
@@ -354,9 +427,9 @@ def test_a_trial_with_every_new_option_runs_and_is_deterministic(tmp_path):
 def test_a_mirrored_choice_arena_gives_the_mirrored_trajectory(tmp_path, E, Ep):
     """A cell where one approach alone is selected: the trajectory in the mirror image is
     the reflection (y -> -y, yaw -> -yaw) of the shipped one, to within Bullet's drift."""
-    from scenarios.protocols.choice import choice_arena
-    from scenarios.recorder import load_recording
-    from scenarios.trial import OnResource, TrialConfig, execute
+    from scenarios.cycle.trial import OnResource, TrialConfig, execute
+    from scenarios.procedures.choice import choice_arena
+    from scenarios.store.recorder import load_recording
 
     motivation = load_parameters().motivation
     rho0 = dict(zip(motivation.channels.names, motivation.rho0))  # rho crosses by channel name
@@ -364,8 +437,9 @@ def test_a_mirrored_choice_arena_gives_the_mirrored_trajectory(tmp_path, E, Ep):
     for mirror in (False, True):
         path = tmp_path / f"m{int(mirror)}.npz"
         on = OnResource()
-        execute(TrialConfig(choice_arena(mirror), E=E, Ep=Ep, rho=rho0, duration_s=20.0, record=path),
-                extra_stops=(on,))
+        execute(
+            TrialConfig(choice_arena(mirror), E=E, Ep=Ep, rho=rho0, duration_s=20.0, record=path), extra_stops=(on,)
+        )
         assert on.resource == ("E" if E < 0.5 else "Ep")
         poses.append(load_recording(path)["pose"])
     shipped, mirrored = poses

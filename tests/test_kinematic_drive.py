@@ -7,7 +7,8 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from robot.body import Body
 from robot.body_params import BodyParams, DriveParams
@@ -15,8 +16,8 @@ from robot.bullet import pb
 from robot.kinematic import KinematicDrive, arc
 from robot.scenario import load_scenario, scenario_from_dict
 from scenarios import LAYOUTS
-from scenarios.fingerprint import plain
-from scenarios.sweep import condition_settings
+from scenarios.procedures.sweep import condition_settings
+from scenarios.store.fingerprint import plain
 
 KINEMATIC = BodyParams(drive=DriveParams(model="kinematic"))
 #: acceleration limits that never bind within one 20 ms step (the command is taken at once)
@@ -24,8 +25,13 @@ INSTANT = BodyParams(drive=DriveParams(model="kinematic", max_accel=100.0, max_t
 
 
 def make(position=(0.0, 0.0), yaw_deg=0.0, obstacles=(), body=KINEMATIC, size=15.0):
-    data = {"name": "test", "arena": {"size": size}, "resources": {"placed": [{"type": "E", "position": [5.0, 5.0]}]},
-            "robot": {"position": list(position), "yaw_deg": yaw_deg}, "obstacles": [dict(o) for o in obstacles]}
+    data = {
+        "name": "test",
+        "arena": {"size": size},
+        "resources": {"placed": [{"type": "E", "position": [5.0, 5.0]}]},
+        "robot": {"position": list(position), "yaw_deg": yaw_deg},
+        "obstacles": [dict(o) for o in obstacles],
+    }
     scenario = scenario_from_dict(data, source="test.yaml")
     return Body(scenario, scenario.layout(np.random.default_rng(0)), body)
 
@@ -70,8 +76,9 @@ def test_five_metres_straight_without_heading_drift(bodies):
     assert x == pytest.approx(-6.0 + 0.4 * body.world.time_s - lag, abs=1e-9)
 
 
-@pytest.mark.parametrize("v, omega, yaw_deg", [(0.4, 0.3, 0.0), (0.3, -1.2, 75.0), (0.1, 2.0, -140.0),
-                                               (0.0, 1.5, 10.0), (-0.2, 0.4, 180.0)])
+@pytest.mark.parametrize(
+    "v, omega, yaw_deg", [(0.4, 0.3, 0.0), (0.3, -1.2, 75.0), (0.1, 2.0, -140.0), (0.0, 1.5, 10.0), (-0.2, 0.4, 180.0)]
+)
 def test_arcs_match_the_closed_form(bodies, v, omega, yaw_deg):
     body = bodies(position=(0.0, 0.0), yaw_deg=yaw_deg, body=INSTANT)
     theta0 = math.radians(yaw_deg)
@@ -80,8 +87,10 @@ def test_arcs_match_the_closed_form(bodies, v, omega, yaw_deg):
         if omega == 0.0:
             want = (v * t * math.cos(theta0), v * t * math.sin(theta0))
         else:
-            want = ((v / omega) * (math.sin(theta0 + omega * t) - math.sin(theta0)),
-                    -(v / omega) * (math.cos(theta0 + omega * t) - math.cos(theta0)))
+            want = (
+                (v / omega) * (math.sin(theta0 + omega * t) - math.sin(theta0)),
+                -(v / omega) * (math.cos(theta0 + omega * t) - math.cos(theta0)),
+            )
         assert x == pytest.approx(want[0], abs=1e-9) and y == pytest.approx(want[1], abs=1e-9)
         assert math.remainder(yaw - theta0 - omega * t, math.tau) == pytest.approx(0.0, abs=1e-9)
 
@@ -111,8 +120,9 @@ def test_speed_and_acceleration_limits(commands):
                 tyre = max(abs(v1 - w1 * p.track / 2), abs(v1 + w1 * p.track / 2))
                 assert tyre <= p.max_speed + 1e-9
                 # the acceleration limits hold, unless the tyre limit (the motors) cut the ramp
-                assert tyre >= p.max_speed - 1e-9 or (abs(v1 - v0) <= p.max_accel * dt + 1e-12
-                                                      and abs(w1 - w0) <= p.max_turn_accel * dt + 1e-12)
+                assert tyre >= p.max_speed - 1e-9 or (
+                    abs(v1 - v0) <= p.max_accel * dt + 1e-12 and abs(w1 - w0) <= p.max_turn_accel * dt + 1e-12
+                )
                 v0, w0 = v1, w1
     finally:
         body.close()
@@ -209,7 +219,7 @@ def test_the_wheel_joints_turn_with_the_motion(bodies):
 
 
 def test_a_trial_records_its_stalls():
-    from scenarios.trial import TrialConfig, execute
+    from scenarios.cycle.trial import TrialConfig, execute
 
     scenario = load_scenario(LAYOUTS / "kinematic" / "1E1Ep.yaml")
     run = execute(TrialConfig(scenario, seed=1, duration_s=60.0))
@@ -226,8 +236,14 @@ def test_a_trial_records_its_stalls():
 def test_the_wheeled_drive_keeps_its_plain_data_and_fingerprints():
     shipped = load_scenario(LAYOUTS / "1E1Ep.yaml")
     drive_data = plain(shipped.body)["drive"]
-    assert set(drive_data) == {"wheel_radius", "track", "max_wheel_torque", "max_speed", "tyre_friction",
-                               "castor_friction"}  # as before the kinematic drive existed
+    assert set(drive_data) == {
+        "wheel_radius",
+        "track",
+        "max_wheel_torque",
+        "max_speed",
+        "tyre_friction",
+        "castor_friction",
+    }  # as before the kinematic drive existed
     # an inert kinematic value does not change a wheeled trial either
     inert = dataclasses.replace(shipped, body=BodyParams(drive=DriveParams(max_accel=1.0)))
     assert condition_settings(inert, "cbg", 1800.0) == condition_settings(shipped, "cbg", 1800.0)
@@ -235,15 +251,15 @@ def test_the_wheeled_drive_keeps_its_plain_data_and_fingerprints():
     settings_k = condition_settings(kinematic, "cbg", 1800.0)
     assert settings_k["body"]["drive"]["model"] == "kinematic" and settings_k["body"]["drive"]["max_accel"] == 2.75
     assert {k: v for k, v in settings_k.items() if k != "body"} == {
-        k: v for k, v in condition_settings(shipped, "cbg", 1800.0).items() if k != "body"}
+        k: v for k, v in condition_settings(shipped, "cbg", 1800.0).items() if k != "body"
+    }
 
 
 def test_an_unknown_drive_model_is_refused():
     from robot.scenario import ScenarioError
 
     with pytest.raises(ScenarioError, match=r"body\.drive\.model.*'dynamic', 'kinematic'"):
-        scenario_from_dict({"resources": {"random": {"E": 1}}, "body": {"drive": {"model": "stage"}}},
-                           source="x.yaml")
+        scenario_from_dict({"resources": {"random": {"E": 1}}, "body": {"drive": {"model": "stage"}}}, source="x.yaml")
 
 
 def test_kinematic_robot_in_the_drive_class(bodies):
@@ -257,8 +273,12 @@ def test_the_choice_test_answers_the_same_in_both_mirror_images_with_both_drives
 
     answers = {}
     for arena in ("choice", str(LAYOUTS / "kinematic" / "choice.yaml")):
-        out = subprocess.run([sys.executable, "-m", "scenarios.choice_test", "--scenario", arena, "--E", "0.4",
-                              "--Ep", "0.7", "--json"], capture_output=True, text=True, check=True).stdout
+        out = subprocess.run(
+            [sys.executable, "-m", "scenarios.choice_test", "--scenario", arena, "--E", "0.4", "--Ep", "0.7", "--json"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
         cell = json.loads(out)
         assert cell["same_in_mirror"] and cell["chosen"] == cell["mirror"]["chosen"] != "none"
         answers[arena] = cell["chosen"]
@@ -270,12 +290,30 @@ def test_the_survival_command_takes_the_drive_model():
     import subprocess
     import sys
 
-    run = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario", "4E1Ep", "--body", "kinematic",
-                          "--duration", "5", "--json"], capture_output=True, text=True, check=True)
+    run = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "scenarios.survival",
+            "--scenario",
+            "4E1Ep",
+            "--body",
+            "kinematic",
+            "--duration",
+            "5",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     record = json.loads(run.stdout)
     assert record["parameters"]["body"]["drive"]["model"] == "kinematic" and "stall_share" in record
-    bad = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario", "4E1Ep", "--body", "wheeled"],
-                         capture_output=True, text=True)
+    bad = subprocess.run(
+        [sys.executable, "-m", "scenarios.survival", "--scenario", "4E1Ep", "--body", "wheeled"],
+        capture_output=True,
+        text=True,
+    )
     lines = bad.stderr.splitlines()
     assert bad.returncode == 2 and len(lines) == 1 and "--body" in lines[0] and "'kinematic'" in lines[0]
 
@@ -294,9 +332,9 @@ def test_the_acceleration_defaults_are_the_wheeled_bodys_response(body_factory):
 
 
 def test_an_imposed_drive_reaches_every_trial_map_and_exposure():
-    from scenarios.protocols import choice, exposure
-    from scenarios.report import choice_key
-    from scenarios.sweep import TrialKey, make_plan, run_one
+    from scenarios.analysis.report import choice_key
+    from scenarios.procedures import choice, exposure
+    from scenarios.procedures.sweep import TrialKey, make_plan, run_one
 
     plain_plan = make_plan(["1E1Ep"], [3], duration=2.0)
     plan = make_plan(["1E1Ep"], [3], duration=2.0, drive="kinematic")
@@ -310,8 +348,9 @@ def test_an_imposed_drive_reaches_every_trial_map_and_exposure():
     assert choice_key(plan.settings) != choice_key(plain_plan.settings)
     assert exposure.fingerprint("1E1Ep", 6, drive="kinematic") != exposure.fingerprint("1E1Ep", 6)
     rho = exposure.rho_for("rho0")
-    assert choice.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0, drive="kinematic") != \
-        choice.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0)
+    assert choice.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0, drive="kinematic") != choice.grid_fingerprint(
+        rho, 0.1, 0, "cbg", 60.0
+    )
     cell = choice.CellSetting(0.4, 0.7, rho, time_limit=1.0, drive="kinematic")
     assert choice.cell_config(cell).body.drive.model == "kinematic" and cell.describe()["drive"] == "kinematic"
     assert "drive" not in choice.CellSetting(0.4, 0.7, rho).describe()
@@ -322,8 +361,9 @@ def test_a_bad_body_flag_is_refused_in_every_command():
     import sys
 
     for module, extra in (("experiment", ["--out", "/tmp/never-made"]), ("choice_test", ["--E", "0.4", "--Ep", "0.7"])):
-        bad = subprocess.run([sys.executable, "-m", f"scenarios.{module}", *extra, "--body", "stage"],
-                             capture_output=True, text=True)
+        bad = subprocess.run(
+            [sys.executable, "-m", f"scenarios.{module}", *extra, "--body", "stage"], capture_output=True, text=True
+        )
         lines = bad.stderr.splitlines()
         assert bad.returncode == 2 and len(lines) == 1 and "--body" in lines[0], (module, bad.stderr)
 
@@ -359,8 +399,7 @@ def test_reusing_a_still_robots_senses_changes_no_recording(layout):
     """Senses.still_reuse: when the robot has not moved, the last views and ranges are reused;
     a trial records the same bits with it off. It fires for the kinematic robot (it stands
     still while it sleeps and reloads), never here for the wheeled one (Bullet keeps it jittering)."""
-    from robot.senses import Senses
-    from scenarios.trial import TrialConfig, Trial, build
+    from scenarios.cycle.trial import Trial, TrialConfig, build
 
     recordings, reused = {}, {}
     for reuse in (True, False):

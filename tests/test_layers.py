@@ -14,23 +14,25 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "scenarios"
 
-#: Bottom to top; a module may import from its own layer and from the layers before it.
-LAYERS = {
-    "base": ("__init__", "errors", "checks", "cli", "files", "fingerprint", "lock", "cache", "seeding", "parallel",
-             "version", "published", "colours", "options", "portable", "parameter_sets"),
-    "results and analysis": ("results", "recorder", "metrics", "claims", "figures", "compare", "report", "video",
-                             "trace", "drives", "fit_figures", "intervals"),
-    "mind": ("arbitration", "agent"),
-    "trial": ("trial", "gym_env"),
-    "sweep": ("sweep",),
-    "procedures": ("protocols.__init__", "protocols.conditions", "protocols.calibration", "protocols.exposure",
-                   "protocols.choice", "protocols.study", "protocols.runs"),
-    "command line": ("flags", "survival", "choice_test", "experiment", "exposure", "calibrate", "study",
-                     "sensitivity", "render", "migrate", "verify", "repath", "fit", "fit_check"),
+#: The layers, bottom to top, are the sub-packages of scenarios/ (the folders say where each part
+#: lives); the modules directly in scenarios/ are the command lines, the top layer. A module may
+#: import from its own layer and from the layers before it.
+FOLDERS = ("core", "store", "analysis", "cycle", "procedures")
+TOP = "command line"
+LAYER_NAMES = {
+    "core": "core",
+    "store": "store",
+    "analysis": "analysis",
+    "cycle": "cycle",
+    "procedures": "procedures",
+    "": TOP,
 }
-RANK = {module: rank for rank, modules in enumerate(LAYERS.values()) for module in modules}
-#: Modules with a ``main`` below the command-line layer: their ``main`` (only) may raise UsageError.
-MAINS_BELOW = ("report", "figures", "drives")
+
+
+def _layer_of(name: str) -> str:
+    """The layer of module ``name`` (dotted, under scenarios): its folder, or the command line."""
+    head = name.split(".")[0]
+    return head if "." in name and head in FOLDERS else ("" if name != "__init__" else "core")
 
 
 def _module_name(path: Path) -> str:
@@ -38,6 +40,8 @@ def _module_name(path: Path) -> str:
 
 
 MODULES = {_module_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
+LAYERS = {LAYER_NAMES[f]: [m for m in MODULES if _layer_of(m) == f] for f in (*FOLDERS, "")}
+RANK = {module: rank for rank, modules in enumerate(LAYERS.values()) for module in modules}
 
 
 def _imports(name: str) -> list[tuple[str, int, bool]]:
@@ -55,7 +59,7 @@ def _imports(name: str) -> list[tuple[str, int, bool]]:
                         out.append((alias.name.removeprefix("scenarios."), node.lineno, id(node) in top))
             continue
         if node.level:
-            base = package[:len(package) - (node.level - 1)] if node.level > 1 else package
+            base = package[: len(package) - (node.level - 1)] if node.level > 1 else package
             target = ".".join([*base, *(node.module.split(".") if node.module else [])])
         elif node.module and node.module.startswith("scenarios"):
             target = node.module.removeprefix("scenarios").lstrip(".")
@@ -70,15 +74,20 @@ def _imports(name: str) -> list[tuple[str, int, bool]]:
     return [(m if m in MODULES else f"{m}.__init__", line, at_top) for m, line, at_top in out]
 
 
-def test_every_module_has_a_layer():
-    assert sorted(MODULES) == sorted(RANK), set(MODULES) ^ set(RANK)
+def test_the_layers_are_the_folders():
+    folders = sorted(p.name for p in PACKAGE.iterdir() if p.is_dir() and (p / "__init__.py").is_file())
+    assert folders == sorted(FOLDERS), "a new sub-package of scenarios/ needs its place in FOLDERS"
+    assert sorted(MODULES) == sorted(RANK)
+    assert all(len(LAYERS[LAYER_NAMES[f]]) > 1 for f in FOLDERS)
 
 
 @pytest.mark.parametrize("name", sorted(MODULES))
 def test_a_module_imports_only_from_its_layer_or_below(name):
     for target, line, _ in _imports(name):
-        assert RANK[target] <= RANK[name], (f"scenarios/{name}.py:{line} imports {target} "
-                                            f"(layer {list(LAYERS)[RANK[target]]!r} is above {list(LAYERS)[RANK[name]]!r})")
+        assert RANK[target] <= RANK[name], (
+            f"scenarios/{name}.py:{line} imports {target} "
+            f"(layer {list(LAYERS)[RANK[target]]!r} is above {list(LAYERS)[RANK[name]]!r})"
+        )
 
 
 @pytest.mark.parametrize("name", sorted(MODULES))
@@ -93,7 +102,7 @@ def test_the_imports_form_no_circle():
 
     def visit(node):
         if node in path:
-            raise AssertionError("import circle: " + " -> ".join(path[path.index(node):] + [node]))
+            raise AssertionError("import circle: " + " -> ".join(path[path.index(node) :] + [node]))
         if node in done:
             return
         path.append(node)
@@ -107,24 +116,21 @@ def test_the_imports_form_no_circle():
 
 
 def test_the_analysis_modules_load_no_simulator():
-    code = ("import sys\n"
-            "import scenarios.report, scenarios.figures, scenarios.claims, scenarios.results, scenarios.recorder\n"
-            "import scenarios.video\n"
-            "heavy = [m for m in ('pybullet', 'cv2', 'numba', 'robot.world', 'robot.body', 'scenarios.trial')"
-            " if m in sys.modules]\n"
-            "print(','.join(heavy))\n")
+    code = (
+        "import sys\n"
+        "import scenarios.analysis.report, scenarios.analysis.figures, scenarios.analysis.claims, scenarios.store.results, scenarios.store.recorder\n"
+        "import scenarios.analysis.video\n"
+        "heavy = [m for m in ('pybullet', 'cv2', 'numba', 'robot.world', 'robot.body', 'scenarios.cycle.trial')"
+        " if m in sys.modules]\n"
+        "print(','.join(heavy))\n"
+    )
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip() == "", f"importing the analysis loads {run.stdout.strip()}"
 
 
-@pytest.mark.parametrize("name", [m for m in sorted(MODULES) if RANK[m] < RANK["survival"] and m != "cli"])
+@pytest.mark.parametrize("name", [m for m in sorted(MODULES) if RANK[m] < RANK["survival"]])
 def test_only_command_line_code_knows_usage_error(name):
     tree = ast.parse(MODULES[name].read_text())
-    allowed = set()
-    if name in MAINS_BELOW:
-        main = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == "main")
-        allowed = {id(n) for n in ast.walk(main)}
-    uses = [n.lineno for n in ast.walk(tree)
-            if isinstance(n, ast.Name) and n.id == "UsageError" and id(n) not in allowed]
+    uses = [n.lineno for n in ast.walk(tree) if isinstance(n, ast.Name) and n.id == "UsageError"]
     assert not uses, f"scenarios/{name}.py uses UsageError outside a command line (lines {uses})"

@@ -1,6 +1,6 @@
 """A parameter set may carry the robot's settings (``body:``, ``behaviour:``) beside the
 selection's: laid under the scenario's own keys and the ``--body`` flag, fingerprinted by the
-values they give, refused in one line when wrong (scenarios/parameter_sets.py)."""
+values they give, refused in one line when wrong (scenarios/core/parameter_sets.py)."""
 
 import subprocess
 import sys
@@ -11,9 +11,9 @@ import pytest
 from robot.errors import ScenarioError
 from robot.scenario import load_scenario, with_drive
 from scenarios import LAYOUTS
-from scenarios.parameter_sets import scenario_under_set
-from scenarios.sweep import condition_settings
-from scenarios.trial import TrialConfig, run_trial
+from scenarios.core.parameter_sets import scenario_under_set
+from scenarios.cycle.trial import TrialConfig, run_trial
+from scenarios.procedures.sweep import condition_settings
 from selection import ParameterError, load_parameters
 
 REPO = Path(__file__).resolve().parents[1]
@@ -47,9 +47,11 @@ def test_a_set_gives_the_same_settings_as_the_same_values_in_an_extending_scenar
     """What the fit runs (its values in ``extends:`` files) and what its preset runs are one setting
     (the scenario's content keeps its raw ``selection:`` overrides, so the fingerprints differ by that)."""
     top = tmp_path / "1E1Ep.yaml"
-    top.write_text(f"extends: {LAYOUTS / '1E1Ep.yaml'}\nname: 1E1Ep\n"
-                   "body: {senses: {camera: {far: 12.0}}, drive: {model: kinematic}}\nbehaviour: {cruise_speed: 0.3}\n"
-                   "selection: {saliences: {weights: {Sleep: 0.6}}}\n")
+    top.write_text(
+        f"extends: {LAYOUTS / '1E1Ep.yaml'}\nname: 1E1Ep\n"
+        "body: {senses: {camera: {far: 12.0}}, drive: {model: kinematic}}\nbehaviour: {cruise_speed: 0.3}\n"
+        "selection: {saliences: {weights: {Sleep: 0.6}}}\n"
+    )
     fitted = condition_settings(load_scenario(top), "cbg", 1800.0)
     preset = condition_settings(load_scenario(LAYOUTS / "1E1Ep.yaml"), "cbg", 1800.0, robot_set)
     assert fitted["scenario"].pop("selection") == {"saliences": {"weights": {"Sleep": 0.6}}}
@@ -66,8 +68,10 @@ def test_the_scenarios_own_keys_and_the_body_flag_win_over_the_set(robot_set, tm
     for model in ("dynamic", "kinematic"):  # --body, even when it names the scenario's own model
         flagged = TrialConfig(with_drive(load_scenario(LAYOUTS / "1E1Ep.yaml"), model), parameters=robot_set)
         assert flagged.body.drive.model == model
-    assert TrialConfig(load_scenario(LAYOUTS / "kinematic" / "1E1Ep.yaml"), parameters=robot_set).body.drive.model \
+    assert (
+        TrialConfig(load_scenario(LAYOUTS / "kinematic" / "1E1Ep.yaml"), parameters=robot_set).body.drive.model
         == "kinematic"
+    )
 
 
 def test_a_set_without_robot_groups_changes_no_robot_setting():
@@ -76,12 +80,15 @@ def test_a_set_without_robot_groups_changes_no_robot_setting():
     assert scenario_under_set(shipped, None) is shipped
 
 
-@pytest.mark.parametrize("text, key", [
-    ("body: {senses: {camera: {far: -1.0}}}\n", "body.senses.camera.far"),
-    ("body: {wheels: 3}\n", "body.wheels"),
-    ("behaviour: {cruise_speed: fast}\n", "behaviour.cruise_speed"),
-    ("behaviour: [1, 2]\n", "behaviour"),
-])
+@pytest.mark.parametrize(
+    "text, key",
+    [
+        ("body: {senses: {camera: {far: -1.0}}}\n", "body.senses.camera.far"),
+        ("body: {wheels: 3}\n", "body.wheels"),
+        ("behaviour: {cruise_speed: fast}\n", "behaviour.cruise_speed"),
+        ("behaviour: [1, 2]\n", "behaviour"),
+    ],
+)
 def test_a_bad_robot_group_in_a_set_is_refused_naming_the_set_and_key(tmp_path, text, key):
     bad = tmp_path / "bad.yaml"
     bad.write_text(text)
@@ -92,16 +99,31 @@ def test_a_bad_robot_group_in_a_set_is_refused_naming_the_set_and_key(tmp_path, 
 
 
 def test_robot_groups_are_a_sets_not_a_scenarios_selection_overrides(tmp_path):
-    with pytest.raises(ParameterError, match="unknown section 'body'; allowed: \\['saliences', 'motivation', "
-                                             "'arbitration'\\]"):
+    with pytest.raises(
+        ParameterError, match="unknown section 'body'; allowed: \\['saliences', 'motivation', 'arbitration'\\]"
+    ):
         load_parameters(overrides={"body": {"senses": {}}})
 
 
 def test_a_bad_robot_group_on_the_command_line_is_one_line_exit_2(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("behaviour: {cruise_speed: -0.3}\n")
-    res = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario", "1E1Ep", "--duration", "1",
-                          "--parameters", str(bad)], capture_output=True, text=True, cwd=REPO)
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "scenarios.survival",
+            "--scenario",
+            "1E1Ep",
+            "--duration",
+            "1",
+            "--parameters",
+            str(bad),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+    )
     assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1, res.stderr
     assert res.stderr.startswith("error: --parameters: ") and "behaviour.cruise_speed" in res.stderr
 

@@ -13,8 +13,8 @@ import pytest
 
 from scenarios import calibrate
 from scenarios.cli import run
-from scenarios.errors import InputError
-from scenarios.protocols import calibration
+from scenarios.core.errors import InputError
+from scenarios.procedures import calibration
 from selection import load_parameters
 
 REPO_PARAMETERS = "selection/parameters.yaml"
@@ -23,8 +23,19 @@ NO_EP = "name: noEp\nresources: {random: {E: 1}}\nrobot: {position: [0, 0], yaw_
 
 
 def measured(a_E: float, a_Ep: float) -> dict:
-    return {"a_ref_E": a_E, "a_ref_Ep": a_Ep, "periods": 2, "sd_E": 0.0, "sd_Ep": 0.0, "seeds": [100000],
-            "duration_s": 10.0, "reference": "1E1Ep", "survived": 1, "fingerprint": "F", "parameter_set": "x"}
+    return {
+        "a_ref_E": a_E,
+        "a_ref_Ep": a_Ep,
+        "periods": 2,
+        "sd_E": 0.0,
+        "sd_Ep": 0.0,
+        "seeds": [100000],
+        "duration_s": 10.0,
+        "reference": "1E1Ep",
+        "survived": 1,
+        "fingerprint": "F",
+        "parameter_set": "x",
+    }
 
 
 def calibrate_cli(argv, capsys):
@@ -65,12 +76,14 @@ def test_calibrate_write_of_a_zero_reference_exits_2_and_keeps_the_file(mine, ca
 
 
 def test_calibrate_write_with_a_reference_world_lacking_a_resource_is_refused_before_measuring(
-        mine, tmp_path, capsys, monkeypatch):
+    mine, tmp_path, capsys, monkeypatch
+):
     world = tmp_path / "noEp.yaml"
     world.write_text(NO_EP)
     monkeypatch.setattr(calibrate, "measure", lambda *a, **k: pytest.fail("measured"))
-    code, err = calibrate_cli(["--seeds", "1", "--duration", "10", "--reference", str(world), "--parameters",
-                               str(mine), "--write"], capsys)
+    code, err = calibrate_cli(
+        ["--seeds", "1", "--duration", "10", "--reference", str(world), "--parameters", str(mine), "--write"], capsys
+    )
     assert code == 2 and len(err) == 1 and "holds no Ep resource" in err[0], err
     assert mine.read_text() == MINE
 
@@ -96,7 +109,7 @@ def test_the_real_measurement_in_a_world_without_ep_writes_nothing(mine, tmp_pat
 
 
 def test_a_study_variant_file_is_validated_before_it_replaces_the_old_one(tmp_path):
-    from scenarios.protocols.study import write_parameters
+    from scenarios.procedures.study import write_parameters
 
     path = tmp_path / "parameters.yaml"
     path.write_text(MINE)

@@ -25,8 +25,8 @@ from robot.errors import ScenarioError
 from robot.params import SOURCES, ParameterError, Params, is_context, param, spec_of
 from robot.params_table import BEGIN, END, table
 from robot.scenario import load_scenario
-from scenarios.sweep import condition_settings, scenario_content
-from scenarios.trial import TrialConfig, run_trial
+from scenarios.cycle.trial import TrialConfig, run_trial
+from scenarios.procedures.sweep import condition_settings, scenario_content
 from selection import CBGParams, GPRParams, MotivationParams, SalienceParams
 from selection.arbitration_params import ArbitrationParams
 
@@ -45,8 +45,12 @@ def _parameter_classes() -> list[type]:
     found = {}
     for module in _all_modules():
         for obj in vars(module).values():
-            if (isinstance(obj, type) and dataclasses.is_dataclass(obj) and obj.__module__ == module.__name__
-                    and (obj.__name__.endswith("Params") or obj.__name__ == "Clocks")):
+            if (
+                isinstance(obj, type)
+                and dataclasses.is_dataclass(obj)
+                and obj.__module__ == module.__name__
+                and (obj.__name__.endswith("Params") or obj.__name__ == "Clocks")
+            ):
                 found[obj.__qualname__] = obj
     return list(found.values())
 
@@ -74,9 +78,23 @@ LEAVES = _leaves()
 
 def test_every_parameter_class_of_the_project_uses_the_mechanism():
     names = {cls.__name__ for cls in PARAMETER_CLASSES}
-    expected = {"Clocks", "DriveParams", "CameraParams", "VisionParams", "RangeParams", "SensesParams", "BodyParams",
-                "MetabolismParams", "BehaviourParams", "SalienceParams", "MotivationParams", "ArbitrationParams",
-                "CBGParams", "GPRParams", "IfThenElseParams"}
+    expected = {
+        "Clocks",
+        "DriveParams",
+        "CameraParams",
+        "VisionParams",
+        "RangeParams",
+        "SensesParams",
+        "BodyParams",
+        "MetabolismParams",
+        "BehaviourParams",
+        "SalienceParams",
+        "MotivationParams",
+        "ArbitrationParams",
+        "CBGParams",
+        "GPRParams",
+        "IfThenElseParams",
+    }
     assert expected <= names, expected - names
     for cls in PARAMETER_CLASSES:
         assert issubclass(cls, Params), cls
@@ -210,6 +228,7 @@ def test_cross_field_rules_name_the_key():
 
 # -- scenario overrides ---------------------------------------------------------------------------
 
+
 def _scenario(tmp_path, text: str, name: str = "s.yaml"):
     path = tmp_path / name
     path.write_text(OK + text)
@@ -232,8 +251,10 @@ def test_a_scenario_without_overrides_has_the_default_groups_and_the_same_finger
 
 
 def test_a_body_override_reaches_the_trial(tmp_path):
-    path = _scenario(tmp_path, "robot: {position: [0, 0], yaw_deg: 0}\n"
-                               "body: {drive: {max_speed: 0.05}, senses: {camera: {hfov_deg: 90}}}\n")
+    path = _scenario(
+        tmp_path,
+        "robot: {position: [0, 0], yaw_deg: 0}\nbody: {drive: {max_speed: 0.05}, senses: {camera: {hfov_deg: 90}}}\n",
+    )
     scenario = load_scenario(path)
     assert scenario.body.drive.max_speed == 0.05 and scenario.body.senses.camera.hfov_deg == 90.0
     result = run_trial(TrialConfig(scenario, seed=1, duration_s=3.0)).to_record()
@@ -263,18 +284,24 @@ def test_a_metabolism_override_is_read_by_the_same_reader(tmp_path):
     assert scenario.metabolism.e_decay == 0.01 and scenario.metabolism.sleep_decay == 0.0035
 
 
-@pytest.mark.parametrize("text, message", [
-    ("body: {drive: {max_speed: -1}}\n", "body.drive.max_speed: must be a number in (0, 5], got -1"),
-    ("body: {senses: {camera: {hfov_deg: .nan}}}\n", "body.senses.camera.hfov_deg: must be a number in [1, 170], got nan"),
-    ("body: {clocks: {physics_dt: 0.03}}\n", "body.clocks.decision_dt: must be a whole number of physics steps"),
-    ("body: {senses: {rays: {n_rays: 6}}}\n", "body.senses.rays.n_rays: must be a multiple of 4, got 6"),
-    ("body: {wheels: 2}\n", "body.wheels: unknown key; allowed: clocks, drive, senses, solver_iterations"),
-    ("body: 3\n", "body: must be a mapping with keys clocks, drive, senses"),
-    ("behaviour: {cruise_speed: fast}\n", "behaviour.cruise_speed: must be a number in (0, 2], got 'fast'"),
-    ("behaviour: {avoid_speed: true}\n", "behaviour.avoid_speed: must be a number in [-2, 2], got True"),
-    ("metabolism: {e_decay: 0}\n", "metabolism.e_decay: must be > 0"),
-    ("metabolism: {reload_rate: 1}\n", "metabolism.reload_rate: unknown key; allowed: e_decay"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("body: {drive: {max_speed: -1}}\n", "body.drive.max_speed: must be a number in (0, 5], got -1"),
+        (
+            "body: {senses: {camera: {hfov_deg: .nan}}}\n",
+            "body.senses.camera.hfov_deg: must be a number in [1, 170], got nan",
+        ),
+        ("body: {clocks: {physics_dt: 0.03}}\n", "body.clocks.decision_dt: must be a whole number of physics steps"),
+        ("body: {senses: {rays: {n_rays: 6}}}\n", "body.senses.rays.n_rays: must be a multiple of 4, got 6"),
+        ("body: {wheels: 2}\n", "body.wheels: unknown key; allowed: clocks, drive, senses, solver_iterations"),
+        ("body: 3\n", "body: must be a mapping with keys clocks, drive, senses"),
+        ("behaviour: {cruise_speed: fast}\n", "behaviour.cruise_speed: must be a number in (0, 2], got 'fast'"),
+        ("behaviour: {avoid_speed: true}\n", "behaviour.avoid_speed: must be a number in [-2, 2], got True"),
+        ("metabolism: {e_decay: 0}\n", "metabolism.e_decay: must be > 0"),
+        ("metabolism: {reload_rate: 1}\n", "metabolism.reload_rate: unknown key; allowed: e_decay"),
+    ],
+)
 def test_a_bad_override_names_the_file_and_the_key(tmp_path, text, message):
     path = _scenario(tmp_path, text, "bad.yaml")
     with pytest.raises(ScenarioError) as err:
@@ -285,17 +312,35 @@ def test_a_bad_override_names_the_file_and_the_key(tmp_path, text, message):
 def test_a_bad_override_exits_2_with_one_line_from_the_cli(tmp_path):
     path = _scenario(tmp_path, "body: {senses: {camera: {hfov_deg: 200}}}\n", "bad.yaml")
     record = tmp_path / "trial.npz"
-    result = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario", str(path), "--duration", "1",
-                             "--record", str(record)], cwd=REPO, capture_output=True, text=True, timeout=120)
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "scenarios.survival",
+            "--scenario",
+            str(path),
+            "--duration",
+            "1",
+            "--record",
+            str(record),
+        ],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert result.returncode == 2, result.stderr
     assert result.stderr.splitlines() == [
-        f"error: {path}: body.senses.camera.hfov_deg: must be a number in [1, 170], got 200"], result.stderr
+        f"error: {path}: body.senses.camera.hfov_deg: must be a number in [1, 170], got 200"
+    ], result.stderr
     assert not record.exists()
 
 
 def test_the_manuals_table_is_the_one_the_declarations_give():
     text = (REPO / "docs" / "guides" / "scenario-files.md").read_text()
-    assert f"{BEGIN}\n{table()}\n{END}" in text, "run: python -m robot.params_table --write docs/guides/scenario-files.md"
+    assert f"{BEGIN}\n{table()}\n{END}" in text, (
+        "run: python -m robot.params_table --write docs/guides/scenario-files.md"
+    )
     for key, _spec, _value in BodyParams.declarations():
         assert f"`{key}`" in text
     assert not math.isnan(BehaviourParams().approach_slow_width)

@@ -1,4 +1,4 @@
-"""The same bits on every x86-64 machine (`scenarios.portable`).
+"""The same bits on every x86-64 machine (`scenarios.core.portable`).
 
 The golden cases (tests/golden.py) run in fresh interpreters with each layer of CPU dispatch
 switched off in turn, as a machine without those features would run them, and every run
@@ -18,7 +18,7 @@ import os
 import numpy as np
 import pytest
 
-from scenarios import portable
+from scenarios.core import portable
 from tests import golden
 
 
@@ -55,9 +55,12 @@ def runs():
 
 
 def _changed(a: dict, b: dict) -> dict[str, list[str]]:
-    return {case: sorted(k for k in a["cases"][case]["signals"]
-                         if a["cases"][case]["signals"][k] != b["cases"][case]["signals"][k])
-            for case in a["cases"]}
+    return {
+        case: sorted(
+            k for k in a["cases"][case]["signals"] if a["cases"][case]["signals"][k] != b["cases"][case]["signals"][k]
+        )
+        for case in a["cases"]
+    }
 
 
 @pytest.mark.parametrize("config", [*DISABLED, "all", "numpy-poisoned"])
@@ -75,8 +78,10 @@ def test_the_normal_run_is_the_golden_one(runs):
     assert not {c: v for c, v in _changed(runs["normal"], want).items() if v}
 
 
-@pytest.mark.skipif(portable.numerics() == "other" or not portable._cpu_has_fma(),
-                    reason="a CPU without FMA runs libm's portable variants natively")
+@pytest.mark.skipif(
+    portable.numerics() == "other" or not portable._cpu_has_fma(),
+    reason="a CPU without FMA runs libm's portable variants natively",
+)
 def test_without_the_tunable_a_cpu_with_fma_computes_other_bits(runs):
     """The negative control: the comparison above sees libm's variants (so the tunable matters)."""
     assert any(_changed(runs["native"], runs["normal"]).values())
@@ -86,10 +91,15 @@ def test_the_dispatched_ufuncs_give_other_bits_than_math_on_some_argument():
     """Why `golden.DISPATCHED_UFUNCS` are banned from the path: even on this machine, some of
     them differ from the scalar libm call for some arguments (NumPy's own SIMD kernels)."""
     x = np.random.default_rng(0).uniform(-4.0, 4.0, 20000)
-    differs = [name for name in ("tanh", "sin", "cos", "exp", "log", "arctan")
-               if name in golden.DISPATCHED_UFUNCS
-               and (getattr(np, name)(np.abs(x) if name == "log" else x)
-                    != [getattr(math, {"arctan": "atan"}.get(name, name))(abs(v) if name == "log" else v) for v in x]).any()]
+    differs = [
+        name
+        for name in ("tanh", "sin", "cos", "exp", "log", "arctan")
+        if name in golden.DISPATCHED_UFUNCS
+        and (
+            getattr(np, name)(np.abs(x) if name == "log" else x)
+            != [getattr(math, {"arctan": "atan"}.get(name, name))(abs(v) if name == "log" else v) for v in x]
+        ).any()
+    ]
     if not differs:
         pytest.skip("on this CPU NumPy sends these ufuncs to libm itself")
     assert differs
@@ -100,7 +110,12 @@ def test_a_portable_process_says_so():
     import subprocess
     import sys
 
-    out = subprocess.run([sys.executable, "-c", "from scenarios.portable import numerics; print(numerics())"],
-                         env=portable.portable_environment(env), capture_output=True, text=True, check=True,
-                         cwd=golden.ROOT)
+    out = subprocess.run(
+        [sys.executable, "-c", "from scenarios.core.portable import numerics; print(numerics())"],
+        env=portable.portable_environment(env),
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=golden.ROOT,
+    )
     assert out.stdout.strip() == ("other" if portable.numerics() == "other" else "portable")

@@ -26,8 +26,11 @@ REPORTS = {
 
 
 def _versions(folder: str) -> set[str]:
-    return {json.loads(line).get("version") for line in (ROOT / folder / "results.jsonl").read_text().splitlines()
-            if line.strip()}
+    return {
+        json.loads(line).get("version")
+        for line in (ROOT / folder / "results.jsonl").read_text().splitlines()
+        if line.strip()
+    }
 
 
 @pytest.mark.parametrize("report,folder", sorted(REPORTS.items()))
@@ -37,16 +40,27 @@ def test_a_committed_report_names_the_version_that_made_it(report, folder):
     assert f"version {versions.pop()}" in (ROOT / report).read_text()
 
 
-@pytest.mark.parametrize("command,folder,report", [
-    (["scenarios.study", "results/exploration/plan-stage2.yaml", "--out", "{out}", "--report"],
-     "results/exploration/stage1", "summary.md"),
-    (["scenarios.sensitivity", "--out", "{out}", "--report"], "results/sensitivity", "sensitivity.md"),
-])
+@pytest.mark.parametrize(
+    "command,folder,report",
+    [
+        (
+            ["scenarios.study", "results/exploration/plan-stage2.yaml", "--out", "{out}", "--report"],
+            "results/exploration/stage1",
+            "summary.md",
+        ),
+        (["scenarios.sensitivity", "--out", "{out}", "--report"], "results/sensitivity", "sensitivity.md"),
+    ],
+)
 def test_a_study_report_is_rebuilt_from_its_folder_alone(tmp_path, command, folder, report):
     out = tmp_path / "copy"
     shutil.copytree(ROOT / folder, out)
     (out / report).unlink()
-    done = subprocess.run([sys.executable, "-m", *[a.format(out=out) for a in command]], cwd=ROOT,
-                          capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-m", *[a.format(out=out) for a in command]],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 0, done.stderr
     assert (out / report).read_text() == (ROOT / folder / report).read_text()

@@ -26,27 +26,31 @@ def test_repath_rewrites_a_folder_and_check_says_what_is_left(tmp_path, capsys):
     (tmp_path / "notes.txt").write_text("/srv/checkout/scenarios/x\n")  # not a result format: left alone
     assert main([str(tmp_path), "--check"]) == 1
     assert main([str(tmp_path)]) == 0
-    assert json.loads((tmp_path / "sub" / "results.jsonl").read_text())["scenario_file"] == "scenarios/layouts/4E1Ep.yaml"
+    assert (
+        json.loads((tmp_path / "sub" / "results.jsonl").read_text())["scenario_file"] == "scenarios/layouts/4E1Ep.yaml"
+    )
     assert (tmp_path / "notes.txt").read_text() == "/srv/checkout/scenarios/x\n"
     assert main([str(tmp_path), "--check"]) == 0
 
 
 def test_no_committed_result_names_a_machine_path():
-    done = subprocess.run([sys.executable, "-m", "scenarios.repath", "results", "--check"], cwd=ROOT,
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-m", "scenarios.repath", "results", "--check"], cwd=ROOT, capture_output=True, text=True
+    )
     assert done.returncode == 0, done.stdout
 
 
 def test_a_trial_names_its_scenario_file_relative_to_the_repository():
     from robot.scenario import load_scenario
     from scenarios import LAYOUTS
-    from scenarios.trial import TrialConfig, run_trial
+    from scenarios.cycle.trial import TrialConfig, run_trial
 
     result = run_trial(TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), seed=0, duration_s=0.5))
     assert result.scenario_file == "scenarios/layouts/1E1Ep.yaml"
 
 
 def test_a_missing_folder_is_one_line_and_exit_2():
-    done = subprocess.run([sys.executable, "-m", "scenarios.repath", "no/such/folder"], cwd=ROOT,
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-m", "scenarios.repath", "no/such/folder"], cwd=ROOT, capture_output=True, text=True
+    )
     assert done.returncode == 2 and done.stderr.strip() == "error: no/such/folder: not a folder"

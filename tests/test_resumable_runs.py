@@ -2,7 +2,7 @@
 
 They used to keep nothing until the end: an interruption lost every finished run. Each
 finished run is now appended at once as one JSON line keyed by its fingerprint
-(`scenarios.protocols.runs`); the same call again runs only the others; Ctrl-C exits 130
+(`scenarios.procedures.runs`); the same call again runs only the others; Ctrl-C exits 130
 with them kept, and nothing half-written.
 """
 
@@ -14,7 +14,7 @@ import pytest
 
 from scenarios import choice_test as choice_cli
 from scenarios.cli import run
-from scenarios.protocols import calibration, choice, conditions, exposure, runs
+from scenarios.procedures import calibration, choice, conditions, exposure, runs
 
 FAST = "motivation:\n  period_s: 5.0\n"
 
@@ -47,7 +47,7 @@ def lines(path):
 
 def test_an_interrupted_grid_keeps_its_finished_runs_and_resumes(tmp_path, monkeypatch):
     rho = exposure.rho_for("rho0")
-    calls = interrupt_at(monkeypatch, choice, "_run", 2)
+    interrupt_at(monkeypatch, choice, "_run", 2)
     with pytest.raises(KeyboardInterrupt):
         choice.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
     assert not list(tmp_path.glob("choice_rho0.json")) and not list(tmp_path.glob("choice_rho0.csv"))
@@ -123,6 +123,7 @@ def test_kept_runs_of_other_settings_are_not_reused(tmp_path):
     path.write_text(json.dumps({"run": "other", "result": 1}) + "\n")
     out = runs.run_kept(lambda x: x * 10, [("a", 1), ("b", 2)], path, lambda r: r, lambda k, r: int(r), workers=1)
     assert out == [10, 20] and [e["run"] for e in lines(path)] == ["other", "a", "b"]
-    again = runs.run_kept(lambda x: pytest.fail("ran"), [("a", 1), ("b", 2)], path, lambda r: r,
-                          lambda k, r: int(r), workers=1)
+    again = runs.run_kept(
+        lambda x: pytest.fail("ran"), [("a", 1), ("b", 2)], path, lambda r: r, lambda k, r: int(r), workers=1
+    )
     assert again == [10, 20]

@@ -16,18 +16,35 @@ import pytest
 import yaml
 
 from scenarios.cli import run
-from scenarios.protocols import choice
+from scenarios.procedures import choice
 from selection.channels import DEFAULT_CHANNELS, channels_from_data
 from selection.motivation import AdaptiveMotivation, MotivationParams
 
 REPO = Path(__file__).resolve().parents[1]
-NINTH = {"name": "WanderConst", "kind": "appetitive", "behaviour": "wander", "input": "constant", "value": 1.0,
-         "resource": "Ep", "colour": "#e7298a"}
-NINTH_PARAMETERS = {"saliences": {"weights": {"WanderConst": 0.6}, "persistence": {"WanderConst": 0.0}},
-                    "motivation": {"rho0": {"WanderConst": 0.5}}}
+NINTH = {
+    "name": "WanderConst",
+    "kind": "appetitive",
+    "behaviour": "wander",
+    "input": "constant",
+    "value": 1.0,
+    "resource": "Ep",
+    "colour": "#e7298a",
+}
+NINTH_PARAMETERS = {
+    "saliences": {"weights": {"WanderConst": 0.6}, "persistence": {"WanderConst": 0.0}},
+    "motivation": {"rho0": {"WanderConst": 0.5}},
+}
 #: An exposure-like rho: every value different, so that a value on the wrong channel shows.
-RHO = {"WanderEp": 0.87, "ApproachEp": 0.83, "ReloadEp": 0.9, "WanderE": 0.7, "ApproachE": 0.65, "ReloadE": 0.88,
-       "AvoidObstacle": 0.75, "Sleep": 0.42}
+RHO = {
+    "WanderEp": 0.87,
+    "ApproachEp": 0.83,
+    "ReloadEp": 0.9,
+    "WanderE": 0.7,
+    "ApproachE": 0.65,
+    "ReloadE": 0.88,
+    "AvoidObstacle": 0.75,
+    "Sleep": 0.42,
+}
 
 
 def arena(tmp_path: Path, name: str, rows: list[dict], selection: dict | None = None) -> Path:
@@ -57,7 +74,7 @@ def seen(monkeypatch):
         out = real(cfg, extra_stops)
         rec = out.recorder
         names = list(rec.actions)
-        active = rec.active[:rec.n]
+        active = rec.active[: rec.n]
         co = bool(active.size and np.any(active[:, names.index("ApproachE")] & active[:, names.index("ApproachEp")]))
         runs.append({"rho": dict(zip(names, map(float, rec.rho[0]))), "co_selected": co})
         return out
@@ -77,8 +94,22 @@ def choice_cli(argv, capsys):
 
 def test_an_arena_whose_table_is_in_another_order_gets_each_rho_on_its_own_channel(tmp_path, capsys, seen):
     reversed_arena = arena(tmp_path, "reversed", list(reversed(DEFAULT_CHANNELS.to_list())))
-    code, out, err = choice_cli(["--E", "0.3", "--Ep", "0.8", "--rho", str(rho_file(tmp_path, RHO)), "--scenario",
-                                 str(reversed_arena), "--time-limit", "8", "--json"], capsys)
+    code, out, err = choice_cli(
+        [
+            "--E",
+            "0.3",
+            "--Ep",
+            "0.8",
+            "--rho",
+            str(rho_file(tmp_path, RHO)),
+            "--scenario",
+            str(reversed_arena),
+            "--time-limit",
+            "8",
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0, err
     cell = json.loads(out)
     assert len(seen) == 2  # the arena and its mirror image
@@ -97,13 +128,28 @@ def test_co_selected_reads_the_approach_channels_of_the_arenas_table():
 
 def test_a_nine_channel_arena_takes_a_nine_channel_rho_file_and_its_own_rho0(tmp_path, capsys, seen):
     nine = arena(tmp_path, "nine", DEFAULT_CHANNELS.to_list() + [NINTH], NINTH_PARAMETERS)
-    code, out, err = choice_cli(["--E", "0.3", "--Ep", "0.8", "--rho", str(rho_file(tmp_path, {**RHO, "WanderConst": 0.3})),
-                                 "--scenario", str(nine), "--time-limit", "1", "--json"], capsys)
+    code, out, err = choice_cli(
+        [
+            "--E",
+            "0.3",
+            "--Ep",
+            "0.8",
+            "--rho",
+            str(rho_file(tmp_path, {**RHO, "WanderConst": 0.3})),
+            "--scenario",
+            str(nine),
+            "--time-limit",
+            "1",
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0, err
     assert json.loads(out)["rho"]["WanderConst"] == 0.3 and seen[0]["rho"]["WanderConst"] == pytest.approx(0.3)
     seen.clear()
-    code, out, err = choice_cli(["--E", "0.3", "--Ep", "0.8", "--scenario", str(nine), "--time-limit", "1", "--json"],
-                                capsys)
+    code, out, err = choice_cli(
+        ["--E", "0.3", "--Ep", "0.8", "--scenario", str(nine), "--time-limit", "1", "--json"], capsys
+    )
     assert code == 0, err
     assert json.loads(out)["rho"]["WanderConst"] == 0.5 and seen[0]["rho"]["WanderConst"] == pytest.approx(0.5)
 
@@ -113,18 +159,46 @@ def test_a_rho_missing_a_channel_of_the_arenas_table_is_one_line_naming_it(tmp_p
     nine = arena(tmp_path, "nine", DEFAULT_CHANNELS.to_list() + [NINTH], NINTH_PARAMETERS)
     mine = rho_file(tmp_path, RHO)
     cell = [] if extra else ["--E", "0.3", "--Ep", "0.8"]
-    code, out, err = choice_cli([*cell, *extra, "--rho", str(mine), "--scenario", str(nine), "--time-limit", "1",
-                                 "--out", str(tmp_path / "maps")], capsys)
+    code, out, err = choice_cli(
+        [
+            *cell,
+            *extra,
+            "--rho",
+            str(mine),
+            "--scenario",
+            str(nine),
+            "--time-limit",
+            "1",
+            "--out",
+            str(tmp_path / "maps"),
+        ],
+        capsys,
+    )
     assert code == 2 and len(err) == 1 and err[0].startswith(f"error: {mine}: rho: missing WanderConst"), err
-    code, out, err = choice_cli([*cell, *extra, "--exposure", "4E1Ep", "--scenario", str(nine), "--time-limit", "1",
-                                 "--out", str(tmp_path / "maps")], capsys)
+    code, out, err = choice_cli(
+        [
+            *cell,
+            *extra,
+            "--exposure",
+            "4E1Ep",
+            "--scenario",
+            str(nine),
+            "--time-limit",
+            "1",
+            "--out",
+            str(tmp_path / "maps"),
+        ],
+        capsys,
+    )
     assert code == 2 and len(err) == 1 and "--exposure 4E1Ep: rho: missing WanderConst" in err[0], err
     assert not seen and not (tmp_path / "maps").exists()
 
 
 def test_a_rho_file_naming_a_channel_the_arena_lacks_is_refused(tmp_path, capsys):
-    code, _, err = choice_cli(["--E", "0.3", "--Ep", "0.8", "--rho", str(rho_file(tmp_path, {**RHO, "Dance": 0.5})),
-                               "--time-limit", "1"], capsys)
+    code, _, err = choice_cli(
+        ["--E", "0.3", "--Ep", "0.8", "--rho", str(rho_file(tmp_path, {**RHO, "Dance": 0.5})), "--time-limit", "1"],
+        capsys,
+    )
     assert code == 2 and len(err) == 1 and "rho: unknown channel 'Dance'" in err[0], err
 
 

@@ -1,7 +1,8 @@
 """The E / Ep metabolism of the survival task: exact arithmetic (Coninx et al. §2.2)."""
 
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from robot.metabolism import Activity, Metabolism, MetabolismParams
 
@@ -76,8 +77,7 @@ def test_bad_values_are_refused():
         MetabolismParams(e_decay=-0.1)
 
 
-@given(st.floats(0, 1), st.floats(0, 1),
-       st.lists(st.sampled_from(list(Activity)), min_size=1, max_size=200))
+@given(st.floats(0, 1), st.floats(0, 1), st.lists(st.sampled_from(list(Activity)), min_size=1, max_size=200))
 def test_inner_state_stays_in_the_unit_square(E, Ep, activities):
     m = Metabolism(E=E, Ep=Ep)
     total = 0.0

@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from robot.vision import BlobDetector
 
@@ -71,8 +72,12 @@ def test_wall_at_two_metres_reads_two_metres(body_factory):
 
 
 def test_rays_pass_through_resources_but_not_obstacles(body_factory):
-    body = body_factory(position=(0.0, 0.0), yaw_deg=-11.25, resources=[("E", (1.5, -0.3))],
-                        obstacles=[{"position": [0.0, 2.5], "size": [1.0, 1.0]}])
+    body = body_factory(
+        position=(0.0, 0.0),
+        yaw_deg=-11.25,
+        resources=[("E", (1.5, -0.3))],
+        obstacles=[{"position": [0.0, 2.5], "size": [1.0, 1.0]}],
+    )
     p = body.perceive()
     assert p.ranges[0] == 5.0  # through the resource straight ahead
     up = 4  # ray 4 points at 90 degrees from the heading (-11.25 + 101.25 = 90)
@@ -99,12 +104,15 @@ def test_several_worlds_live_in_one_process(body_factory):
 
 # --- vision alone, on synthetic images (no PyBullet) --------------------------------------
 
+
 def _image(width=80, height=16, background=(255, 255, 255)):
     return np.full((height, width, 3), background, dtype=np.uint8)
 
 
-@pytest.mark.parametrize("rgb, colour", [((191, 0, 0), "E"), ((185, 0, 0), "E"), ((150, 10, 20), "E"),
-                                         ((0, 0, 191), "Ep"), ((20, 20, 153), "Ep")])
+@pytest.mark.parametrize(
+    "rgb, colour",
+    [((191, 0, 0), "E"), ((185, 0, 0), "E"), ((150, 10, 20), "E"), ((0, 0, 191), "Ep"), ((20, 20, 153), "Ep")],
+)
 def test_vision_keys_on_hue_and_saturation(rgb, colour):
     img = _image()
     img[:, 30:50] = rgb
@@ -159,14 +167,23 @@ def _runs_with_numpy(detector, rgb):
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.lists(st.tuples(st.integers(0, 79), st.integers(1, 12), st.integers(0, 15), st.sampled_from(
-    [(185, 0, 0), (0, 0, 185), (200, 30, 20), (120, 120, 120), (30, 40, 190)])), max_size=6),
-    st.integers(1, 4))
+@given(
+    st.lists(
+        st.tuples(
+            st.integers(0, 79),
+            st.integers(1, 12),
+            st.integers(0, 15),
+            st.sampled_from([(185, 0, 0), (0, 0, 185), (200, 30, 20), (120, 120, 120), (30, 40, 190)]),
+        ),
+        max_size=6,
+    ),
+    st.integers(1, 4),
+)
 def test_the_blob_runs_are_those_numpy_finds(stripes, min_px):
     from robot.body_params import VisionParams
 
     rgb = np.full((16, 80, 3), 255, np.uint8)
     for x, w, row, colour in stripes:
-        rgb[row:, x:x + w] = colour
+        rgb[row:, x : x + w] = colour
     detector = BlobDetector(80, VisionParams(min_blob_px=min_px))
     assert detector.detect(rgb) == _runs_with_numpy(detector, rgb)

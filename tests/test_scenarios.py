@@ -12,7 +12,7 @@ import pytest
 from robot.errors import ScenarioError
 from robot.scenario import load_scenario
 from scenarios import LAYOUTS
-from scenarios.seeding import streams
+from scenarios.core.seeding import streams
 
 REPO = Path(__file__).resolve().parents[1]
 CONDITIONS = {"1E1Ep": (1, 1), "4E1Ep": (4, 1), "1E4Ep": (1, 4)}
@@ -40,9 +40,9 @@ def test_choice_arena_has_both_resources_in_view_at_equal_distance(body_factory)
     scenario = load_scenario(LAYOUTS / "choice.yaml")
     layout = scenario.layout(streams(0).layout)
     (e,), (ep,) = ([r for r in layout.resources if r.type == t] for t in ("E", "Ep"))
-    assert math.dist(e.position, layout.robot_position) == pytest.approx(
-        math.dist(ep.position, layout.robot_position))
+    assert math.dist(e.position, layout.robot_position) == pytest.approx(math.dist(ep.position, layout.robot_position))
     from robot.body import Body
+
     with Body(scenario, layout) as body:
         p = body.perceive()
     assert p.view("E").seen and p.view("Ep").seen and not p.view("E").on and not p.view("Ep").on
@@ -55,27 +55,47 @@ BAD = [
     ("name: x\nresources: {random: {E: 1}}\narena: {size: big}\n", "arena.size", "number in [2, 100]"),
     ("name: x\nresources: {random: {E: -1}}\n", "resources.random.E", "integer >= 0"),
     ("name: x\nresources: {random: {X: 1}}\n", "resources.random.X", "allowed: E, Ep"),
-    ("name: x\nresources: {placed: [{type: food, position: [0, 0]}]}\n", "resources.placed[0].type",
-     "allowed types are E, Ep"),
-    ("name: x\nresources: {placed: [{type: E, position: [9, 0]}]}\n", "resources.placed[0].position",
-     "outside the arena"),
-    ("name: x\nresources: {placed: [{type: E, position: [1, 0]}, {type: Ep, position: [1.2, 0]}]}\n",
-     "resources.placed[1].position", "overlaps resources.placed[0]"),
-    ("name: x\nresources: {placed: [{type: E, position: [1]}]}\n", "resources.placed[0].position",
-     "two numbers"),
+    (
+        "name: x\nresources: {placed: [{type: food, position: [0, 0]}]}\n",
+        "resources.placed[0].type",
+        "allowed types are E, Ep",
+    ),
+    (
+        "name: x\nresources: {placed: [{type: E, position: [9, 0]}]}\n",
+        "resources.placed[0].position",
+        "outside the arena",
+    ),
+    (
+        "name: x\nresources: {placed: [{type: E, position: [1, 0]}, {type: Ep, position: [1.2, 0]}]}\n",
+        "resources.placed[1].position",
+        "overlaps resources.placed[0]",
+    ),
+    ("name: x\nresources: {placed: [{type: E, position: [1]}]}\n", "resources.placed[0].position", "two numbers"),
     ("name: x\nresources: {random: {E: 1}}\nrobot: {E: 1.5}\n", "robot.E", "in [0, 1]"),
     ("name: x\nresources: {random: {E: 1}}\nrobot: {Ep: -0.1}\n", "robot.Ep", "in [0, 1]"),
     ("name: x\nresources: {random: {E: 1}}\nmetabolism: {e_decay: -0.007}\n", "metabolism.e_decay", "in [0, 1000]"),
-    ("name: x\nresources: {random: {E: 1}}\nmetabolism: {reload_rate: 1}\n", "metabolism.reload_rate",
-     "allowed: e_decay"),
+    (
+        "name: x\nresources: {random: {E: 1}}\nmetabolism: {reload_rate: 1}\n",
+        "metabolism.reload_rate",
+        "allowed: e_decay",
+    ),
     ("name: x\nresources: {random: {E: 1}}\nduration_s: 0\n", "duration_s", "> 0"),
     ("name: x\nresources: {random: {E: 1}}\nobstacles: {a: 1}\n", "obstacles", "list"),
-    ("name: x\nresources: {random: {E: 1}}\nobstacles: [{position: [0, 0], size: [0, 1]}]\n",
-     "obstacles[0].size", "> 0"),
-    ("name: x\nresources: {placed: [{type: E, position: [0, 0]}]}\nobstacles: [{position: [0, 0], size: [2, 2]}]\n",
-     "resources.placed[0].position", "overlaps obstacles[0]"),
-    ("name: x\nresources: {random: {E: 1}}\nrobot: {position: [0, 0]}\nobstacles: [{position: [0, 0], size: [2, 2]}]\n",
-     "robot.position", "inside obstacles[0]"),
+    (
+        "name: x\nresources: {random: {E: 1}}\nobstacles: [{position: [0, 0], size: [0, 1]}]\n",
+        "obstacles[0].size",
+        "> 0",
+    ),
+    (
+        "name: x\nresources: {placed: [{type: E, position: [0, 0]}]}\nobstacles: [{position: [0, 0], size: [2, 2]}]\n",
+        "resources.placed[0].position",
+        "overlaps obstacles[0]",
+    ),
+    (
+        "name: x\nresources: {random: {E: 1}}\nrobot: {position: [0, 0]}\nobstacles: [{position: [0, 0], size: [2, 2]}]\n",
+        "robot.position",
+        "inside obstacles[0]",
+    ),
     ("name: x\n", "resources.placed", "no resources"),
     ("- just\n- a list\n", "(top level)", "must be a mapping"),
     ("name: x\nresources: {random: {E: 1}}\nselection: 3\n", "selection", "mapping"),
@@ -113,8 +133,7 @@ def test_not_yaml_and_unreadable_files(tmp_path):
 def test_a_scenario_can_never_construct_objects(tmp_path):
     evil = tmp_path / "evil.yaml"
     marker = tmp_path / "pwned"
-    evil.write_text(f"name: !!python/object/apply:os.system ['touch {marker}']\n"
-                    "resources: {random: {E: 1}}\n")
+    evil.write_text(f"name: !!python/object/apply:os.system ['touch {marker}']\nresources: {{random: {{E: 1}}}}\n")
     with pytest.raises(ScenarioError, match="not valid YAML"):
         load_scenario(evil)
     assert not marker.exists()
@@ -139,6 +158,7 @@ def test_render_cli_writes_camera_and_overhead_pngs(tmp_path):
     names = sorted(p.name for p in out.iterdir())
     assert names == ["camera_00000.png", "camera_hires_00000.png", "overhead_00000.png"]
     import cv2
+
     overhead = cv2.imread(str(out / "overhead_00000.png"))
     assert overhead.shape[0] == overhead.shape[1] > 500
     reds = (overhead[:, :, 2] > 200) & (overhead[:, :, 1] < 80) & (overhead[:, :, 0] < 80)
@@ -147,13 +167,19 @@ def test_render_cli_writes_camera_and_overhead_pngs(tmp_path):
     assert hires.shape[:2] == (128, 640)
 
 
-@pytest.mark.parametrize("args, words", [
-    (["scenarios.render", "{tmp}/nope.yaml", "--out", "{tmp}/out"], "nope.yaml: no such file"),
-    (["scenarios.render", "{bad}", "--out", "{tmp}/out"], "bad.yaml: robot.E: must be a number in [0, 1]"),
-    (["scenarios.render", "{bad}", "--seed", "x", "--out", "{tmp}/out"], "argument --seed: must be an integer in [0, "),
-    (["scenarios.render", "{bad}", "--seed", "-1", "--out", "{tmp}/out"], "--seed: must be an integer in [0, "),
-    (["scenarios.render", "{bad}", "--hires", "big", "--out", "{tmp}/out"], "--hires: expected WIDTHxHEIGHT"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["scenarios.render", "{tmp}/nope.yaml", "--out", "{tmp}/out"], "nope.yaml: no such file"),
+        (["scenarios.render", "{bad}", "--out", "{tmp}/out"], "bad.yaml: robot.E: must be a number in [0, 1]"),
+        (
+            ["scenarios.render", "{bad}", "--seed", "x", "--out", "{tmp}/out"],
+            "argument --seed: must be an integer in [0, ",
+        ),
+        (["scenarios.render", "{bad}", "--seed", "-1", "--out", "{tmp}/out"], "--seed: must be an integer in [0, "),
+        (["scenarios.render", "{bad}", "--hires", "big", "--out", "{tmp}/out"], "--hires: expected WIDTHxHEIGHT"),
+    ],
+)
 def test_cli_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, args, words):
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: b\nresources: {random: {E: 1}}\nrobot: {E: 2}\n")

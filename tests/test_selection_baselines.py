@@ -5,7 +5,16 @@ import pytest
 
 from robot.percept import Percept, ResourceView
 from selection import (
-    CBG, GPR, SELECTORS, WTA, Action, Decision, IfThenElse, IfThenElseParams, Selector, make_selector,
+    CBG,
+    GPR,
+    SELECTORS,
+    WTA,
+    Action,
+    Decision,
+    IfThenElse,
+    IfThenElseParams,
+    Selector,
+    make_selector,
 )
 
 
@@ -36,11 +45,27 @@ def _rule(percept):
 @pytest.mark.parametrize(
     "percept, expected",
     [
-        (Percept(E=0.2, Ep=0.5, views={"Ep": ResourceView(on=True, seen=True), "E": ResourceView(on=True, seen=True)}), Action.ReloadEp),
-        (Percept(E=0.2, Ep=1.0, views={"Ep": ResourceView(on=True, seen=True), "E": ResourceView(on=True, seen=True)}), Action.ReloadE),
-        (Percept(E=0.5, Ep=0.0, views={"E": ResourceView(on=True, seen=True)}), Action.WanderEp),  # no Ep: ReloadE is pointless
+        (
+            Percept(
+                E=0.2, Ep=0.5, views={"Ep": ResourceView(on=True, seen=True), "E": ResourceView(on=True, seen=True)}
+            ),
+            Action.ReloadEp,
+        ),
+        (
+            Percept(
+                E=0.2, Ep=1.0, views={"Ep": ResourceView(on=True, seen=True), "E": ResourceView(on=True, seen=True)}
+            ),
+            Action.ReloadE,
+        ),
+        (
+            Percept(E=0.5, Ep=0.0, views={"E": ResourceView(on=True, seen=True)}),
+            Action.WanderEp,
+        ),  # no Ep: ReloadE is pointless
         (Percept(E=0.5, Ep=0.5, views={"E": ResourceView(seen=True), "Ep": ResourceView(seen=True)}), Action.ApproachE),
-        (Percept(E=0.9, Ep=0.5, views={"E": ResourceView(seen=True), "Ep": ResourceView(seen=True)}), Action.ApproachEp),
+        (
+            Percept(E=0.9, Ep=0.5, views={"E": ResourceView(seen=True), "Ep": ResourceView(seen=True)}),
+            Action.ApproachEp,
+        ),
         (Percept(E=0.8, Ep=0.8, sfl=0.2, sfr=0.2), Action.Sleep),
         (Percept(E=0.5, Ep=0.5, sfl=0.9, sfr=4.0), Action.AvoidObstacle),
         (Percept(E=0.5, Ep=0.5, sfl=1.4, sfr=1.4), Action.AvoidObstacle),

@@ -85,7 +85,15 @@ def test_the_two_configurations_are_one_model_with_the_same_steady_state():
     assert paper.kernel is reference.kernel
     p, r = CBG_CONFIGURATIONS["paper"], CBG_CONFIGURATIONS["reference"]
     assert (p.tau_d, p.tau_gpe, p.tau_gpi, p.tau_fs, p.tau_stn, p.tau_th, p.tau_trn, p.tau_fc) == (
-        0.04, 0.04, 0.04, 0.005, 0.005, 0.005, 0.005, 0.08)
+        0.04,
+        0.04,
+        0.04,
+        0.005,
+        0.005,
+        0.005,
+        0.005,
+        0.08,
+    )
     assert (r.tau_d, r.tau_gpe, r.tau_gpi, r.tau_fs, r.tau_stn) == (0.02, 0.02, 0.02, 0.005, 0.005)
     assert (r.u_th, r.u_fc, r.u_trn, r.u_d, r.u_gpi) == (2.0, 2.0, 2.0, 1.0, 1.0)
     assert CBG(6).params == p

@@ -5,8 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from selection import CBG, GPR, GPRParams
-from selection import gpr_kernel
+from selection import CBG, GPR, GPRParams, gpr_kernel
 
 TWO_SECONDS = 2000
 TEN_SECONDS = 10000

@@ -31,13 +31,35 @@ def test_importing_selection_does_not_import_pybullet():
 
 def test_public_api():
     for name in (
-        "CBG", "CBGParams", "GPR", "GPRParams", "WTA", "IfThenElse", "Decision", "SELECTORS", "make_selector",
-        "ACTIONS", "Action", "g", "f", "SalienceParams", "compute_saliences", "AdaptiveMotivation",
-        "MotivationParams", "load_parameters",
+        "CBG",
+        "CBGParams",
+        "GPR",
+        "GPRParams",
+        "WTA",
+        "IfThenElse",
+        "Decision",
+        "SELECTORS",
+        "make_selector",
+        "ACTIONS",
+        "Action",
+        "g",
+        "f",
+        "SalienceParams",
+        "compute_saliences",
+        "AdaptiveMotivation",
+        "MotivationParams",
+        "load_parameters",
     ):
         assert hasattr(selection, name), name
     assert selection.ACTIONS == (
-        "WanderEp", "ApproachEp", "ReloadEp", "WanderE", "ApproachE", "ReloadE", "AvoidObstacle", "Sleep"
+        "WanderEp",
+        "ApproachEp",
+        "ReloadEp",
+        "WanderE",
+        "ApproachE",
+        "ReloadE",
+        "AvoidObstacle",
+        "Sleep",
     )
     assert [int(a) for a in selection.Action] == list(range(8))
     assert selection.Action.Sleep.name == selection.ACTIONS[7]

@@ -3,8 +3,8 @@
 import json
 import os
 import subprocess
-import timeit
 import sys
+import timeit
 from pathlib import Path
 
 import numpy as np

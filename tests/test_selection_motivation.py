@@ -23,7 +23,9 @@ def _period(appearances_e, appearances_ep, cycles=PERIOD_CYCLES):
     for t in range(cycles):
         n_e = int(t // 10 < appearances_e and t % 10 < 5)
         n_ep = int(t // 10 < appearances_ep and t % 10 < 5)
-        frames.append(Percept(views={"E": ResourceView(count=n_e, seen=n_e > 0), "Ep": ResourceView(count=n_ep, seen=n_ep > 0)}))
+        frames.append(
+            Percept(views={"E": ResourceView(count=n_e, seen=n_e > 0), "Ep": ResourceView(count=n_ep, seen=n_ep > 0)})
+        )
     return frames
 
 
@@ -54,7 +56,11 @@ def test_availability_is_the_moving_average_of_the_last_k_periods():
 
 
 def test_appearances_count_rising_edges_and_frames_count_cycles_seen():
-    seen_twice = [Percept(views={"E": ResourceView(count=1, seen=True)})] * 20 + [Percept()] * 10 + [Percept(views={"E": ResourceView(count=2, seen=True)})] * 20
+    seen_twice = (
+        [Percept(views={"E": ResourceView(count=1, seen=True)})] * 20
+        + [Percept()] * 10
+        + [Percept(views={"E": ResourceView(count=2, seen=True)})] * 20
+    )
     seen_twice += [Percept()] * (PERIOD_CYCLES - len(seen_twice))
     appearances = AdaptiveMotivation(_params(count="appearances"))
     frames = AdaptiveMotivation(_params(count="frames"))
@@ -80,7 +86,8 @@ def test_a_more_abundant_resource_lowers_its_appetitive_rho():
     assert m.rho[Action.WanderEp] < rho0[Action.WanderEp]
     # WanderEp and ApproachEp follow the same law: the same shift from their own rho0
     assert rho0[Action.ApproachEp] - m.rho[Action.ApproachEp] == pytest.approx(
-        rho0[Action.WanderEp] - m.rho[Action.WanderEp])
+        rho0[Action.WanderEp] - m.rho[Action.WanderEp]
+    )
 
 
 def test_more_resources_raise_rho_sleep():
@@ -109,7 +116,10 @@ def test_reload_and_avoid_never_move_and_bounds_hold(sequence, count):
     p = _params(count=count, period_s=5.0, k_appetitive=0.3, k_sleep=0.3)
     m = AdaptiveMotivation(p)
     for n_e, n_ep in sequence:
-        m.observe(Percept(views={"E": ResourceView(count=n_e, seen=n_e > 0), "Ep": ResourceView(count=n_ep, seen=n_ep > 0)}), DT)
+        m.observe(
+            Percept(views={"E": ResourceView(count=n_e, seen=n_e > 0), "Ep": ResourceView(count=n_ep, seen=n_ep > 0)}),
+            DT,
+        )
         rho = m.rho
         np.testing.assert_array_equal(rho[FIXED], np.array(p.rho0)[FIXED])
         assert np.all((rho >= p.rho_min) & (rho <= p.rho_max))
@@ -121,7 +131,9 @@ def test_frozen_mode_never_moves_but_still_measures(sequence):
     p = _params(period_s=5.0)
     frozen, adaptive = AdaptiveMotivation(p, adaptive=False), AdaptiveMotivation(p)
     for n_e, n_ep in sequence:
-        percept = Percept(views={"E": ResourceView(count=n_e, seen=n_e > 0), "Ep": ResourceView(count=n_ep, seen=n_ep > 0)})
+        percept = Percept(
+            views={"E": ResourceView(count=n_e, seen=n_e > 0), "Ep": ResourceView(count=n_ep, seen=n_ep > 0)}
+        )
         frozen.observe(percept, DT)
         adaptive.observe(percept, DT)
         np.testing.assert_array_equal(frozen.rho, p.rho0)

@@ -54,10 +54,19 @@ def test_to_dict_round_trips():
     [
         ({"salience": {}}, r"unknown section 'salience'; allowed: \['saliences', 'motivation', 'arbitration'\]"),
         ({"saliences": {"weight": {}}}, r"saliences.weight: unknown key; allowed: weights, persistence"),
-        ({"saliences": {"weights": {"Nap": 0.5}}}, r"saliences.weights.Nap: unknown channel; allowed: WanderEp, ApproachEp"),
-        ({"saliences": {"weights": [0.5] * 7}}, r"saliences.weights: must be a mapping \{channel: number\} .* or a list of 8 numbers in that order, got a list"),
+        (
+            {"saliences": {"weights": {"Nap": 0.5}}},
+            r"saliences.weights.Nap: unknown channel; allowed: WanderEp, ApproachEp",
+        ),
+        (
+            {"saliences": {"weights": [0.5] * 7}},
+            r"saliences.weights: must be a mapping \{channel: number\} .* or a list of 8 numbers in that order, got a list",
+        ),
         ({"motivation": {"k_sleep": "high"}}, r"motivation.k_sleep: must be a number in \[0, 100\], got 'high'"),
-        ({"motivation": {"rho0": {"Sleep": float("nan")}}}, r"motivation.rho0.Sleep: must be a number in \(0, 1\), got nan"),
+        (
+            {"motivation": {"rho0": {"Sleep": float("nan")}}},
+            r"motivation.rho0.Sleep: must be a number in \(0, 1\), got nan",
+        ),
     ],
 )
 def test_bad_overrides_name_the_key_and_the_allowed_ones(overrides, message):

@@ -47,11 +47,25 @@ def test_wall_ahead_makes_avoid_obstacle_win():
 
 def test_the_salience_inputs_follow_the_documented_forms():
     p = SalienceParams.default().override(sleep_input="thresholded")  # the 2008 form; "product" in test_issue9_options
-    s = salience_inputs(Percept(E=0.4, Ep=0.5, views={"E": ResourceView(seen=True, on=False), "Ep": ResourceView(seen=False)}, sfl=1.2, sfr=3.0), p)
+    s = salience_inputs(
+        Percept(
+            E=0.4,
+            Ep=0.5,
+            views={"E": ResourceView(seen=True, on=False), "Ep": ResourceView(seen=False)},
+            sfl=1.2,
+            sfr=3.0,
+        ),
+        p,
+    )
     expected = {
-        Action.WanderEp: 0.5, Action.ApproachEp: 0.0, Action.ReloadEp: 0.0,
-        Action.WanderE: 0.0, Action.ApproachE: 0.5 * 0.6, Action.ReloadE: 0.0,
-        Action.AvoidObstacle: 0.3 / 3.0, Action.Sleep: 0.0,
+        Action.WanderEp: 0.5,
+        Action.ApproachEp: 0.0,
+        Action.ReloadEp: 0.0,
+        Action.WanderE: 0.0,
+        Action.ApproachE: 0.5 * 0.6,
+        Action.ReloadE: 0.0,
+        Action.AvoidObstacle: 0.3 / 3.0,
+        Action.Sleep: 0.0,
     }
     for action, value in expected.items():
         assert s[action] == pytest.approx(value), action.name

@@ -53,13 +53,25 @@ def test_g_formula_and_scalar_type():
     value = g(0.3, 0.7)
     assert isinstance(value, float)
     assert value == pytest.approx(1.0 - 0.7 ** math.tan(0.7 * math.pi / 2))
-    np.testing.assert_allclose(g(0.5, np.array([0.25, 0.5, 0.75])), [1 - 0.5 ** math.tan(math.pi / 8), 0.5, 1 - 0.5 ** math.tan(3 * math.pi / 8)])
+    np.testing.assert_allclose(
+        g(0.5, np.array([0.25, 0.5, 0.75])),
+        [1 - 0.5 ** math.tan(math.pi / 8), 0.5, 1 - 0.5 ** math.tan(3 * math.pi / 8)],
+    )
 
 
 @pytest.mark.parametrize(
     "s, rho, what",
-    [(-0.01, 0.5, "s"), (1.01, 0.5, "s"), (float("nan"), 0.5, "s"), (0.5, 0.0, "rho"), (0.5, 1.0, "rho"),
-     (0.5, -0.2, "rho"), (0.5, float("nan"), "rho"), (np.array([0.2, 1.5]), 0.5, "s"), (0.5, np.array([0.5, 1.0]), "rho")],
+    [
+        (-0.01, 0.5, "s"),
+        (1.01, 0.5, "s"),
+        (float("nan"), 0.5, "s"),
+        (0.5, 0.0, "rho"),
+        (0.5, 1.0, "rho"),
+        (0.5, -0.2, "rho"),
+        (0.5, float("nan"), "rho"),
+        (np.array([0.2, 1.5]), 0.5, "s"),
+        (0.5, np.array([0.5, 1.0]), "rho"),
+    ],
 )
 def test_g_rejects_values_outside_its_domain(s, rho, what):
     with pytest.raises(ValueError, match=f"g: {what}"):

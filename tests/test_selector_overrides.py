@@ -12,10 +12,10 @@ import pytest
 
 from robot.clocks import Clocks
 from robot.scenario import scenario_from_dict
-from scenarios.agent import build_selector, selector_overrides
-from scenarios.recorder import load_recording
-from scenarios.sweep import condition_settings
-from scenarios.trial import TrialConfig, run_trial
+from scenarios.cycle.agent import build_selector, selector_overrides
+from scenarios.cycle.trial import TrialConfig, run_trial
+from scenarios.procedures.sweep import condition_settings
+from scenarios.store.recorder import load_recording
 from selection.params_io import ParameterError
 from selection.registry import selector_settings
 
@@ -57,15 +57,18 @@ def test_the_fingerprint_follows_selectors_only_when_given():
     assert changed["scenario"]["selectors"] == {"cbg": {"gamma": 0.3}}
 
 
-@pytest.mark.parametrize("given, key, allowed", [
-    ({"cbg": {"gama": 1.0}}, "cbg.gama", "allowed: dt, gamma"),
-    ({"cbg": {"gamma": float("nan")}}, "cbg.gamma", "must be a number"),
-    ({"cbg": {"dt": 0.002}}, "cbg.dt", "body.clocks.cbg_dt"),
-    ({"gpr": {"config": "nope"}}, "gpr.config", "allowed: reference"),
-    ({"ite": {"sleep_above": 2}}, "ite.sleep_above", "in [0, 1]"),
-    ({"wta": {"threshold": True}}, "wta.threshold", "must be a number"),
-    ({"wta": 3}, "wta", "must be a mapping"),
-])
+@pytest.mark.parametrize(
+    "given, key, allowed",
+    [
+        ({"cbg": {"gama": 1.0}}, "cbg.gama", "allowed: dt, gamma"),
+        ({"cbg": {"gamma": float("nan")}}, "cbg.gamma", "must be a number"),
+        ({"cbg": {"dt": 0.002}}, "cbg.dt", "body.clocks.cbg_dt"),
+        ({"gpr": {"config": "nope"}}, "gpr.config", "allowed: reference"),
+        ({"ite": {"sleep_above": 2}}, "ite.sleep_above", "in [0, 1]"),
+        ({"wta": {"threshold": True}}, "wta.threshold", "must be a number"),
+        ({"wta": 3}, "wta", "must be a mapping"),
+    ],
+)
 def test_bad_selector_parameters_name_the_key_and_what_is_allowed(given, key, allowed):
     name = next(iter(given))
     with pytest.raises(ParameterError) as err:
@@ -76,13 +79,21 @@ def test_bad_selector_parameters_name_the_key_and_what_is_allowed(given, key, al
 def test_a_bad_selectors_key_is_one_line_exit_2_naming_the_file(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: bad\narena: {size: 15}\nresources: {random: {E: 1}}\nselectors: {cbg: {gama: 1}, zz: {}}\n")
-    run = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario", str(bad), "--duration", "5"],
-                         capture_output=True, text=True, cwd=REPO)
+    run = subprocess.run(
+        [sys.executable, "-m", "scenarios.survival", "--scenario", str(bad), "--duration", "5"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+    )
     assert run.returncode == 2 and run.stdout == ""
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and str(bad) in lines[0] and "selectors" in lines[0], run.stderr
     unknown = tmp_path / "unknown.yaml"
     unknown.write_text("name: u\narena: {size: 15}\nresources: {random: {E: 1}}\nselectors: {zz: {}}\n")
-    run = subprocess.run([sys.executable, "-m", "scenarios.survival", "--scenario", str(unknown), "--duration", "5"],
-                         capture_output=True, text=True, cwd=REPO)
+    run = subprocess.run(
+        [sys.executable, "-m", "scenarios.survival", "--scenario", str(unknown), "--duration", "5"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+    )
     assert run.returncode == 2 and "selectors: unknown selector 'zz'; allowed: cbg, gpr, ite, wta" in run.stderr

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from scenarios import sensitivity as sens
-from scenarios.protocols.study import variant_parameters
+from scenarios.procedures.study import variant_parameters
 from selection.parameters import resolve_parameter_set
 
 BASE = resolve_parameter_set("v0.2-table1")
@@ -14,8 +14,9 @@ BASE = resolve_parameter_set("v0.2-table1")
 
 def test_factor_changes_set_pairs_of_channels_and_round_integers():
     changes = sens.factor_changes({"rho0_approach": 0.7, "window_periods": 6.6667, "k_sleep": 0.2})
-    assert changes == {"motivation": {"rho0": {"ApproachE": 0.7, "ApproachEp": 0.7}, "window_periods": 7,
-                                      "k_sleep": 0.2}}
+    assert changes == {
+        "motivation": {"rho0": {"ApproachE": 0.7, "ApproachEp": 0.7}, "window_periods": 7, "k_sleep": 0.2}
+    }
 
 
 def test_every_morris_point_is_a_valid_parameter_set_and_moves_one_factor_per_step():
@@ -25,7 +26,7 @@ def test_every_morris_point_is_a_valid_parameter_set_and_moves_one_factor_per_st
     for changes in sens.morris_variants(points).values():
         variant_parameters(BASE, changes)  # raises if any point is out of bounds
     for t in range(2):
-        steps = np.diff(points[t * (k + 1):(t + 1) * (k + 1)], axis=0)
+        steps = np.diff(points[t * (k + 1) : (t + 1) * (k + 1)], axis=0)
         assert ((np.abs(steps) > 1e-12).sum(axis=1) == 1).all()  # one factor at a time
     lows = np.array([lo for _, lo, _, _ in sens.FACTORS.values()])
     highs = np.array([hi for _, _, hi, _ in sens.FACTORS.values()])
@@ -44,12 +45,23 @@ def test_oat_variants_change_one_option_to_each_other_value():
 
 
 def _row(sleep_na=0.1, sleep_a=0.25, c_na=0.0064, c_a=0.006, surv_na=10, surv_a=9, idle=0.05):
-    g = lambda survived, sleep, c: {"n": 10, "survived": survived, "sleep": sleep, "idle": idle, "c_ep": c,
-                                    "c_ep_survivors": c}
-    return {"4E1Ep_NA": g(surv_na, sleep_na, c_na), "4E1Ep_A": g(surv_a, sleep_a, c_a),
-            "1E1Ep_NA": g(8, 0.1, 0.006), "1E1Ep_A": g(7, 0.1, 0.006),
-            "1E4Ep_NA": g(9, 0.1, 0.006), "1E4Ep_A": g(9, 0.12, 0.006),
-            "verdicts": {"a": True, "b": False, "c": True, "d": None}}
+    g = lambda survived, sleep, c: {
+        "n": 10,
+        "survived": survived,
+        "sleep": sleep,
+        "idle": idle,
+        "c_ep": c,
+        "c_ep_survivors": c,
+    }
+    return {
+        "4E1Ep_NA": g(surv_na, sleep_na, c_na),
+        "4E1Ep_A": g(surv_a, sleep_a, c_a),
+        "1E1Ep_NA": g(8, 0.1, 0.006),
+        "1E1Ep_A": g(7, 0.1, 0.006),
+        "1E4Ep_NA": g(9, 0.1, 0.006),
+        "1E4Ep_A": g(9, 0.12, 0.006),
+        "verdicts": {"a": True, "b": False, "c": True, "d": None},
+    }
 
 
 def test_outcomes_of_a_row():
@@ -79,8 +91,12 @@ def test_morris_analysis_ranks_the_factor_that_drives_an_outcome_first():
     assert all(mu[f]["mu_star"] == pytest.approx(0.0) for f in names if f != "k_sleep")
     by_level = result["claims"]["k_sleep"]
     assert by_level["0.0"]["c"] == 0.0 and by_level["0.3"]["c"] == 1.0
-    text = sens.render(None, [], result, {"base": "b", "seeds": [1030, 1033], "calibrate_seeds": 4, "points": 40,
-                                          "trials": 960, "wall_s": 60.0})
+    text = sens.render(
+        None,
+        [],
+        result,
+        {"base": "b", "seeds": [1030, 1033], "calibrate_seeds": 4, "points": 40, "trials": 960, "wall_s": 60.0},
+    )
     assert "| k_sleep | 0–0.3 |" in text
 
 
@@ -92,7 +108,7 @@ def test_the_sensitivity_study_refuses_reported_seeds(tmp_path):
 
 
 def test_the_written_plan_is_a_study_plan_that_finds_the_same_base(tmp_path, monkeypatch):
-    from scenarios.protocols.study import check_plan, read_plan
+    from scenarios.procedures.study import check_plan, read_plan
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "mine.yaml").write_text("motivation: {rho0: {Sleep: 0.3}}\n")

@@ -14,9 +14,9 @@ from pathlib import Path
 import psutil
 import pytest
 
+from scenarios.store.lock import FolderLock
+from scenarios.store.results import read_records
 from tests.helpers import alive, default_signals
-from scenarios.lock import FolderLock
-from scenarios.results import read_records
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -24,10 +24,32 @@ REPO = Path(__file__).resolve().parents[1]
 def _start(out: Path) -> subprocess.Popen:
     """A sweep of 8 short trials on 2 workers, in a session of its own (so that a test can
     signal its whole process group, as a terminal's Ctrl-C does)."""
-    cmd = [sys.executable, "-m", "scenarios.experiment", "--conditions", "1E1Ep", "--seeds", "0-3",
-           "--duration", "20", "--workers", "2", "--out", str(out), "--quiet", "--no-report"]
-    return subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True, preexec_fn=default_signals)
+    cmd = [
+        sys.executable,
+        "-m",
+        "scenarios.experiment",
+        "--conditions",
+        "1E1Ep",
+        "--seeds",
+        "0-3",
+        "--duration",
+        "20",
+        "--workers",
+        "2",
+        "--out",
+        str(out),
+        "--quiet",
+        "--no-report",
+    ]
+    return subprocess.Popen(
+        cmd,
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        preexec_fn=default_signals,
+    )
 
 
 def _first_result(proc: subprocess.Popen, out: Path, timeout: float = 120) -> list[psutil.Process]:

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from scenarios.errors import InputError
-from scenarios.protocols.study import deep_merge, read_plan, variant_parameters
+from scenarios.core.errors import InputError
+from scenarios.procedures.study import deep_merge, read_plan, variant_parameters
 from selection import load_parameters
 from selection.parameters import resolve_parameter_set
 
@@ -38,34 +38,57 @@ def test_a_variant_is_the_base_with_its_changes_and_complete():
     assert params == legacy
 
 
-@pytest.mark.parametrize("data, message", [
-    ({"seeds": "1000-1001", "variants": {"x": {}}}, "missing key 'base'"),
-    ({"base": "v0.2-table1", "seeds": "1000-1001", "variants": {"x": {}}, "colour": 1}, "unknown key 'colour'"),
-    ({"base": "nope", "seeds": "1000-1001", "variants": {"x": {}}}, "base: parameters 'nope'"),
-    ({"base": "v0.2-table1", "seeds": "a-b", "variants": {"x": {}}}, "seeds"),
-    ({"base": "v0.2-table1", "seeds": "1", "variants": {}}, "variants: must map"),
-    ({"base": "v0.2-table1", "seeds": "1", "variants": {"x": {}}, "choice": ["y"]}, "choice: must list variant names"),
-    ({"base": "v0.2-table1", "seeds": "1", "variants": {"x": {}}, "conditions": ["9E9Ep"]}, "unknown condition"),
-])
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"seeds": "1000-1001", "variants": {"x": {}}}, "missing key 'base'"),
+        ({"base": "v0.2-table1", "seeds": "1000-1001", "variants": {"x": {}}, "colour": 1}, "unknown key 'colour'"),
+        ({"base": "nope", "seeds": "1000-1001", "variants": {"x": {}}}, "base: parameters 'nope'"),
+        ({"base": "v0.2-table1", "seeds": "a-b", "variants": {"x": {}}}, "seeds"),
+        ({"base": "v0.2-table1", "seeds": "1", "variants": {}}, "variants: must map"),
+        (
+            {"base": "v0.2-table1", "seeds": "1", "variants": {"x": {}}, "choice": ["y"]},
+            "choice: must list variant names",
+        ),
+        ({"base": "v0.2-table1", "seeds": "1", "variants": {"x": {}}, "conditions": ["9E9Ep"]}, "unknown condition"),
+    ],
+)
 def test_bad_plans_are_one_line_usage_errors(tmp_path, data, message):
     with pytest.raises(InputError, match=message):
         read_plan(_plan(tmp_path, **data))
 
 
 def test_a_variant_with_a_bad_parameter_is_refused_before_anything_runs(tmp_path):
-    plan = _plan(tmp_path, base="v0.2-table1", seeds="1000", duration_s=30,
-                 variants={"good": {}, "bad": {"motivation": {"law": "cubic"}}})
-    res = subprocess.run([sys.executable, "-m", "scenarios.study", str(plan), "--out", str(tmp_path / "out")],
-                         capture_output=True, text=True, cwd=REPO)
+    plan = _plan(
+        tmp_path,
+        base="v0.2-table1",
+        seeds="1000",
+        duration_s=30,
+        variants={"good": {}, "bad": {"motivation": {"law": "cubic"}}},
+    )
+    res = subprocess.run(
+        [sys.executable, "-m", "scenarios.study", str(plan), "--out", str(tmp_path / "out")],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+    )
     assert res.returncode == 2 and res.stderr.count("\n") == 1 and "motivation.law: must be one of" in res.stderr
     assert not (tmp_path / "out" / "good").exists()
 
 
 def test_a_tiny_study_runs_calibrates_each_variant_and_resumes(tmp_path):
-    plan = _plan(tmp_path, base="v0.2-table1", conditions=["1E1Ep"], seeds="1000", duration_s=30,
-                 calibrate_seeds=1,
-                 variants={"legacy": {}, "product": {"saliences": {"sleep_input": "product"},
-                                                     "motivation": {"rho0": {"Sleep": 0.3}}}})
+    plan = _plan(
+        tmp_path,
+        base="v0.2-table1",
+        conditions=["1E1Ep"],
+        seeds="1000",
+        duration_s=30,
+        calibrate_seeds=1,
+        variants={
+            "legacy": {},
+            "product": {"saliences": {"sleep_input": "product"}, "motivation": {"rho0": {"Sleep": 0.3}}},
+        },
+    )
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "scenarios.study", str(plan), "--out", str(out), "--quiet"]
     res = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO)
@@ -74,8 +97,9 @@ def test_a_tiny_study_runs_calibrates_each_variant_and_resumes(tmp_path):
     assert [r["variant"] for r in summary["rows"]] == ["legacy", "product"]
     for name in ("legacy", "product"):
         params = yaml.safe_load((out / name / "parameters.yaml").read_text())
-        assert params["motivation"]["a_ref_E"] == round(summary["rows"][[r["variant"] for r in summary["rows"]]
-                                                                        .index(name)]["calibration"]["a_ref_E"], 4)
+        assert params["motivation"]["a_ref_E"] == round(
+            summary["rows"][[r["variant"] for r in summary["rows"]].index(name)]["calibration"]["a_ref_E"], 4
+        )
         assert (out / name / "claims.md").exists() and (out / name / "manifest.json").exists()
     assert "| legacy |" in (out / "summary.md").read_text()
     again = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO)
@@ -85,20 +109,25 @@ def test_a_tiny_study_runs_calibrates_each_variant_and_resumes(tmp_path):
 
 # --- issue 18: the plan is checked whole before anything runs, and its messages name the right thing ----
 
-@pytest.mark.parametrize("seeds, expected", [([0, 1], [0, 1]), ([1000, "1003-1004"], [1000, 1003, 1004]),
-                                             (7, [7]), ("3,5", [3, 5])])
+
+@pytest.mark.parametrize(
+    "seeds, expected", [([0, 1], [0, 1]), ([1000, "1003-1004"], [1000, 1003, 1004]), (7, [7]), ("3,5", [3, 5])]
+)
 def test_seeds_as_a_yaml_list_a_number_or_a_string(tmp_path, seeds, expected):
     assert read_plan(_plan(tmp_path, base="v0.2-table1", seeds=seeds, variants={"x": {}}))["seeds"] == expected
 
 
-@pytest.mark.parametrize("data, message", [
-    ({"seeds": [0, True]}, r"seeds: True is not a seed"),
-    ({"seeds": [[0]]}, r"seeds: \[0\] is not a seed"),
-    ({"note": 5}, r"note: must be text"),
-    ({"conditions": "1E1Ep"}, r"conditions: must be a list of conditions"),
-    ({"conditions": ["1E1Ep", "1E1Ep"]}, r"conditions: '1E1Ep' is named twice"),
-    ({"variants": {"x": {"motivation": {"law": "cubic"}}}}, r"variants\.x: motivation\.law: must be one of"),
-])
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"seeds": [0, True]}, r"seeds: True is not a seed"),
+        ({"seeds": [[0]]}, r"seeds: \[0\] is not a seed"),
+        ({"note": 5}, r"note: must be text"),
+        ({"conditions": "1E1Ep"}, r"conditions: must be a list of conditions"),
+        ({"conditions": ["1E1Ep", "1E1Ep"]}, r"conditions: '1E1Ep' is named twice"),
+        ({"variants": {"x": {"motivation": {"law": "cubic"}}}}, r"variants\.x: motivation\.law: must be one of"),
+    ],
+)
 def test_every_key_is_checked_when_the_plan_is_read(tmp_path, data, message):
     plan = {"base": "v0.2-table1", "seeds": "1000", "variants": {"x": {}}, **data}
     with pytest.raises(InputError, match=message) as err:
@@ -116,22 +145,27 @@ def test_a_relative_base_is_the_plans_neighbour_not_the_working_folders(tmp_path
     plan = read_plan(_plan(folder, base="mine.yaml", seeds="1000", variants={"x": {}}))
     assert plan["base"].resolve() == (folder / "mine.yaml").resolve()
     (elsewhere / "mine.yaml").write_text("motivation: {rho0: {Sleep: 0.9}}\n")  # a decoy beside the caller
-    assert read_plan(_plan(folder, base="mine.yaml", seeds="1000", variants={"x": {}}))["base"].resolve() \
+    assert (
+        read_plan(_plan(folder, base="mine.yaml", seeds="1000", variants={"x": {}}))["base"].resolve()
         == (folder / "mine.yaml").resolve()
+    )
 
 
 def test_the_duration_is_the_conditions_own_unless_the_plan_sets_it(tmp_path):
     plan = read_plan(_plan(tmp_path, base="v0.2-table1", seeds="1000", variants={"x": {}}))
     assert plan["duration_s"] == 1800.0 and plan["selector"] == "cbg"
-    assert read_plan(_plan(tmp_path, base="v0.2-table1", seeds="1000", duration_s=30,
-                           variants={"x": {}}))["duration_s"] == 30.0
+    assert (
+        read_plan(_plan(tmp_path, base="v0.2-table1", seeds="1000", duration_s=30, variants={"x": {}}))["duration_s"]
+        == 30.0
+    )
 
 
 def test_a_bad_note_is_refused_before_any_variant_runs(tmp_path):
     from scenarios.study import main
 
-    plan = _plan(tmp_path, base="v0.2-table1", conditions=["1E1Ep"], seeds="1000", duration_s=2, note=5,
-                 variants={"x": {}})
+    plan = _plan(
+        tmp_path, base="v0.2-table1", conditions=["1E1Ep"], seeds="1000", duration_s=2, note=5, variants={"x": {}}
+    )
     with pytest.raises(InputError, match="note"):
         main([str(plan), "--out", str(tmp_path / "out"), "--quiet"])
     assert not (tmp_path / "out").exists()
@@ -168,8 +202,11 @@ def test_study_rows_come_only_from_the_plan_that_made_them(tmp_path):
     assert main([str(two), "--out", str(out), "--quiet", "--workers", "1", "--only", "c"]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert [r["variant"] for r in summary["rows"]] == ["c"]
-    with pytest.raises(InputError, match=r"S/a: holds the sweep of another plan \(seeds \[1000\] -> \[1001\]; "
-                                         r"duration_s 2.0 -> 3.0\)"):
+    with pytest.raises(
+        InputError,
+        match=r"S/a: holds the sweep of another plan \(seeds \[1000\] -> \[1001\]; "
+        r"duration_s 2.0 -> 3.0\)",
+    ):
         main([str(two), "--out", str(out), "--quiet", "--workers", "1", "--only", "b", "a"])
     assert json.loads((out / "b" / "row.json").read_text())["row"]["trials_run"] == 2  # b not rerun
     assert summary["left_out"] == ["a", "b"]

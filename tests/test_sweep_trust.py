@@ -12,23 +12,26 @@ from pathlib import Path
 
 import pytest
 
-from scenarios import report, sweep as sweep_module
-from scenarios.protocols import calibration, choice as choice_test, exposure
-from scenarios.cache import read_cached
+from scenarios.analysis import report
 from scenarios.cli import run
+from scenarios.core.errors import SettingsMismatch
 from scenarios.experiment import main as experiment_main
-from scenarios.lock import FolderBusy, FolderLock
-from scenarios.results import JsonlAppender, read_records, record_problem
-from scenarios.errors import SettingsMismatch
-from scenarios.sweep import make_plan, sweep
+from scenarios.procedures import calibration, exposure
+from scenarios.procedures import choice as choice_test
+from scenarios.procedures import sweep as sweep_module
+from scenarios.procedures.sweep import make_plan, sweep
+from scenarios.store.cache import read_cached
+from scenarios.store.lock import FolderBusy, FolderLock
+from scenarios.store.results import JsonlAppender, read_records, record_problem
 
 REPO = Path(__file__).resolve().parents[1]
 TINY = dict(conditions=["1E1Ep"], environments=2, duration=10.0)
 
 
 def cli(module, *args, timeout=300):
-    return subprocess.run([sys.executable, "-m", module, *map(str, args)], cwd=REPO, capture_output=True,
-                          text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", module, *map(str, args)], cwd=REPO, capture_output=True, text=True, timeout=timeout
+    )
 
 
 def one_line_error(res, *words, code=2):
@@ -55,12 +58,24 @@ def layouts(tmp_path, monkeypatch):
 
 # -- 1. a folder holds one experiment, exactly -----------------------------------------------------
 
+
 def test_a_rerun_with_another_duration_is_refused_naming_it_and_fresh_sets_the_old_aside(tmp_path):
     out = tmp_path / "d"
     assert sweep(out, workers=1, progress=False, **TINY)["ran"] == 4
     before = (out / "results.jsonl").read_bytes()
-    res = cli("scenarios.experiment", "--conditions", "1E1Ep", "--environments", 2, "--duration", 20,
-              "--out", out, "--quiet", "--no-report")
+    res = cli(
+        "scenarios.experiment",
+        "--conditions",
+        "1E1Ep",
+        "--environments",
+        2,
+        "--duration",
+        20,
+        "--out",
+        out,
+        "--quiet",
+        "--no-report",
+    )
     one_line_error(res, "duration_s 10.0 -> 20.0", "--fresh", "another --out")
     assert (out / "results.jsonl").read_bytes() == before  # nothing touched
     counts = sweep(out, workers=1, progress=False, fresh=True, **{**TINY, "duration": 5.0})
@@ -112,7 +127,9 @@ def test_changing_a_selection_parameter_refuses_the_folder_and_names_the_key(tmp
     sweep(out, workers=1, progress=False, **TINY)
     path = layouts / "1E1Ep.yaml"
     path.write_text(path.read_text() + "selection: {saliences: {weights: {Sleep: 0.6}}}\n")
-    with pytest.raises(SettingsMismatch, match=r"conditions\.1E1Ep\.selection\.saliences\.weights\.Sleep 0\.55 -> 0\.6"):
+    with pytest.raises(
+        SettingsMismatch, match=r"conditions\.1E1Ep\.selection\.saliences\.weights\.Sleep 0\.55 -> 0\.6"
+    ):
         sweep(out, workers=1, progress=False, **TINY)
 
 
@@ -122,8 +139,15 @@ def test_the_report_counts_only_planned_trials_once_and_skips_bad_lines(tmp_path
     lines = path.read_text().splitlines(keepends=True)
     foreign = json.loads(lines[0])
     foreign["fingerprint"] = "f" * 20  # a valid record of some other experiment
-    path.write_text(lines[0] + '{"condition": "1E1Ep"}\n' + "not json\n" + lines[0] + json.dumps(foreign) + "\n"
-                    + "".join(lines[1:]))
+    path.write_text(
+        lines[0]
+        + '{"condition": "1E1Ep"}\n'
+        + "not json\n"
+        + lines[0]
+        + json.dumps(foreign)
+        + "\n"
+        + "".join(lines[1:])
+    )
     capsys.readouterr()
     report.build_report(tmp_path)
     err = capsys.readouterr().err.strip().splitlines()
@@ -143,8 +167,19 @@ def test_report_of_a_corrupt_manifest_is_one_line(tmp_path):
 
 def test_a_folder_with_results_but_no_manifest_is_refused(tmp_path):
     (tmp_path / "results.jsonl").write_text('{"seed": 0}\n')
-    res = cli("scenarios.experiment", "--conditions", "1E1Ep", "--environments", 1, "--duration", 5,
-              "--out", tmp_path, "--quiet", "--no-report")
+    res = cli(
+        "scenarios.experiment",
+        "--conditions",
+        "1E1Ep",
+        "--environments",
+        1,
+        "--duration",
+        5,
+        "--out",
+        tmp_path,
+        "--quiet",
+        "--no-report",
+    )
     one_line_error(res, "no manifest.json", "scenarios.migrate")
     assert (tmp_path / "results.jsonl").read_text() == '{"seed": 0}\n'
 
@@ -162,10 +197,22 @@ def test_the_committed_table1_is_fully_reused_and_any_change_reuses_none():
 
 # -- 2. concurrency and faults --------------------------------------------------------------------
 
+
 def test_a_second_sweep_on_a_busy_folder_is_refused_naming_the_process(tmp_path):
     with FolderLock(tmp_path):
-        res = cli("scenarios.experiment", "--conditions", "1E1Ep", "--environments", 1, "--duration", 5,
-                  "--out", tmp_path, "--quiet", "--no-report")
+        res = cli(
+            "scenarios.experiment",
+            "--conditions",
+            "1E1Ep",
+            "--environments",
+            1,
+            "--duration",
+            5,
+            "--out",
+            tmp_path,
+            "--quiet",
+            "--no-report",
+        )
         one_line_error(res, f"in use by process {os.getpid()}", "--wait")
         with pytest.raises(FolderBusy):
             with FolderLock(tmp_path):
@@ -177,8 +224,7 @@ def test_wait_queues_behind_the_lock_holder(tmp_path):
     lock = FolderLock(tmp_path).__enter__()
     threading.Timer(1.0, lock.__exit__, (None, None, None)).start()
     t0 = time.monotonic()
-    counts = sweep(tmp_path, workers=1, progress=False, wait=True, conditions=["1E1Ep"], environments=1,
-                   duration=5.0)
+    counts = sweep(tmp_path, workers=1, progress=False, wait=True, conditions=["1E1Ep"], environments=1, duration=5.0)
     assert time.monotonic() - t0 >= 0.9 and counts["ran"] == 2
 
 
@@ -195,11 +241,28 @@ def test_a_full_disk_stops_the_sweep_keeping_every_finished_trial(tmp_path, monk
 
     monkeypatch.setattr(JsonlAppender, "append", failing)
     with pytest.raises(SystemExit) as stopped:  # through the command line's error handling
-        run(experiment_main, ["--conditions", "1E1Ep", "--environments", "2", "--duration", "5", "--out",
-                              str(tmp_path), "--workers", "1", "--quiet", "--no-report"])
+        run(
+            experiment_main,
+            [
+                "--conditions",
+                "1E1Ep",
+                "--environments",
+                "2",
+                "--duration",
+                "5",
+                "--out",
+                str(tmp_path),
+                "--workers",
+                "1",
+                "--quiet",
+                "--no-report",
+            ],
+        )
     code = stopped.value.code
     err = capsys.readouterr().err.strip().splitlines()
-    assert code == 1 and len(err) == 1 and "No space left on device" in err[0] and "1 finished trials are kept" in err[0]
+    assert (
+        code == 1 and len(err) == 1 and "No space left on device" in err[0] and "1 finished trials are kept" in err[0]
+    )
     assert len(read_records(tmp_path / "results.jsonl").records) == 1
     monkeypatch.setattr(JsonlAppender, "append", real)
     counts = sweep(tmp_path, workers=1, progress=False, conditions=["1E1Ep"], environments=2, duration=5.0)
@@ -207,7 +270,7 @@ def test_a_full_disk_stops_the_sweep_keeping_every_finished_trial(tmp_path, monk
 
 
 def test_workers_are_capped_at_the_trials_to_run(tmp_path, monkeypatch):
-    import scenarios.parallel as parallel
+    import scenarios.store.parallel as parallel
 
     made = []
     real = parallel.multiprocessing.Pool
@@ -242,6 +305,7 @@ def test_record_schema_names_the_problem():
 
 # -- caches: exposure rho, choice maps, calibration ----------------------------------------------
 
+
 def test_the_exposure_fingerprint_covers_the_condition_file(layouts):
     before = exposure.fingerprint("1E1Ep", 2, 10.0)
     path = layouts / "1E1Ep.yaml"
@@ -249,14 +313,20 @@ def test_the_exposure_fingerprint_covers_the_condition_file(layouts):
     assert exposure.fingerprint("1E1Ep", 2, 10.0) != before
 
 
-@pytest.mark.parametrize("content, warned", [
-    ('"just a string"', False),  # not ours: simply absent
-    ('{"fingerprint": "FP"}', True),  # ours, but no rho
-    ('{"fingerprint": "FP", "rho": {"WanderE": 0.5}}', True),  # missing channels
-    ('{"fingerprint": "FP", "rho": {"WanderEp": 0.85, "ApproachEp": 0.8, "ReloadEp": 0.9, "WanderE": 0.95, '
-     '"ApproachE": 0.8, "ReloadE": 0.9, "AvoidObstacle": 0.75, "Sleep": 0.5}}', True),  # 0.95 > rho_max
-    ("{torn", True),
-])
+@pytest.mark.parametrize(
+    "content, warned",
+    [
+        ('"just a string"', False),  # not ours: simply absent
+        ('{"fingerprint": "FP"}', True),  # ours, but no rho
+        ('{"fingerprint": "FP", "rho": {"WanderE": 0.5}}', True),  # missing channels
+        (
+            '{"fingerprint": "FP", "rho": {"WanderEp": 0.85, "ApproachEp": 0.8, "ReloadEp": 0.9, "WanderE": 0.95, '
+            '"ApproachE": 0.8, "ReloadE": 0.9, "AvoidObstacle": 0.75, "Sleep": 0.5}}',
+            True,
+        ),  # 0.95 > rho_max
+        ("{torn", True),
+    ],
+)
 def test_a_corrupt_exposure_cache_is_treated_as_absent(tmp_path, capsys, content, warned):
     path = tmp_path / "rho.json"
     path.write_text(content)
@@ -287,11 +357,20 @@ def test_the_calibration_fingerprint_ignores_only_its_own_outputs():
     assert calibration.fingerprint(2, 30.0) != calibration.fingerprint(2, 31.0)
 
 
-@pytest.mark.parametrize("key, value, read", [
-    ("a_ref_E", 0.7, False), ("k_appetitive", 0.3, False), ("rho_max_sleep", 0.8, False), ("law", "log", False),
-    ("window_periods", 3, False), ("start_at_reference", True, False),
-    ("period_s", 20.0, True), ("count", "frames", True), ("normalise", "waking_time", True),
-])
+@pytest.mark.parametrize(
+    "key, value, read",
+    [
+        ("a_ref_E", 0.7, False),
+        ("k_appetitive", 0.3, False),
+        ("rho_max_sleep", 0.8, False),
+        ("law", "log", False),
+        ("window_periods", 3, False),
+        ("start_at_reference", True, False),
+        ("period_s", 20.0, True),
+        ("count", "frames", True),
+        ("normalise", "waking_time", True),
+    ],
+)
 def test_the_calibration_fingerprint_follows_what_model_na_reads(tmp_path, key, value, read):
     changed = tmp_path / "p.yaml"
     changed.write_text(json.dumps({"motivation": {key: value}}))
@@ -320,24 +399,28 @@ def test_migrate_stamps_a_legacy_folder_only_when_every_record_checks_out(tmp_pa
     (tmp_path / "results.jsonl").write_text("".join(json.dumps(r) + "\n" for r in lines))
     res = cli("scenarios.migrate", tmp_path, "--conditions", "1E1Ep", "--environments", 2, "--duration", 10)
     assert res.returncode == 0, res.stderr
-    assert {r["fingerprint"] for r in read_records(tmp_path / "results.jsonl").records} == \
-        {json.loads(line)["fingerprint"] for line in stamped.splitlines()}
+    assert {r["fingerprint"] for r in read_records(tmp_path / "results.jsonl").records} == {
+        json.loads(line)["fingerprint"] for line in stamped.splitlines()
+    }
     counts = sweep(tmp_path, workers=1, progress=False, **TINY)
     assert counts["ran"] == 0 and counts["reused"] == 4
 
 
-@pytest.mark.parametrize("module, args, words", [
-    ("scenarios.experiment", ["--duration", "inf", "--out", "{tmp}/x"], "--duration"),
-    ("scenarios.experiment", ["--duration", "1e15", "--out", "{tmp}/x"], "at most 86400"),
-    ("scenarios.experiment", ["--environments", "1000000", "--out", "{tmp}/x"], "--environments"),
-    ("scenarios.experiment", ["--conditions", "1E1Ep", "1E1Ep", "--out", "{tmp}/x"], "named twice"),
-    ("scenarios.experiment", ["--out", "{tmp}/file/x"], "a file, not a folder"),
-    ("scenarios.exposure", ["1E1Ep", "--duration", "nan"], "--duration"),
-    ("scenarios.exposure", ["1E1Ep", "--seeds", "0"], "--seeds"),
-    ("scenarios.calibrate", ["--duration", "-5"], "--duration"),
-    ("scenarios.calibrate", ["--workers", "-1"], "--workers"),  # 0 is every core
-    ("scenarios.migrate", ["{tmp}", "--duration", "inf"], "--duration"),
-])
+@pytest.mark.parametrize(
+    "module, args, words",
+    [
+        ("scenarios.experiment", ["--duration", "inf", "--out", "{tmp}/x"], "--duration"),
+        ("scenarios.experiment", ["--duration", "1e15", "--out", "{tmp}/x"], "at most 86400"),
+        ("scenarios.experiment", ["--environments", "1000000", "--out", "{tmp}/x"], "--environments"),
+        ("scenarios.experiment", ["--conditions", "1E1Ep", "1E1Ep", "--out", "{tmp}/x"], "named twice"),
+        ("scenarios.experiment", ["--out", "{tmp}/file/x"], "a file, not a folder"),
+        ("scenarios.exposure", ["1E1Ep", "--duration", "nan"], "--duration"),
+        ("scenarios.exposure", ["1E1Ep", "--seeds", "0"], "--seeds"),
+        ("scenarios.calibrate", ["--duration", "-5"], "--duration"),
+        ("scenarios.calibrate", ["--workers", "-1"], "--workers"),  # 0 is every core
+        ("scenarios.migrate", ["{tmp}", "--duration", "inf"], "--duration"),
+    ],
+)
 def test_absurd_sweep_values_are_one_line_before_anything_runs(tmp_path, module, args, words):
     (tmp_path / "file").write_text("")
     res = cli(module, *[a.format(tmp=tmp_path) for a in args], timeout=60)

@@ -10,9 +10,9 @@ import pytest
 
 from robot.scenario import load_scenario, scenario_from_dict
 from scenarios import LAYOUTS
-from scenarios.recorder import load_recording
-from scenarios.results import EFFECT_NAMES, without_wall_fields
-from scenarios.trial import TrialConfig, run_trial
+from scenarios.cycle.trial import TrialConfig, run_trial
+from scenarios.store.recorder import load_recording
+from scenarios.store.results import EFFECT_NAMES, without_wall_fields
 from selection import ACTIONS
 
 REPO = Path(__file__).resolve().parents[1]
@@ -68,9 +68,14 @@ def test_without_reload_e_sleep_is_the_only_way_to_live_longer():
 
 def _dither_arena():
     """The robot faces an E resource from 0.55 m: it is on it, with Ep to convert."""
-    return scenario_from_dict({"name": "dither", "resources": {"placed": [{"type": "E", "position": [1.05, 0.0]}]},
-                               "robot": {"position": [0.0, 0.0], "yaw_deg": 0.0, "E": 0.6, "Ep": 1.0}},
-                              source="dither.yaml")
+    return scenario_from_dict(
+        {
+            "name": "dither",
+            "resources": {"placed": [{"type": "E", "position": [1.05, 0.0]}]},
+            "robot": {"position": [0.0, 0.0], "yaw_deg": 0.0, "E": 0.6, "Ep": 1.0},
+        },
+        source="dither.yaml",
+    )
 
 
 def _short_reload_bouts(selector, tmp_path):
@@ -96,7 +101,9 @@ def test_the_2008_rule_dithers_at_the_e_resource_and_the_cbg_does_not(tmp_path):
 
 @pytest.mark.parametrize("selector", ["gpr", "wta", "ite"])
 def test_every_selector_runs_a_trial(selector):
-    r = run_trial(TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), seed=0, selector=selector, duration_s=30)).to_record()
+    r = run_trial(
+        TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), seed=0, selector=selector, duration_s=30)
+    ).to_record()
     assert r["selector"] == selector and r["cycles"] == 300
 
 
@@ -105,19 +112,41 @@ def run_cli(*args):
 
 
 def test_survival_cli_json(tmp_path):
-    res = run_cli("scenarios.survival", "--scenario", str(LAYOUTS / "4E1Ep.yaml"), "--seed", "3",
-                  "--duration", "20", "--adaptive", "--json", "--record", str(tmp_path / "t.npz"),
-                  "--frames", str(tmp_path / "frames"), "--frame-every", "50", "--figure", str(tmp_path / "t.png"))
+    res = run_cli(
+        "scenarios.survival",
+        "--scenario",
+        str(LAYOUTS / "4E1Ep.yaml"),
+        "--seed",
+        "3",
+        "--duration",
+        "20",
+        "--adaptive",
+        "--json",
+        "--record",
+        str(tmp_path / "t.npz"),
+        "--frames",
+        str(tmp_path / "frames"),
+        "--frame-every",
+        "50",
+        "--figure",
+        str(tmp_path / "t.png"),
+    )
     assert res.returncode == 0, res.stderr
     out = json.loads(res.stdout)
-    for key in ("survived", "survival_time_s", "ep_consumption_rate", "action_share", "seed", "adaptive",
-                "scenario"):
+    for key in ("survived", "survival_time_s", "ep_consumption_rate", "action_share", "seed", "adaptive", "scenario"):
         assert key in out
     assert out["seed"] == 3 and out["adaptive"] is True and out["scenario"] == "4E1Ep"
     assert (tmp_path / "t.npz").exists() and (tmp_path / "t.png").stat().st_size > 10_000
     assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == [
-        "camera_00000.png", "camera_00001.png", "camera_00002.png", "camera_00003.png",
-        "overhead_00000.png", "overhead_00001.png", "overhead_00002.png", "overhead_00003.png"]
+        "camera_00000.png",
+        "camera_00001.png",
+        "camera_00002.png",
+        "camera_00003.png",
+        "overhead_00000.png",
+        "overhead_00001.png",
+        "overhead_00002.png",
+        "overhead_00003.png",
+    ]
 
 
 def test_choice_test_cli_json():
@@ -128,19 +157,27 @@ def test_choice_test_cli_json():
     assert out["chosen"] == "none" or 0 < out["time_s"] < 60
 
 
-@pytest.mark.parametrize("args, words", [
-    (["scenarios.survival", "--scenario", "nope.yaml"], "nope.yaml: no such file"),
-    (["scenarios.survival", "--scenario", "scenarios/layouts/1E1Ep.yaml", "--selector", "x"], "--selector: unknown selector 'x'; allowed: cbg, gpr, ite, wta"),
-    (["scenarios.survival", "--scenario", "scenarios/layouts/1E1Ep.yaml", "--duration", "-5"], "--duration"),
-    (["scenarios.survival", "--scenario", "scenarios/layouts/1E1Ep.yaml", "--disable", "Dance"], "unknown action"),
-    (["scenarios.survival", "--scenario", "scenarios/layouts/1E1Ep.yaml", "--record", "/no/such/dir/t.npz"],
-     "does not exist"),
-    (["scenarios.choice_test", "--E", "1.5", "--Ep", "0.2"], "--E: must be a number in [0, 1]"),
-    (["scenarios.choice_test", "--E", "0.5"], "--Ep: required"),
-    (["scenarios.choice_test", "--E", "0.5", "--Ep", "0.5", "--exposure", "9E9Ep"], "unknown condition"),
-    (["scenarios.choice_test", "--E", "0.5", "--Ep", "0.5", "--rho", "nope.json"], "nope.json: no such file"),
-    (["scenarios.choice_test", "--grid", "--step", "0.3"], "--step"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["scenarios.survival", "--scenario", "nope.yaml"], "nope.yaml: no such file"),
+        (
+            ["scenarios.survival", "--scenario", "scenarios/layouts/1E1Ep.yaml", "--selector", "x"],
+            "--selector: unknown selector 'x'; allowed: cbg, gpr, ite, wta",
+        ),
+        (["scenarios.survival", "--scenario", "scenarios/layouts/1E1Ep.yaml", "--duration", "-5"], "--duration"),
+        (["scenarios.survival", "--scenario", "scenarios/layouts/1E1Ep.yaml", "--disable", "Dance"], "unknown action"),
+        (
+            ["scenarios.survival", "--scenario", "scenarios/layouts/1E1Ep.yaml", "--record", "/no/such/dir/t.npz"],
+            "does not exist",
+        ),
+        (["scenarios.choice_test", "--E", "1.5", "--Ep", "0.2"], "--E: must be a number in [0, 1]"),
+        (["scenarios.choice_test", "--E", "0.5"], "--Ep: required"),
+        (["scenarios.choice_test", "--E", "0.5", "--Ep", "0.5", "--exposure", "9E9Ep"], "unknown condition"),
+        (["scenarios.choice_test", "--E", "0.5", "--Ep", "0.5", "--rho", "nope.json"], "nope.json: no such file"),
+        (["scenarios.choice_test", "--grid", "--step", "0.3"], "--step"),
+    ],
+)
 def test_bad_arguments_are_one_line_and_exit_2(args, words):
     res = run_cli(*args)
     assert res.returncode == 2, res.stderr
@@ -159,11 +196,14 @@ def test_bad_rho_file_names_the_file_and_the_key(tmp_path):
 def test_a_bad_selection_override_in_a_scenario_is_one_line_and_exit_2(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: b\nresources: {random: {E: 1, Ep: 1}}\nselection: {saliences: {weights: {Dance: 1}}}\n")
-    res = run_cli("scenarios.survival", "--scenario", str(bad), "--duration", "5", "--record",
-                  str(tmp_path / "t.npz"))
+    res = run_cli("scenarios.survival", "--scenario", str(bad), "--duration", "5", "--record", str(tmp_path / "t.npz"))
     assert res.returncode == 2, res.stderr
     line = res.stderr.strip()
-    assert "\n" not in line and line.startswith(f"error: {bad}: selection: ") and "saliences.weights.Dance: unknown channel" in line
+    assert (
+        "\n" not in line
+        and line.startswith(f"error: {bad}: selection: ")
+        and "saliences.weights.Dance: unknown channel" in line
+    )
     assert "allowed" in line and not (tmp_path / "t.npz").exists()
 
 
@@ -183,7 +223,7 @@ def test_a_scenario_can_pick_the_selector_and_a_flag_overrides_it(tmp_path):
 def test_a_committed_record_reads_as_a_typed_record_and_back():
     import json
 
-    from scenarios.results import TrialRecord, record_problem
+    from scenarios.store.results import TrialRecord, record_problem
 
     line = (Path(__file__).resolve().parents[1] / "results" / "table1" / "results.jsonl").read_text().splitlines()[0]
     record = json.loads(line)

@@ -1,5 +1,5 @@
 """`python -m scenarios.verify`: committed trials rerun on the machine at hand, compared field by
-field, and where two runs part read from their traces (`scenarios.trace`)."""
+field, and where two runs part read from their traces (`scenarios.store.trace`)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import sys
 import numpy as np
 import pytest
 
-from scenarios.trace import WINDOW, first_difference, trace_of
+from scenarios.store.trace import WINDOW, first_difference, trace_of
 from tests import golden
 
 ROOT = golden.ROOT
@@ -24,8 +24,19 @@ def _run(*args, cwd=ROOT):
 @pytest.fixture(scope="module")
 def folder(tmp_path_factory):
     out = tmp_path_factory.mktemp("verify") / "sweep"
-    done = _run("scenarios.experiment", "--conditions", "1E1Ep", "4E1Ep", "--seeds", "3", "--duration", "12",
-                "--out", str(out), "--quiet")
+    done = _run(
+        "scenarios.experiment",
+        "--conditions",
+        "1E1Ep",
+        "4E1Ep",
+        "--seeds",
+        "3",
+        "--duration",
+        "12",
+        "--out",
+        str(out),
+        "--quiet",
+    )
     assert done.returncode == 0, done.stderr
     return out
 
@@ -66,11 +77,14 @@ def test_a_changed_record_is_named_with_the_window_and_signals_where_it_parts(fo
     assert out[-1] == "1 of 2 identical"
 
 
-@pytest.mark.parametrize("args,message", [
-    (["--trials", "4E1Ep:3"], "is not CONDITION:SEED:MODEL"),
-    (["--trials", "4E1Ep:99:A"], "no trial 4E1Ep:99:A"),
-    (["--sample", "0"], "--sample"),
-])
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["--trials", "4E1Ep:3"], "is not CONDITION:SEED:MODEL"),
+        (["--trials", "4E1Ep:99:A"], "no trial 4E1Ep:99:A"),
+        (["--sample", "0"], "--sample"),
+    ],
+)
 def test_bad_flags_get_one_line_and_exit_2(folder, args, message):
     done = _run("scenarios.verify", str(folder), *args)
     assert done.returncode == 2 and message in done.stderr and len(done.stderr.strip().splitlines()) == 1
@@ -105,10 +119,21 @@ def test_two_committed_table1_trials_are_reproduced_bit_for_bit():
 
 def _arrays(n, seed=0):
     rng = np.random.default_rng(seed)
-    return {"time_s": np.arange(n) * 0.1, "pose": rng.normal(size=(n, 3)), "E": rng.random(n), "Ep": rng.random(n),
-            "saliences": rng.random((n, 8)), "gpi": rng.random((n, 8)), "efficiencies": rng.random((n, 8)),
-            "active": rng.random((n, 8)) > 0.5, "effect": rng.integers(-1, 8, n).astype(np.int8),
-            "command": rng.normal(size=(n, 2)), "a_E": rng.random(n), "a_Ep": rng.random(n), "rho": rng.random((n, 8))}
+    return {
+        "time_s": np.arange(n) * 0.1,
+        "pose": rng.normal(size=(n, 3)),
+        "E": rng.random(n),
+        "Ep": rng.random(n),
+        "saliences": rng.random((n, 8)),
+        "gpi": rng.random((n, 8)),
+        "efficiencies": rng.random((n, 8)),
+        "active": rng.random((n, 8)) > 0.5,
+        "effect": rng.integers(-1, 8, n).astype(np.int8),
+        "command": rng.normal(size=(n, 2)),
+        "a_E": rng.random(n),
+        "a_Ep": rng.random(n),
+        "rho": rng.random((n, 8)),
+    }
 
 
 @pytest.mark.parametrize("cycle", [0, 49, 50, 777, 1234])
@@ -116,7 +141,7 @@ def test_a_trace_finds_the_window_of_the_first_differing_cycle(cycle):
     a = _arrays(1300)
     b = {k: v.copy() for k, v in a.items()}
     b["saliences"][cycle, 3] = np.nextafter(b["saliences"][cycle, 3], 2.0)  # one bit
-    b["pose"][cycle + 1:, 0] += 1.0  # and what follows from it
+    b["pose"][cycle + 1 :, 0] += 1.0  # and what follows from it
     diff = first_difference(trace_of(b), trace_of(a))
     start = cycle // WINDOW * WINDOW
     assert (diff.cycle, diff.until) == (start, start + WINDOW - 1)

@@ -1,5 +1,5 @@
-"""Trial videos (scenarios.video): frame count and size read back, the GIF fallback, the overhead
-view's arena, and the --video flags of scenarios.figures and scenarios.survival."""
+"""Trial videos (scenarios.analysis.video): frame count and size read back, the GIF fallback, the overhead
+view's arena, and the --video flags of scenarios.analysis.figures and scenarios.survival."""
 
 from __future__ import annotations
 
@@ -14,12 +14,14 @@ import pytest
 
 iio = pytest.importorskip("imageio.v3")
 
-from tests.helpers import alive, default_signals
-from scenarios import figures, survival, video  # noqa: E402
-from scenarios.cli import OUTPUT_ERROR, USAGE_ERROR, run  # noqa: E402
-from scenarios.recorder import load_recording  # noqa: E402
-from scenarios.trial import TrialConfig, run_trial  # noqa: E402
 from robot.scenario import load_scenario  # noqa: E402
+from scenarios import figures as figures_cli  # noqa: E402 (the command lines)
+from scenarios import survival  # noqa: E402
+from scenarios.analysis import video  # noqa: E402
+from scenarios.cli import OUTPUT_ERROR, USAGE_ERROR, run  # noqa: E402
+from scenarios.cycle.trial import TrialConfig, run_trial  # noqa: E402
+from scenarios.store.recorder import load_recording  # noqa: E402
+from tests.helpers import alive, default_signals  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 LAYOUT = REPO / "scenarios" / "layouts" / "1E1Ep.yaml"
@@ -112,47 +114,59 @@ def test_the_arena_comes_from_the_scenario_file_else_from_the_path(recording, tm
     elsewhere = dict(rec, meta=dict(rec["meta"], scenario_file="../somewhere/scenarios/layouts/girard2008.yaml"))
     assert video.arena_of(elsewhere)["half"] == 5.0  # a shipped layout found by name (a 10 m arena)
     walled = tmp_path / "walled.yaml"
-    walled.write_text("name: walled\narena: {size: 8.0}\nobstacles:\n  - {position: [1.0, 2.0], size: [1.0, 0.5], "
-                      "yaw_deg: 30}\nresources:\n  placed:\n    - {type: E, position: [-2, -2]}\n"
-                      "robot: {position: [2, -2], yaw_deg: 0}\n")
+    walled.write_text(
+        "name: walled\narena: {size: 8.0}\nobstacles:\n  - {position: [1.0, 2.0], size: [1.0, 0.5], "
+        "yaw_deg: 30}\nresources:\n  placed:\n    - {type: E, position: [-2, -2]}\n"
+        "robot: {position: [2, -2], yaw_deg: 0}\n"
+    )
     with_obstacle = dict(rec, meta=dict(rec["meta"], scenario_file=str(walled)))
     assert video.arena_of(with_obstacle)["half"] == 4.0
     assert video.arena_of(with_obstacle)["obstacles"] == [((1.0, 2.0), (1.0, 0.5), 30.0)]
 
 
 def test_figures_writes_the_video_of_a_recording(recording, tmp_path, capsys):
-    code, out, err = call(figures.main, [str(recording), "--video", str(tmp_path / "v.mp4"), "--speed", "20",
-                                         "--fps", "4"], capsys)
+    code, out, err = call(
+        figures_cli.main, [str(recording), "--video", str(tmp_path / "v.mp4"), "--speed", "20", "--fps", "4"], capsys
+    )
     assert code == 0 and out.strip() == str(tmp_path / "v.mp4")
     assert iio.imread(tmp_path / "v.mp4").shape[0] == 4
-    code, out, err = call(figures.main, [str(recording), "--out", str(tmp_path / "t.png"), "--video",
-                                         str(tmp_path / "w.gif"), "--fps", "2"], capsys)
+    code, out, err = call(
+        figures_cli.main,
+        [str(recording), "--out", str(tmp_path / "t.png"), "--video", str(tmp_path / "w.gif"), "--fps", "2"],
+        capsys,
+    )
     assert code == 0 and files(tmp_path) == ["t.png", "v.mp4", "w.gif"]
 
 
-@pytest.mark.parametrize("argv, needle", [
-    ([], "give --out PNG, --video MP4 or both"),
-    (["--video", "{tmp}/v.avi"], "--video: "),
-    (["--video", "{tmp}/v"], "a video must end in .mp4 or .gif"),
-    (["--video", "{tmp}/v.mp4", "--speed", "0"], "--speed: must be a number > 0"),
-    (["--video", "{tmp}/v.mp4", "--speed", "inf"], "--speed: must be a number > 0"),
-    (["--video", "{tmp}/v.mp4", "--fps", "0"], "--fps: must be an integer in [1, 60]"),
-    (["--video", "{tmp}/v.mp4", "--fps", "61"], "--fps: must be an integer in [1, 60]"),
-    (["--video", "{tmp}/no/v.mp4"], "--video"),
-])
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        ([], "give --out PNG, --video MP4 or both"),
+        (["--video", "{tmp}/v.avi"], "--video: "),
+        (["--video", "{tmp}/v"], "a video must end in .mp4 or .gif"),
+        (["--video", "{tmp}/v.mp4", "--speed", "0"], "--speed: must be a number > 0"),
+        (["--video", "{tmp}/v.mp4", "--speed", "inf"], "--speed: must be a number > 0"),
+        (["--video", "{tmp}/v.mp4", "--fps", "0"], "--fps: must be an integer in [1, 60]"),
+        (["--video", "{tmp}/v.mp4", "--fps", "61"], "--fps: must be an integer in [1, 60]"),
+        (["--video", "{tmp}/no/v.mp4"], "--video"),
+    ],
+)
 def test_figures_refuses_bad_video_flags_in_one_line(recording, tmp_path, capsys, argv, needle):
     argv = [a.format(tmp=tmp_path) for a in argv]
-    code, out, err = call(figures.main, [str(recording), *argv], capsys)
+    code, out, err = call(figures_cli.main, [str(recording), *argv], capsys)
     assert code == USAGE_ERROR and needle in one_error_line(err) and out == ""
     assert files(tmp_path) == []
 
 
-@pytest.mark.parametrize("argv, needle", [
-    (["--video", "{tmp}/v.webm"], "--video: "),
-    (["--video", "{tmp}/v.mp4", "--speed", "-1"], "--speed"),
-    (["--video", "{tmp}/v.mp4", "--fps", "100"], "--fps"),
-    (["--video", "{tmp}/missing/v.mp4"], "--video"),
-])
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["--video", "{tmp}/v.webm"], "--video: "),
+        (["--video", "{tmp}/v.mp4", "--speed", "-1"], "--speed"),
+        (["--video", "{tmp}/v.mp4", "--fps", "100"], "--fps"),
+        (["--video", "{tmp}/missing/v.mp4"], "--video"),
+    ],
+)
 def test_survival_refuses_bad_video_flags_before_simulating(tmp_path, capsys, monkeypatch, argv, needle):
     def refuse(*args, **kwargs):
         raise AssertionError("a trial ran although an argument was bad")
@@ -165,8 +179,11 @@ def test_survival_refuses_bad_video_flags_before_simulating(tmp_path, capsys, mo
 
 
 def test_survival_writes_a_video_without_a_record_and_keeps_json_clean(tmp_path, capsys):
-    code, out, err = call(survival.main, ["--scenario", str(LAYOUT), "--duration", "5", "--json",
-                                          "--video", str(tmp_path / "trial.mp4")], capsys)
+    code, out, err = call(
+        survival.main,
+        ["--scenario", str(LAYOUT), "--duration", "5", "--json", "--video", str(tmp_path / "trial.mp4")],
+        capsys,
+    )
     assert code == 0 and json.loads(out)["cycles"] == 50
     assert files(tmp_path) == ["trial.mp4"]  # the recording went to a temporary folder
     assert iio.imread(tmp_path / "trial.mp4").shape[0] == video.frame_count(4.9) == 3  # 0, 2, 4 s
@@ -182,8 +199,9 @@ def test_survival_reports_a_video_it_cannot_write_at_the_end(tmp_path, capsys, m
         return real(cfg)
 
     monkeypatch.setattr(survival, "run_trial", folder_removed_during_the_run)
-    code, out, err = call(survival.main, ["--scenario", str(LAYOUT), "--duration", "2",
-                                          "--video", str(out_dir / "trial.mp4")], capsys)
+    code, out, err = call(
+        survival.main, ["--scenario", str(LAYOUT), "--duration", "2", "--video", str(out_dir / "trial.mp4")], capsys
+    )
     assert code == OUTPUT_ERROR and "cannot write the video" in one_error_line(err)
     assert "survived at 2.0 s" in out and files(tmp_path) == []
 
@@ -210,22 +228,34 @@ def test_the_camera_strip_holds_the_image_scaled_to_its_height_and_centred():
     camera[:, :40] = (255, 0, 0)  # left half red, right half black
     out = video.with_camera_strip(frame, camera)
     assert out.shape == (video.FRAME_SIZE[1] + video.CAMERA_STRIP_HEIGHT, video.FRAME_SIZE[0], 3)
-    strip = out[video.FRAME_SIZE[1]:]
+    strip = out[video.FRAME_SIZE[1] :]
     left = (video.FRAME_SIZE[0] - 640) // 2  # 80 x 16 scaled to 128 px high: 640 wide
-    assert (strip[5:-5, left + 1:left + 319] == (255, 0, 0)).all() and (strip[5:-5, left + 321:left + 639] == 0).all()
-    assert (strip[:, : left - 1] == 255).all() and (strip[:, left + 641:] == 255).all()
-    assert (video.with_camera_strip(frame, None)[video.FRAME_SIZE[1]:] == 255).all()
+    assert (strip[5:-5, left + 1 : left + 319] == (255, 0, 0)).all() and (
+        strip[5:-5, left + 321 : left + 639] == 0
+    ).all()
+    assert (strip[:, : left - 1] == 255).all() and (strip[:, left + 641 :] == 255).all()
+    assert (video.with_camera_strip(frame, None)[video.FRAME_SIZE[1] :] == 255).all()
 
 
 def test_survival_camera_strip_puts_the_robots_view_under_each_frame(tmp_path, capsys):
-    code, out, err = call(survival.main, ["--scenario", str(REPO / "scenarios" / "layouts" / "choice.yaml"),
-                                          "--duration", "5", "--video", str(tmp_path / "trial.mp4"),
-                                          "--camera-strip"], capsys)
+    code, out, err = call(
+        survival.main,
+        [
+            "--scenario",
+            str(REPO / "scenarios" / "layouts" / "choice.yaml"),
+            "--duration",
+            "5",
+            "--video",
+            str(tmp_path / "trial.mp4"),
+            "--camera-strip",
+        ],
+        capsys,
+    )
     assert code == 0 and files(tmp_path) == ["trial.mp4"]  # the camera frames went to a temporary folder
     frames = iio.imread(tmp_path / "trial.mp4")
     width, height = video.FRAME_SIZE
     assert frames.shape == (video.frame_count(4.9), height + video.CAMERA_STRIP_HEIGHT, width, 3)
-    strip = frames[0, height + 4:-4, (width - 640) // 2 + 4:(width + 640) // 2 - 4].astype(int)
+    strip = frames[0, height + 4 : -4, (width - 640) // 2 + 4 : (width + 640) // 2 - 4].astype(int)
     assert (np.abs(strip - 255).sum(axis=2) > 150).any()  # the choice arena's resources are in view at the start
 
 
@@ -233,8 +263,12 @@ def test_render_writes_a_trials_video_from_a_shipped_name(tmp_path):
     import imageio.v3 as iio
 
     out = tmp_path / "r.mp4"
-    run = subprocess.run([sys.executable, "-m", "scenarios.render", "4E1Ep", "--seed", "3", "--video", str(out),
-                          "--duration", "20"], capture_output=True, text=True, cwd=REPO)
+    run = subprocess.run(
+        [sys.executable, "-m", "scenarios.render", "4E1Ep", "--seed", "3", "--video", str(out), "--duration", "20"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+    )
     assert run.returncode == 0, run.stderr
     assert iio.imread(out).shape == (10, 544, 960, 3)  # 20 s at 10x and 5 fps: frames at 0, 2, ..., 18 s
     run = subprocess.run([sys.executable, "-m", "scenarios.render", "4E1Ep"], capture_output=True, text=True, cwd=REPO)
@@ -242,6 +276,7 @@ def test_render_writes_a_trials_video_from_a_shipped_name(tmp_path):
 
 
 # -- an interrupted or failed video leaves nothing behind ------------------------------------------
+
 
 def _hidden(folder: Path) -> list[str]:
     return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
@@ -260,10 +295,26 @@ def test_a_signal_during_a_video_leaves_no_temporary_file_and_no_encoder(recordi
 
     folder = tmp_path / "v"
     folder.mkdir()
-    proc = subprocess.Popen([sys.executable, "-m", "scenarios.figures", str(recording), "--video",
-                             str(folder / "v.mp4"), "--speed", "0.1", "--fps", "60"], cwd=REPO,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True,
-                            preexec_fn=default_signals)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "scenarios.figures",
+            str(recording),
+            "--video",
+            str(folder / "v.mp4"),
+            "--speed",
+            "0.1",
+            "--fps",
+            "60",
+        ],
+        cwd=REPO,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        preexec_fn=default_signals,
+    )
     try:
         deadline = time.monotonic() + 120
         while not (encoders := psutil.Process(proc.pid).children(recursive=True)):  # ffmpeg has started
@@ -306,3 +357,10 @@ def test_a_video_that_fails_or_is_interrupted_midway_leaves_nothing(recording, t
     assert files(tmp_path) == []
     left = [p for p in psutil.Process().children() if p not in before]
     assert alive(left) == [], [(p.status(), p.ppid(), p.cmdline()[-3:]) for p in left]
+
+
+def test_the_longest_video_speed_is_the_longest_trial():
+    from robot.scenario import MAX_DURATION_S
+    from scenarios import MAX_SPEED
+
+    assert MAX_SPEED == MAX_DURATION_S
