@@ -16,6 +16,10 @@ theme:
     - content.code.copy
 plugins:
   - search
+  - mkdocs-jupyter:
+      include: ["tutorial.py"]
+      execute: false
+      include_source: true
   - mkdocstrings:
       default_handler: python
       handlers:
@@ -39,6 +43,7 @@ markdown_extensions:
 nav:
   - Home: index.md
   - Architecture: architecture.md
+  - Tutorial (notebook): tutorial.py
   - Guides:
       - Running the model: guides/running.md
       - Two bodies: guides/bodies.md

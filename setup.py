@@ -62,12 +62,20 @@ setup(
             "mkdocs-material>=9.5",
             "mkdocstrings-python>=1.10",
             "ruff>=0.6",
+            "jupytext>=1.16",
+            "nbclient>=0.10",
+            "ipykernel>=6.29",
+            "mkdocs-jupyter>=0.24",
         ],
         "distributed": ["dask[distributed]>=2024.1"],
         "sensitivity": ["SALib>=1.4"],  # python -m scenarios.sensitivity (Morris screening)
         "gym": ["gymnasium>=0.29"],  # scenarios.cycle.gym_env: the survival task as a Gymnasium environment
         "video": ["imageio>=2.30", "imageio-ffmpeg>=0.4"],  # --video (MP4; GIF needs only imageio)
         "fit": ["optuna>=4.0"],  # python -m scenarios.fit (Optuna's TPE, SQLite storage)
-        "docs": ["mkdocs-material>=9.5", "mkdocstrings-python>=1.10"],  # mkdocs build: the manual in docs/
+        "docs": [
+            "mkdocs-material>=9.5",
+            "mkdocstrings-python>=1.10",
+            "mkdocs-jupyter>=0.24",
+        ],  # mkdocs build: the manual in docs/
     },
 )
