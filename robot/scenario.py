@@ -38,8 +38,6 @@ from typing import Any
 import numpy as np
 import yaml
 
-from behaviours.params import BehaviourParams
-
 from . import strict_yaml
 from .body_params import BodyParams
 from .errors import ScenarioError, quote
@@ -145,12 +143,14 @@ class Scenario:
     metabolism: MetabolismParams = MetabolismParams()
     selection: Mapping[str, Any] = field(default_factory=dict)  # overrides, checked by selection
     body: BodyParams = BodyParams()  # the file's ``body:`` over the defaults
-    behaviour: BehaviourParams = BehaviourParams()  # the file's ``behaviour:`` over the defaults
+    #: The file's ``behaviour:`` mapping, as given: the behaviours' speeds and gains, read by the mind's side
+    #: (`scenarios.core.parameter_sets.behaviour_of`), as ``selection:`` is by the selection's.
+    behaviour: Mapping[str, Any] = field(default_factory=dict)
     selector: str | None = None  # a selector name (selection.SELECTORS), checked by the loop
     channels: Any = None  # a channel table (rows, or a table file's path), checked by selection.channels
     selectors: Mapping[str, Any] | None = None  # per selector, its parameters; checked by selection.registry
     source: str = "<scenario>"
-    #: The file's own ``body:`` and ``behaviour:`` keys, as given (`under_settings` lays them over a parameter set's).
+    #: The file's own ``body:`` keys, as given (`under_settings` lays them over a parameter set's).
     given: Mapping[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     # -- resolution -------------------------------------------------------------------------
@@ -365,17 +365,18 @@ def with_drive(scenario: Scenario, model: str | None) -> Scenario:
     if model is None:
         return scenario
     body = scenario.body
-    given = _merged(dict(scenario.given), {"body": {"drive": {"model": model}}})
+    given = merged(dict(scenario.given), {"body": {"drive": {"model": model}}})
     return replace(scenario, body=replace(body, drive=replace(body.drive, model=model)), given=given)
 
 
-#: The groups of robot settings a parameter set may give beside the selection's (`under_settings`).
-SETTING_GROUPS = {"body": BodyParams, "behaviour": BehaviourParams}
+#: The group of the body's settings a parameter set may give (`under_settings`); its ``behaviour:`` is
+#: laid under the scenario's by the mind's side (`scenarios.core.parameter_sets`).
+SETTING_GROUPS = {"body": BodyParams}
 
 
 def under_settings(scenario: Scenario, settings: Mapping[str, Any], source: str) -> Scenario:
-    """``scenario`` with its ``body:`` and ``behaviour:`` laid over those of ``settings``
-    (a parameter set's groups, read from the file ``source``), over the declared defaults.
+    """``scenario`` with its ``body:`` laid over that of ``settings`` (a parameter set's
+    groups, read from the file ``source``), over the declared defaults.
 
     The layers are those of the selection parameters: the defaults, then the parameter set,
     then the scenario's own keys (and a ``--body`` flag, `with_drive`). A key of ``settings``
@@ -392,7 +393,7 @@ def under_settings(scenario: Scenario, settings: Mapping[str, Any], source: str)
         layer = settings.get(name) or {}
         _Reader(source, {name: layer}, "", (name,)).group(name, cls)  # the set's own values, checked alone
         own = scenario.given.get(name) or {}
-        data = _merged(layer, own) if isinstance(layer, dict) and isinstance(own, dict) else own
+        data = merged(layer, own) if isinstance(layer, dict) and isinstance(own, dict) else own
         groups[name] = _Reader(scenario.source, {name: data}, "", (name,)).group(name, cls)
     return replace(scenario, **groups)
 
@@ -459,14 +460,14 @@ def _read_extended(path: Path, chain: tuple[Path, ...]) -> Any:
     channels = parent.get("channels")
     if isinstance(channels, str) and not Path(channels).is_absolute():  # a table file, relative to its own file
         parent["channels"] = str(base_path.parent / channels)
-    return _merged(parent, data)
+    return merged(parent, data)
 
 
-def _merged(base: dict, top: dict) -> dict:
-    """``top``'s keys over ``base``'s, mappings merged key by key."""
+def merged(base: dict, top: dict) -> dict:
+    """``top``'s keys over ``base``'s, mappings merged key by key (``extends:``, the parameter sets' layers)."""
     out = dict(base)
     for key, value in top.items():
-        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+        out[key] = merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
     return out
 
 
@@ -604,7 +605,9 @@ def scenario_from_dict(data: Any, source: str = "<scenario>", default_name: str 
     if metabolism.e_decay == 0.0:
         raise top.fail("metabolism.e_decay", "must be > 0, or no trial could ever end before its duration")
     body = top.group("body", BodyParams)
-    behaviour = top.group("behaviour", BehaviourParams)
+    behaviour = top.mapping("behaviour") or {}
+    if not isinstance(behaviour, dict):
+        raise top.fail("behaviour", f"must be a mapping of the behaviours' settings, got {_kind(behaviour)}")
 
     selection = top.mapping("selection") or {}
     if not isinstance(selection, dict):

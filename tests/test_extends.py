@@ -5,6 +5,7 @@ import pytest
 from robot.errors import ScenarioError
 from robot.scenario import load_scenario
 from scenarios import LAYOUTS
+from scenarios.core.parameter_sets import behaviour_of
 from scenarios.procedures.sweep import condition_settings, scenario_content
 
 
@@ -24,7 +25,9 @@ def test_an_extending_file_changes_only_what_it_names(tmp_path):
     assert mine.name == "mine" and mine.source == str(f)
     assert scenario_content(mine) == scenario_content(shipped)
     assert mine.body.senses.camera.far == 8.0 and mine.body.senses.camera.width == shipped.body.senses.camera.width
-    assert mine.behaviour.cruise_speed == 0.3 and mine.behaviour.avoid_speed == shipped.behaviour.avoid_speed
+    assert (
+        behaviour_of(mine).cruise_speed == 0.3 and behaviour_of(mine).avoid_speed == behaviour_of(shipped).avoid_speed
+    )
     assert condition_settings(mine, "cbg", 1800.0) != condition_settings(shipped, "cbg", 1800.0)
 
 

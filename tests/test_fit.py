@@ -9,6 +9,7 @@ import pytest
 
 pytest.importorskip("optuna")
 
+from scenarios.core.parameter_sets import behaviour_of
 from scenarios.fit import PlanError, evaluation_files, fit, loss, read_plan  # noqa: E402
 
 TINY = """name: tiny
@@ -79,7 +80,7 @@ def test_an_evaluation_file_extends_the_shipped_layout(tmp_path):
 
     (path,) = evaluation_files(plan, tmp_path, {"drive": "kinematic", "sleep_weight": 0.7, "wander": 0.5})
     scenario = load_scenario(path)
-    assert scenario.body.drive.model == "kinematic" and scenario.behaviour.wander_turn_max == 1.0
+    assert scenario.body.drive.model == "kinematic" and behaviour_of(scenario).wander_turn_max == 1.0
     weights = dict(zip(selection_parameters(scenario).channels.names, selection_parameters(scenario).saliences.weights))
     assert weights["Sleep"] == 0.7
 

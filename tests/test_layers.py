@@ -134,3 +134,16 @@ def test_only_command_line_code_knows_usage_error(name):
     tree = ast.parse(MODULES[name].read_text())
     uses = [n.lineno for n in ast.walk(tree) if isinstance(n, ast.Name) and n.id == "UsageError"]
     assert not uses, f"scenarios/{name}.py uses UsageError outside a command line (lines {uses})"
+
+
+@pytest.mark.parametrize("package, above", [("robot", ("behaviours", "selection", "scenarios"))])
+def test_the_body_imports_nothing_above_it(package, above):
+    """robot/ is the bottom of the project: it reads no mind's parameters and no procedure."""
+    found = []
+    for path in sorted((ROOT / package).rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            if isinstance(node, ast.ImportFrom) and not node.level and node.module:
+                names = [node.module]
+            found += [f"{path.relative_to(ROOT)}:{node.lineno} {n}" for n in names if n.split(".")[0] in above]
+    assert found == []

@@ -23,9 +23,10 @@ from behaviours.params import BehaviourParams
 from robot.body_params import BodyParams, CameraParams
 from robot.errors import ScenarioError
 from robot.params import SOURCES, ParameterError, Params, is_context, param, spec_of
-from robot.params_table import BEGIN, END, table
 from robot.scenario import load_scenario
+from scenarios.core.parameter_sets import behaviour_of
 from scenarios.cycle.trial import TrialConfig, run_trial
+from scenarios.params_table import BEGIN, END, table
 from scenarios.procedures.sweep import condition_settings, scenario_content
 from selection import CBGParams, GPRParams, MotivationParams, SalienceParams
 from selection.arbitration_params import ArbitrationParams
@@ -237,7 +238,7 @@ def _scenario(tmp_path, text: str, name: str = "s.yaml"):
 
 def test_a_scenario_without_overrides_has_the_default_groups_and_the_same_fingerprint_data(tmp_path):
     scenario = load_scenario(_scenario(tmp_path, ""))
-    assert scenario.body == BodyParams() and scenario.behaviour == BehaviourParams()
+    assert scenario.body == BodyParams() and scenario.behaviour == {} and behaviour_of(scenario) == BehaviourParams()
     cfg = TrialConfig(scenario)
     assert cfg.body == BodyParams() and cfg.behaviour == BehaviourParams()
     content = scenario_content(scenario)
@@ -304,8 +305,8 @@ def test_a_metabolism_override_is_read_by_the_same_reader(tmp_path):
 )
 def test_a_bad_override_names_the_file_and_the_key(tmp_path, text, message):
     path = _scenario(tmp_path, text, "bad.yaml")
-    with pytest.raises(ScenarioError) as err:
-        load_scenario(path)
+    with pytest.raises(ScenarioError) as err:  # the body's when loaded, the behaviours' when resolved
+        behaviour_of(load_scenario(path))
     assert str(err.value).startswith(f"{path}: {message}"), str(err.value)
 
 
@@ -339,7 +340,7 @@ def test_a_bad_override_exits_2_with_one_line_from_the_cli(tmp_path):
 def test_the_manuals_table_is_the_one_the_declarations_give():
     text = (REPO / "docs" / "guides" / "scenario-files.md").read_text()
     assert f"{BEGIN}\n{table()}\n{END}" in text, (
-        "run: python -m robot.params_table --write docs/guides/scenario-files.md"
+        "run: python -m scenarios.params_table --write docs/guides/scenario-files.md"
     )
     for key, _spec, _value in BodyParams.declarations():
         assert f"`{key}`" in text

@@ -37,6 +37,7 @@ from selection.registry import selector_settings
 from selection.saliences import check_percept, saliences_trusted
 from selection.transfer import g_exponent
 
+from ..core.parameter_sets import behaviour_of
 from .arbitration import Arbiter, Outcome
 
 DEFAULT_SELECTOR = "cbg"
@@ -125,9 +126,10 @@ def selector_overrides(scenario: Scenario, name: str) -> dict:
 
 def validate_scenario(scenario: Scenario) -> None:
     """Everything of a loaded scenario that `robot.scenario` cannot check itself: its
-    ``channels:`` table, its ``selection:`` overrides, its ``selector:`` name and every
+    ``channels:`` table, its ``selection:`` and ``behaviour:`` overrides, its ``selector:`` name and every
     selector's parameters under ``selectors:``. Raises ScenarioError (file, key)."""
     selection_parameters(scenario)
+    behaviour_of(scenario)
     selector_of(scenario)
     for name in scenario.selectors or {}:
         if not is_plugin(name) and name not in SELECTORS:

@@ -36,7 +36,7 @@ from robot.percept import Percept
 from robot.scenario import MAX_DURATION_S, Layout, Scenario
 from selection.plugins import is_plugin, plugin_identity
 
-from ..core.parameter_sets import scenario_under_set
+from ..core.parameter_sets import behaviour_of, scenario_under_set
 from ..core.portable import numerics
 from ..core.seeding import streams
 from ..store.files import repository_name
@@ -215,7 +215,7 @@ class TrialConfig:
         if self.parameters is not None:  # the set's body: and behaviour:, under the scenario's own
             object.__setattr__(self, "scenario", scenario_under_set(self.scenario, self.parameters))
         if self.behaviour is None:
-            object.__setattr__(self, "behaviour", self.scenario.behaviour)
+            object.__setattr__(self, "behaviour", behaviour_of(self.scenario))
         if self.body is None:
             object.__setattr__(self, "body", self.scenario.body)
         table = scenario_channels(self.scenario)

@@ -41,7 +41,7 @@ from selection.plugins import is_plugin, plugin_identity
 
 from .. import LAYOUTS
 from ..core.errors import ConditionsError, InputError, SettingsMismatch, SweepFailed, SweepWriteError
-from ..core.parameter_sets import scenario_under_set
+from ..core.parameter_sets import behaviour_of, scenario_under_set
 from ..core.portable import environment
 from ..core.version import __version__
 from ..cycle.agent import DEFAULT_SELECTOR, scenario_channels, selection_parameters, selector_of
@@ -118,7 +118,7 @@ def condition_settings(scenario: Scenario, selector: str, duration_s: float, par
     settings = {
         "scenario": scenario_content(scenario),
         "selection": selection_parameters(scenario, parameters).to_dict(),
-        "behaviour": plain(scenario.behaviour),
+        "behaviour": plain(behaviour_of(scenario)),
         "body": plain(scenario.body),
         "selector": selector,
         "duration_s": float(duration_s),
