@@ -45,9 +45,8 @@ from .analysis import claims, fit_figures
 from .analysis.intervals import Z95, wilson
 from .analysis.report import PAPER
 from .cli import ArgumentParser, UsageError, run
-from .core.seeding import parse_seeds
 from .fit import FitPlan, PlanError, evaluate, parameter_set_text, read_plan
-from .options import add_out, add_workers
+from .options import SeedList, add_out, add_workers
 from .procedures.sweep import make_plan, run_sweep
 from .store.files import atomic_path, write_text
 from .store.fingerprint import digest
@@ -433,14 +432,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "--validation-seeds",
         nargs="+",
-        default=["3100-3149"],
+        action=SeedList,
+        default=list(range(3100, 3150)),
         metavar="SEEDS",
         help="validation seeds (default 3100-3149, PLAN.md)",
     )
     parser.add_argument(
         "--ten-best-seeds",
         nargs="+",
-        default=["3200-3219"],
+        action=SeedList,
+        default=list(range(3200, 3220)),
         metavar="SEEDS",
         help="seeds of the ten best settings' NA and A (default 3200-3219)",
     )
@@ -459,8 +460,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         plan = read_plan(args.plan)
     except PlanError as err:
         raise UsageError(str(err)) from None
-    validation = parse_seeds(args.validation_seeds, "--validation-seeds")
-    tenbest = parse_seeds(args.ten_best_seeds, "--ten-best-seeds")
+    validation, tenbest = args.validation_seeds, args.ten_best_seeds
     for flag, seeds in (("--validation-seeds", validation), ("--ten-best-seeds", tenbest)):
         if min(seeds) < claims.EXPLORATION_SEED_MIN or set(seeds) & set(plan.seeds):
             raise UsageError(f"{flag}: exploration seeds (1000 and up) the fit did not use, got {min(seeds)}..")
