@@ -84,9 +84,7 @@ def check_parameters(value: str | None, flag: str = "--parameters") -> None:
     try:
         load_parameters(resolve_parameter_set(value))
         scenario_under_set(Scenario(name="check"), value)  # its body: and behaviour:, if any
-    except ParameterError as err:
-        raise UsageError(f"{flag}: {err}") from None
-    except ScenarioError as err:
+    except (ParameterError, ScenarioError) as err:
         raise UsageError(f"{flag}: {err}") from None
 
 

@@ -34,6 +34,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -473,7 +474,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ):
         raise UsageError("--step in (0, 1), --edge >= 0, --tolerance >= 0 and --most >= 1")
     out = Path(args.out)
-    command = ["scenarios.fit_check", *(argv if argv is not None else __import__("sys").argv[1:])]
+    command = ["scenarios.fit_check", *(argv if argv is not None else sys.argv[1:])]
     stages = STAGES if args.stage == "all" else (args.stage,)
     written = []
     if "validate" in stages:

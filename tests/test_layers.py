@@ -19,20 +19,15 @@ PACKAGE = ROOT / "scenarios"
 #: import from its own layer and from the layers before it.
 FOLDERS = ("core", "store", "analysis", "cycle", "procedures")
 TOP = "command line"
-LAYER_NAMES = {
-    "core": "core",
-    "store": "store",
-    "analysis": "analysis",
-    "cycle": "cycle",
-    "procedures": "procedures",
-    "": TOP,
-}
 
 
 def _layer_of(name: str) -> str:
-    """The layer of module ``name`` (dotted, under scenarios): its folder, or the command line."""
+    """The layer of module ``name`` (dotted, under scenarios): its folder; the package's own
+    ``__init__`` counts as core, every other module directly in scenarios/ as the command line."""
     head = name.split(".")[0]
-    return head if "." in name and head in FOLDERS else ("" if name != "__init__" else "core")
+    if "." in name and head in FOLDERS:
+        return head
+    return "core" if name == "__init__" else TOP
 
 
 def _module_name(path: Path) -> str:
@@ -40,7 +35,7 @@ def _module_name(path: Path) -> str:
 
 
 MODULES = {_module_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
-LAYERS = {LAYER_NAMES[f]: [m for m in MODULES if _layer_of(m) == f] for f in (*FOLDERS, "")}
+LAYERS = {layer: [m for m in MODULES if _layer_of(m) == layer] for layer in (*FOLDERS, TOP)}
 RANK = {module: rank for rank, modules in enumerate(LAYERS.values()) for module in modules}
 
 
@@ -78,7 +73,7 @@ def test_the_layers_are_the_folders():
     folders = sorted(p.name for p in PACKAGE.iterdir() if p.is_dir() and (p / "__init__.py").is_file())
     assert folders == sorted(FOLDERS), "a new sub-package of scenarios/ needs its place in FOLDERS"
     assert sorted(MODULES) == sorted(RANK)
-    assert all(len(LAYERS[LAYER_NAMES[f]]) > 1 for f in FOLDERS)
+    assert all(len(LAYERS[f]) > 1 for f in FOLDERS)
 
 
 @pytest.mark.parametrize("name", sorted(MODULES))

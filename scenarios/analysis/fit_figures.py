@@ -64,7 +64,7 @@ def targets(validation_json: str | Path, path: str | Path, paper_n: int = 50) ->
                 col = data["columns"][r["condition"]]
                 ours, paper = r["ours"], r["paper"]
                 sd = col[f"{kind}_sd"]
-                o_lo, o_hi = ours - Z95 * sd / math.sqrt(n), ours + Z95 * sd / math.sqrt(n)
+                o_lo, o_hi = ours - r["ours_ci"], ours + r["ours_ci"]  # the half-width the criterion's table shows
                 p_lo, p_hi = paper - Z95 * sd / math.sqrt(paper_n), paper + Z95 * sd / math.sqrt(paper_n)
             ax.errorbar(
                 i - 0.12,
