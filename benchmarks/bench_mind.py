@@ -109,20 +109,18 @@ def build(frames, start, seconds: float):
     """A fresh trial (agent, recorder, stops) as `scenarios.cycle.trial.execute` builds it, on a ReplayBody."""
     from robot.metabolism import Metabolism
     from scenarios.core.seeding import streams
-    from scenarios.cycle.agent import Agent, selection_parameters, selector_of
+    from scenarios.cycle.agent import Agent
     from scenarios.cycle.trial import Duration, EnergyOut, Trial
     from scenarios.store.recorder import Recorder
 
     cfg = _config(seconds)
-    scenario = cfg.scenario
-    params = selection_parameters(scenario, None)
+    settings = cfg.settings
     rng = streams(cfg.seed)
-    scenario.layout(rng.layout)
-    clocks = cfg.body.clocks
-    length = Duration.of(cfg.duration_s, clocks.decision_dt)
-    agent = Agent.build(params, selector_of(scenario, None), clocks, rng.behaviour, cfg.behaviour, cfg.adaptive)
-    recorder = Recorder(length.cycles, params.channels.names)
-    body = ReplayBody(frames, cfg.body, Metabolism(scenario.metabolism, start["E"], start["Ep"]))
+    settings.scenario.layout(rng.layout)
+    length = Duration.of(settings.duration_s, settings.body.clocks.decision_dt)
+    agent = Agent.of(settings, rng.behaviour, cfg.adaptive)
+    recorder = Recorder(length.cycles, settings.channels.names)
+    body = ReplayBody(frames, settings.body, Metabolism(settings.scenario.metabolism, start["E"], start["Ep"]))
     return Trial(body, agent, recorder, (length, EnergyOut())), recorder
 
 

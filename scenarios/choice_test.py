@@ -44,7 +44,7 @@ from selection import SELECTORS
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_output, check_parameters, run
 from .core.checks import scenario_file
-from .cycle.agent import scenario_channels, selector_of, validate_scenario
+from .cycle.settings import scenario_channels, selector_of, validate_scenario
 from .flags import check_selector_flags
 from .options import add_body, add_duration, add_grid_step, add_number, add_out, add_seed, add_workers
 from .procedures.choice import ARENA, CellSetting, arena_rho, choice_grid, run_cell

@@ -47,7 +47,7 @@ from . import LAYOUTS
 from .cli import ArgumentParser, UsageError, run
 from .core.errors import InputError
 from .core.seeding import parse_seeds
-from .cycle.agent import selection_parameters
+from .cycle.settings import selection_parameters
 from .options import add_out, add_workers
 from .procedures.sweep import make_plan, run_sweep
 from .store.files import atomic_path, write_text

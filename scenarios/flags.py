@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from selection.plugins import SelectorError
 
 from .cli import UsageError
-from .cycle.agent import check_selector
+from .cycle.settings import check_selector
 
 
 def check_selector_flags(names: Sequence[str | None], flag: str = "--selector") -> None:

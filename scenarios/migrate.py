@@ -29,7 +29,7 @@ from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_conditions, check_output, run
 from .core.seeding import streams
 from .core.version import __version__
-from .cycle.agent import selection_parameters
+from .cycle.settings import selection_parameters
 from .options import add_duration, add_environments
 from .procedures.sweep import Plan, condition_path, make_plan, write_manifest
 from .store.files import write_text

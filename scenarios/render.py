@@ -26,7 +26,7 @@ from .analysis.video import check_video_frames, check_video_request, write_video
 from .cli import ArgumentParser, OutputError, UsageError, check_output, run, shorten
 from .core.checks import scenario_file
 from .core.seeding import streams
-from .cycle.agent import validate_scenario
+from .cycle.settings import validate_scenario
 from .cycle.trial import TrialConfig, run_trial
 from .options import add_duration, add_fps, add_out, add_seed, add_speed
 from .store.recorder import load_recording

@@ -8,7 +8,7 @@ quoted it. Results name files relative to the repository now (`scenarios.store.f
 this rewrites the older ones in place: in every ``.json``, ``.jsonl``, ``.md`` and ``.csv``
 file under the folders given, an absolute path that runs into one of the repository's own
 top-level folders (`TOP_LEVEL`) loses the part before that folder. Nothing else changes (no
-fingerprint covers a scenario file's path: `scenarios.procedures.sweep.scenario_content`), and each file
+fingerprint covers a scenario file's path: `scenarios.cycle.settings.scenario_content`), and each file
 is rewritten whole (`scenarios.store.files.write_text`). ``--check`` changes nothing and exits 1 if
 there is a path to rewrite (for CI).
 """

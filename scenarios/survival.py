@@ -22,14 +22,14 @@ from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
-from robot.scenario import load_scenario, with_drive
+from robot.scenario import load_scenario
 from selection import ACTIONS
 
 from .analysis.figures import FIGURE_SUFFIXES, time_course
 from .analysis.video import check_video_frames, check_video_request, write_video
 from .cli import ArgumentParser, OutputError, UsageError, check_output, check_parameters, run, shorten
 from .core.checks import scenario_file
-from .cycle.agent import scenario_channels, validate_scenario
+from .cycle.settings import scenario_channels, validate_scenario
 from .cycle.trial import RecordWriteError, TrialConfig, run_trial
 from .flags import check_selector_flags
 from .options import add_body, add_duration, add_fps, add_integer, add_seed, add_speed
@@ -91,7 +91,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError(str(err)) from None
     check_output(args.video, "--video")
     check_output(args.frames, "--frames", folder=True)
-    scenario = with_drive(load_scenario(scenario_file(args.scenario)), args.body)
+    scenario = load_scenario(scenario_file(args.scenario))
     validate_scenario(scenario)
     names = scenario_channels(scenario).names  # the scenario's own table may have other channels
     for action in args.disable:
@@ -122,9 +122,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             frames=frames,
             frame_every=frame_every or 1,
             parameters=args.parameters,
+            drive=args.body,
         )
         if frame_every is None:
-            frame_every = max(1, int(round(args.speed / args.fps / cfg.body.clocks.decision_dt)))
+            frame_every = max(1, int(round(args.speed / args.fps / cfg.settings.body.clocks.decision_dt)))
             cfg = replace(cfg, frame_every=frame_every)
         failures = []  # files that could not be written once the result was computed
         recording = None

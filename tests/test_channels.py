@@ -13,9 +13,8 @@ from robot.percept import Percept, ResourceView
 from robot.scenario import load_scenario, scenario_from_dict
 from scenarios import LAYOUTS
 from scenarios.analysis.figures import FALLBACK_COLOURS, NONE_COLOUR, channel_colour
-from scenarios.cycle.agent import scenario_channels, validate_scenario
+from scenarios.cycle.settings import scenario_channels, scenario_content, validate_scenario
 from scenarios.cycle.trial import TrialConfig, run_trial
-from scenarios.procedures.sweep import scenario_content
 from scenarios.store.recorder import load_recording
 from selection import ACTIONS, Action, IfThenElse, ParameterError, load_parameters
 from selection.channels import (

@@ -85,14 +85,14 @@ def test_the_grid_summary_reports_the_split_share(tmp_path):
 
 
 def test_the_grid_fingerprint_marks_mirrored_maps():
-    from scenarios.procedures.sweep import condition_settings
+    from scenarios.cycle.settings import resolve
     from scenarios.store.fingerprint import digest
 
     rho = exposure.rho_for("rho0")
     old = digest(
         {
             "kind": "choice-grid",
-            "arena": condition_settings(load_scenario(choice_test.ARENA), "cbg", 60.0),
+            "arena": resolve(load_scenario(choice_test.ARENA), None, "cbg", 60.0).content(),
             "rho": [float(v) for v in rho.values()],
             "step": 0.1,
             "seed": 0,

@@ -6,7 +6,7 @@ from robot.errors import ScenarioError
 from robot.scenario import load_scenario
 from scenarios import LAYOUTS
 from scenarios.core.parameter_sets import behaviour_of
-from scenarios.procedures.sweep import condition_settings, scenario_content
+from scenarios.cycle.settings import resolve, scenario_content
 
 
 def write(path, text):
@@ -28,13 +28,14 @@ def test_an_extending_file_changes_only_what_it_names(tmp_path):
     assert (
         behaviour_of(mine).cruise_speed == 0.3 and behaviour_of(mine).avoid_speed == behaviour_of(shipped).avoid_speed
     )
-    assert condition_settings(mine, "cbg", 1800.0) != condition_settings(shipped, "cbg", 1800.0)
+    assert resolve(mine, None, "cbg", 1800.0).content() != resolve(shipped, None, "cbg", 1800.0).content()
 
 
 def test_a_plain_copy_has_the_same_settings(tmp_path):
     f = write(tmp_path / "copy.yaml", "extends: " + str(LAYOUTS / "1E1Ep.yaml") + "\n")
-    assert condition_settings(load_scenario(f), "cbg", 1800.0) == condition_settings(
-        load_scenario(LAYOUTS / "1E1Ep.yaml"), "cbg", 1800.0
+    assert (
+        resolve(load_scenario(f), None, "cbg", 1800.0).content()
+        == resolve(load_scenario(LAYOUTS / "1E1Ep.yaml"), None, "cbg", 1800.0).content()
     )
 
 

@@ -12,9 +12,9 @@ pytest.importorskip("optuna")
 from robot.scenario import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
 from scenarios.analysis.intervals import mean_half_width, wilson  # noqa: E402
+from scenarios.cycle.settings import resolve  # noqa: E402
 from scenarios.fit import evaluation_files, fit, parameter_set, read_plan  # noqa: E402
 from scenarios.fit_check import judge, main, moves, survivor_interval  # noqa: E402
-from scenarios.procedures.sweep import condition_settings  # noqa: E402
 
 TINY = """name: tiny-check
 conditions: [1E1Ep, 4E1Ep]
@@ -99,8 +99,8 @@ def test_a_setting_as_a_parameter_set_is_the_setting_of_its_evaluation(plan, tmp
 
     pset.write_text(yaml.safe_dump(parameter_set(plan, values)))
     for path in evaluation_files(plan, tmp_path, values):
-        fitted = condition_settings(load_scenario(path), "cbg", 4.0)
-        preset = condition_settings(load_scenario(LAYOUTS / f"{load_scenario(path).name}.yaml"), "cbg", 4.0, str(pset))
+        fitted = resolve(load_scenario(path), None, "cbg", 4.0).content()
+        preset = resolve(load_scenario(LAYOUTS / f"{load_scenario(path).name}.yaml"), str(pset), "cbg", 4.0).content()
         fitted["scenario"].pop("selection"), preset["scenario"].pop("selection")
         assert fitted == preset
 

@@ -12,7 +12,7 @@ import pytest
 from robot.percept import NOT_SEEN, Percept, ResourceView
 from robot.scenario import load_scenario
 from scenarios import LAYOUTS
-from scenarios.cycle.agent import scenario_channels, selection_parameters, validate_scenario
+from scenarios.cycle.settings import scenario_channels, selection_parameters, validate_scenario
 from scenarios.cycle.trial import TrialConfig, run_trial
 from scenarios.store.results import without_wall_fields
 from selection.if_then_else import IfThenElse

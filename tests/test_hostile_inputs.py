@@ -21,7 +21,7 @@ from robot.clocks import Clocks
 from robot.errors import ScenarioError, quote
 from robot.scenario import MAX_DURATION_S, MAX_RESOURCES, load_scenario, max_random_resources
 from scenarios.cli import run
-from scenarios.cycle.agent import selection_parameters
+from scenarios.cycle.settings import selection_parameters
 from scenarios.store.recorder import INITIAL_ROWS, Recorder
 from selection import ParameterError, load_parameters
 from selection.decision import Decision

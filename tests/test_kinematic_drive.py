@@ -16,7 +16,7 @@ from robot.bullet import pb
 from robot.kinematic import KinematicDrive, arc
 from robot.scenario import load_scenario, scenario_from_dict
 from scenarios import LAYOUTS
-from scenarios.procedures.sweep import condition_settings
+from scenarios.cycle.settings import resolve
 from scenarios.store.fingerprint import plain
 
 KINEMATIC = BodyParams(drive=DriveParams(model="kinematic"))
@@ -246,12 +246,12 @@ def test_the_wheeled_drive_keeps_its_plain_data_and_fingerprints():
     }  # as before the kinematic drive existed
     # an inert kinematic value does not change a wheeled trial either
     inert = dataclasses.replace(shipped, body=BodyParams(drive=DriveParams(max_accel=1.0)))
-    assert condition_settings(inert, "cbg", 1800.0) == condition_settings(shipped, "cbg", 1800.0)
+    assert resolve(inert, None, "cbg", 1800.0).content() == resolve(shipped, None, "cbg", 1800.0).content()
     kinematic = load_scenario(LAYOUTS / "kinematic" / "1E1Ep.yaml")
-    settings_k = condition_settings(kinematic, "cbg", 1800.0)
+    settings_k = resolve(kinematic, None, "cbg", 1800.0).content()
     assert settings_k["body"]["drive"]["model"] == "kinematic" and settings_k["body"]["drive"]["max_accel"] == 2.75
     assert {k: v for k, v in settings_k.items() if k != "body"} == {
-        k: v for k, v in condition_settings(shipped, "cbg", 1800.0).items() if k != "body"
+        k: v for k, v in resolve(shipped, None, "cbg", 1800.0).content().items() if k != "body"
     }
 
 
@@ -352,7 +352,7 @@ def test_an_imposed_drive_reaches_every_trial_map_and_exposure():
         rho, 0.1, 0, "cbg", 60.0
     )
     cell = choice.CellSetting(0.4, 0.7, rho, time_limit=1.0, drive="kinematic")
-    assert choice.cell_config(cell).body.drive.model == "kinematic" and cell.describe()["drive"] == "kinematic"
+    assert choice.cell_config(cell).settings.body.drive.model == "kinematic" and cell.describe()["drive"] == "kinematic"
     assert "drive" not in choice.CellSetting(0.4, 0.7, rho).describe()
 
 

@@ -12,8 +12,8 @@ from robot.errors import ScenarioError
 from robot.scenario import load_scenario, with_drive
 from scenarios import LAYOUTS
 from scenarios.core.parameter_sets import scenario_under_set
+from scenarios.cycle.settings import resolve
 from scenarios.cycle.trial import TrialConfig, run_trial
-from scenarios.procedures.sweep import condition_settings
 from selection import ParameterError, load_parameters
 
 REPO = Path(__file__).resolve().parents[1]
@@ -34,13 +34,13 @@ def robot_set(tmp_path):
 def test_the_sets_body_and_behaviour_reach_the_trial_and_its_fingerprint(robot_set):
     shipped = load_scenario(LAYOUTS / "1E1Ep.yaml")
     cfg = TrialConfig(shipped, parameters=robot_set)
-    assert cfg.body.senses.camera.far == 12.0 and cfg.body.drive.model == "kinematic"
-    assert cfg.behaviour.cruise_speed == 0.3
-    assert cfg.body.senses.camera.width == shipped.body.senses.camera.width  # the rest as declared
-    settings = condition_settings(shipped, "cbg", 1800.0, robot_set)
+    assert cfg.settings.body.senses.camera.far == 12.0 and cfg.settings.body.drive.model == "kinematic"
+    assert cfg.settings.behaviour.cruise_speed == 0.3
+    assert cfg.settings.body.senses.camera.width == shipped.body.senses.camera.width  # the rest as declared
+    settings = resolve(shipped, robot_set, "cbg", 1800.0).content()
     assert settings["body"]["senses"]["camera"]["far"] == 12.0 and settings["behaviour"]["cruise_speed"] == 0.3
     assert settings["selection"]["saliences"]["weights"]["Sleep"] == 0.6
-    assert settings != condition_settings(shipped, "cbg", 1800.0)
+    assert settings != resolve(shipped, None, "cbg", 1800.0).content()
 
 
 def test_a_set_gives_the_same_settings_as_the_same_values_in_an_extending_scenario(robot_set, tmp_path):
@@ -52,8 +52,8 @@ def test_a_set_gives_the_same_settings_as_the_same_values_in_an_extending_scenar
         "body: {senses: {camera: {far: 12.0}}, drive: {model: kinematic}}\nbehaviour: {cruise_speed: 0.3}\n"
         "selection: {saliences: {weights: {Sleep: 0.6}}}\n"
     )
-    fitted = condition_settings(load_scenario(top), "cbg", 1800.0)
-    preset = condition_settings(load_scenario(LAYOUTS / "1E1Ep.yaml"), "cbg", 1800.0, robot_set)
+    fitted = resolve(load_scenario(top), None, "cbg", 1800.0).content()
+    preset = resolve(load_scenario(LAYOUTS / "1E1Ep.yaml"), robot_set, "cbg", 1800.0).content()
     assert fitted["scenario"].pop("selection") == {"saliences": {"weights": {"Sleep": 0.6}}}
     assert preset["scenario"].pop("selection") == {}
     assert fitted == preset
@@ -63,13 +63,13 @@ def test_the_scenarios_own_keys_and_the_body_flag_win_over_the_set(robot_set, tm
     own = tmp_path / "own.yaml"
     own.write_text(f"extends: {LAYOUTS / '1E1Ep.yaml'}\nbody: {{senses: {{camera: {{far: 20.0}}}}}}\n")
     cfg = TrialConfig(load_scenario(own), parameters=robot_set)
-    assert cfg.body.senses.camera.far == 20.0 and cfg.body.drive.model == "kinematic"
-    assert cfg.behaviour.cruise_speed == 0.3
+    assert cfg.settings.body.senses.camera.far == 20.0 and cfg.settings.body.drive.model == "kinematic"
+    assert cfg.settings.behaviour.cruise_speed == 0.3
     for model in ("dynamic", "kinematic"):  # --body, even when it names the scenario's own model
         flagged = TrialConfig(with_drive(load_scenario(LAYOUTS / "1E1Ep.yaml"), model), parameters=robot_set)
-        assert flagged.body.drive.model == model
+        assert flagged.settings.body.drive.model == model
     assert (
-        TrialConfig(load_scenario(LAYOUTS / "kinematic" / "1E1Ep.yaml"), parameters=robot_set).body.drive.model
+        TrialConfig(load_scenario(LAYOUTS / "kinematic" / "1E1Ep.yaml"), parameters=robot_set).settings.body.drive.model
         == "kinematic"
     )
 

@@ -25,9 +25,9 @@ from robot.errors import ScenarioError
 from robot.params import SOURCES, ParameterError, Params, is_context, param, spec_of
 from robot.scenario import load_scenario
 from scenarios.core.parameter_sets import behaviour_of
+from scenarios.cycle.settings import resolve, scenario_content
 from scenarios.cycle.trial import TrialConfig, run_trial
 from scenarios.params_table import BEGIN, END, table
-from scenarios.procedures.sweep import condition_settings, scenario_content
 from selection import CBGParams, GPRParams, MotivationParams, SalienceParams
 from selection.arbitration_params import ArbitrationParams
 
@@ -240,10 +240,10 @@ def test_a_scenario_without_overrides_has_the_default_groups_and_the_same_finger
     scenario = load_scenario(_scenario(tmp_path, ""))
     assert scenario.body == BodyParams() and scenario.behaviour == {} and behaviour_of(scenario) == BehaviourParams()
     cfg = TrialConfig(scenario)
-    assert cfg.body == BodyParams() and cfg.behaviour == BehaviourParams()
+    assert cfg.settings.body == BodyParams() and cfg.settings.behaviour == BehaviourParams()
     content = scenario_content(scenario)
     assert "body" not in content and "behaviour" not in content
-    settings_ = condition_settings(scenario, "cbg", 10.0)
+    settings_ = resolve(scenario, None, "cbg", 10.0).content()
     body = dataclasses.asdict(BodyParams())
     for key in ("model", "max_accel", "max_turn_accel"):  # the kinematic drive's: left out of a wheeled one's settings
         del body["drive"][key]
@@ -264,8 +264,8 @@ def test_a_body_override_reaches_the_trial(tmp_path):
     # the wheels never exceed the override: 3 s at 0.05 m/s moves the robot at most ~0.15 m
     moved = math.dist(result["final"]["pose"][:2], (0.0, 0.0))
     assert moved <= 0.05 * 3.0 + 0.02, moved
-    default = condition_settings(load_scenario(_scenario(tmp_path, "", "plain.yaml")), "cbg", 3.0)
-    assert condition_settings(scenario, "cbg", 3.0)["body"] != default["body"]
+    default = resolve(load_scenario(_scenario(tmp_path, "", "plain.yaml")), None, "cbg", 3.0).content()
+    assert resolve(scenario, None, "cbg", 3.0).content()["body"] != default["body"]
     # a flag/config value still wins over the scenario's
     assert TrialConfig(scenario, body=BodyParams()).body == BodyParams()
 
@@ -274,10 +274,10 @@ def test_a_behaviour_override_reaches_the_behaviours(tmp_path):
     path = _scenario(tmp_path, "behaviour: {cruise_speed: 0.2, avoid_turn_rate: 0.8}\n")
     scenario = load_scenario(path)
     cfg = TrialConfig(scenario, seed=2, duration_s=2.0)
-    assert cfg.behaviour.cruise_speed == 0.2 and cfg.behaviour.avoid_turn_rate == 0.8
+    assert cfg.settings.behaviour.cruise_speed == 0.2 and cfg.settings.behaviour.avoid_turn_rate == 0.8
     result = run_trial(cfg).to_record()
     assert result["parameters"]["behaviour"]["cruise_speed"] == 0.2
-    assert condition_settings(scenario, "cbg", 2.0)["behaviour"]["cruise_speed"] == 0.2
+    assert resolve(scenario, None, "cbg", 2.0).content()["behaviour"]["cruise_speed"] == 0.2
 
 
 def test_a_metabolism_override_is_read_by_the_same_reader(tmp_path):

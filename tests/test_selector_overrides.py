@@ -12,9 +12,9 @@ import pytest
 
 from robot.clocks import Clocks
 from robot.scenario import scenario_from_dict
-from scenarios.cycle.agent import build_selector, selector_overrides
+from scenarios.cycle.agent import build_selector
+from scenarios.cycle.settings import resolve, selector_overrides
 from scenarios.cycle.trial import TrialConfig, run_trial
-from scenarios.procedures.sweep import condition_settings
 from scenarios.store.recorder import load_recording
 from selection.params_io import ParameterError
 from selection.registry import selector_settings
@@ -51,9 +51,9 @@ def test_rule_and_wta_overrides_reach_their_selectors():
 
 
 def test_the_fingerprint_follows_selectors_only_when_given():
-    plain = condition_settings(_scenario(), "cbg", 60.0)
+    plain = resolve(_scenario(), None, "cbg", 60.0).content()
     assert "selectors" not in plain["scenario"]
-    changed = condition_settings(_scenario({"cbg": {"gamma": 0.3}}), "cbg", 60.0)
+    changed = resolve(_scenario({"cbg": {"gamma": 0.3}}), None, "cbg", 60.0).content()
     assert changed["scenario"]["selectors"] == {"cbg": {"gamma": 0.3}}
 
 

@@ -24,117 +24,18 @@ import numpy as np
 from behaviours.params import BehaviourParams
 from behaviours.repertoire import Repertoire
 from robot.clocks import Clocks
-from robot.errors import ScenarioError, quote
 from robot.metabolism import Activity
 from robot.percept import Percept
-from robot.scenario import Scenario
-from selection import SELECTORS, AdaptiveMotivation, Decision, ParameterError, load_parameters, make_selector
+from selection import SELECTORS, AdaptiveMotivation, Decision, make_selector
 from selection.basal_ganglia import BasalGangliaModel
-from selection.channels import DEFAULT_CHANNELS, ChannelTable, channels_from_data, load_channels
-from selection.parameters import SelectionParameters, resolve_parameter_set
-from selection.plugins import CheckedSelector, SelectorError, is_plugin, load_plugin
-from selection.registry import selector_settings
+from selection.channels import DEFAULT_CHANNELS, ChannelTable
+from selection.parameters import SelectionParameters
+from selection.plugins import CheckedSelector, is_plugin
 from selection.saliences import check_percept, saliences_trusted
 from selection.transfer import g_exponent
 
-from ..core.parameter_sets import behaviour_of
 from .arbitration import Arbiter, Outcome
-
-DEFAULT_SELECTOR = "cbg"
-#: The resources of the body (its metabolism's reserves), which a trial's table must serve.
-BODY_RESOURCES = ("E", "Ep")
-
-
-def scenario_channels(scenario: Scenario) -> ChannelTable:
-    """The scenario's channel table (``channels:``: rows, or a table file), else the packaged one;
-    a bad table is a ScenarioError naming the file, the row's key and the allowed values."""
-    given = scenario.channels
-    if given is None:
-        return DEFAULT_CHANNELS
-    try:
-        table = load_channels(given) if isinstance(given, str) else channels_from_data(given, scenario.source)
-    except ParameterError as err:
-        if isinstance(given, str):
-            raise ScenarioError(scenario.source, "channels", str(err)) from None
-        key, _, detail = str(err).removeprefix(f"{scenario.source}: ").partition(": ")
-        raise ScenarioError(scenario.source, key, detail) from None
-    if table.resources != BODY_RESOURCES:  # the metabolism, the recorder and the results hold E and Ep
-        raise ScenarioError(
-            scenario.source,
-            "channels",
-            f"the table serves the resources {list(table.resources)}; "
-            f"the body needs channels of both {', '.join(BODY_RESOURCES)}",
-        )
-    return table
-
-
-def selection_parameters(scenario: Scenario, parameters: str | None = None) -> SelectionParameters:
-    """The selection parameters: the packaged defaults, then the parameter set ``parameters``
-    (a preset name or a YAML file; `selection.resolve_parameter_set`), then the scenario's
-    ``selection:`` overrides, for the scenario's channel table. A bad parameter set raises
-    ParameterError (naming it), a bad override ScenarioError (naming the scenario file)."""
-    path = None if parameters is None else resolve_parameter_set(parameters)
-    channels = scenario_channels(scenario)
-    try:
-        return load_parameters(path, overrides=scenario.selection or None, channels=channels)
-    except ParameterError as err:
-        if not str(err).startswith("overrides: "):
-            raise  # a bad parameter set is its own fault (the message names its file), not the scenario's
-        raise ScenarioError(scenario.source, "selection", str(err).removeprefix("overrides: ")) from None
-
-
-def _unknown_selector(name) -> str:
-    return f"unknown selector {quote(name, 80)}; allowed: {', '.join(sorted(SELECTORS))}"
-
-
-def check_selector(name: str) -> str:
-    """``name`` if it is a built-in selector or an importable plug-in (``package.module:Class``,
-    `selection.plugins`); ValueError (built-in names) or SelectorError (plug-ins) otherwise."""
-    if is_plugin(name):
-        load_plugin(name)
-        return name
-    if name not in SELECTORS:
-        raise ValueError(_unknown_selector(name))
-    return name
-
-
-def selector_of(scenario: Scenario, selector: str | None = None) -> str:
-    """The selector asked for (a flag or a config), else the scenario's ``selector:``, else
-    the CBG. An unknown name given here is a ValueError; one in the scenario a ScenarioError."""
-    if selector is not None:
-        return check_selector(selector)
-    name = scenario.selector or DEFAULT_SELECTOR
-    try:
-        return check_selector(name)
-    except (ValueError, SelectorError) as err:
-        raise ScenarioError(scenario.source, "selector", str(err)) from None
-
-
-def selector_overrides(scenario: Scenario, name: str) -> dict:
-    """The keyword arguments of selector ``name`` from the scenario's ``selectors:`` key
-    (`selection.registry.selector_settings`); a bad one is a ScenarioError naming the key."""
-    given = (scenario.selectors or {}).get(name)
-    if is_plugin(name):  # a plug-in's keywords go to its constructor as they are
-        if given is not None and not isinstance(given, dict):
-            raise ScenarioError(scenario.source, f"selectors.{name}", "must be a mapping of its constructor's keywords")
-        return dict(given or {})
-    try:
-        return selector_settings(name, given)
-    except ParameterError as err:
-        raise ScenarioError(scenario.source, f"selectors.{err.path}", err.detail) from None
-
-
-def validate_scenario(scenario: Scenario) -> None:
-    """Everything of a loaded scenario that `robot.scenario` cannot check itself: its
-    ``channels:`` table, its ``selection:`` and ``behaviour:`` overrides, its ``selector:`` name and every
-    selector's parameters under ``selectors:``. Raises ScenarioError (file, key)."""
-    selection_parameters(scenario)
-    behaviour_of(scenario)
-    selector_of(scenario)
-    for name in scenario.selectors or {}:
-        if not is_plugin(name) and name not in SELECTORS:
-            raise ScenarioError(scenario.source, "selectors", _unknown_selector(name))
-        selector_overrides(scenario, name)
+from .settings import Settings
 
 
 def check_disabled(disabled: Sequence[str], channels: ChannelTable) -> None:
@@ -149,7 +50,7 @@ def build_selector(name: str, clocks: Clocks, channels: ChannelTable = DEFAULT_C
     model with dynamics (CBG, GPR) runs ``clocks.cbg_steps_per_decision`` Euler steps of
     ``clocks.cbg_dt`` per decision, i.e. exactly one decision period; the others (wta, ite)
     have no clock to set; the if-then-else rule finds its channels in the table.
-    ``settings``: the selector's own parameters (`selector_overrides`). A plug-in
+    ``settings``: the selector's own parameters (`scenarios.cycle.settings.selector_overrides`). A plug-in
     (``package.module:Class``) is built as ``Class(n_channels, **settings)`` and checked on
     every call (`selection.plugins.CheckedSelector`)."""
     if is_plugin(name):
@@ -208,7 +109,7 @@ class Agent:
     ) -> Agent:
         """The mind of a trial: model A (``adaptive``) or NA; ``rho`` ({channel name: value}) freezes rho at
         those values (e.g. after an exposure, for the choice test); ``rng`` feeds the behaviours' noise;
-        ``selector_settings``: the selector's own parameters (`selector_overrides`)."""
+        ``selector_settings``: the selector's own parameters (`Settings.selector_settings`)."""
         motivation = AdaptiveMotivation(params.motivation, adaptive=adaptive)
         if rho is not None:
             motivation.set_rho(rho, freeze=True)
@@ -219,6 +120,28 @@ class Agent:
             motivation,
             Repertoire(rng, behaviour, clocks.decision_dt, channels=channels),
             disabled,
+        )
+
+    @classmethod
+    def of(
+        cls,
+        settings: Settings,
+        rng: np.random.Generator,
+        adaptive: bool = False,
+        rho: Mapping[str, float] | None = None,
+        disabled: Sequence[str] = (),
+    ) -> Agent:
+        """The mind `build` makes from a condition's resolved ``settings``."""
+        return cls.build(
+            settings.selection,
+            settings.selector,
+            settings.body.clocks,
+            rng,
+            settings.behaviour,
+            adaptive,
+            rho,
+            disabled,
+            dict(settings.selector_settings),
         )
 
     def act(self, percept: Percept) -> Outcome:

@@ -98,7 +98,6 @@ from robot.scenario import Scenario, load_scenario
 from selection.decision import trusted_decision
 
 from .. import LAYOUTS
-from .agent import scenario_channels, selection_parameters, selector_of
 from .arbitration import NONE
 from .trial import Trial, TrialConfig, build
 
@@ -193,13 +192,12 @@ class SurvivalEnv(gymnasium.Env):
             E=E,
             Ep=Ep,
         )
-        selector_of(self.scenario, selector)
-        selection_parameters(self.scenario, self._config.parameters)
-        table = scenario_channels(self.scenario)
+        settings = self._config.settings
+        table = settings.channels
         self.channels: tuple[str, ...] = tuple(table.names)
         self.resources: tuple[str, ...] = tuple(table.resources)
         n, r = len(self.channels), len(self.resources)
-        body = self._config.body
+        body = settings.body
         self.dt = body.clocks.decision_dt
         if action_mode == "discrete":
             self.action_space = spaces.Discrete(n)
@@ -404,7 +402,11 @@ class SurvivalEnv(gymnasium.Env):
         body = self.parts.body
         pose = body.pose
         top = overhead_image(
-            self.scenario, self.parts.layout, pose, self._trail, hfov_deg=self._config.body.senses.camera.hfov_deg
+            self.scenario,
+            self.parts.layout,
+            pose,
+            self._trail,
+            hfov_deg=self._config.settings.body.senses.camera.hfov_deg,
         )
         cam = enlarge(body.image, 8)
         width = top.shape[1]

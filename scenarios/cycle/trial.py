@@ -21,7 +21,7 @@ import json
 import math
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -33,10 +33,9 @@ from robot.errors import quote
 from robot.frames import FrameWriter
 from robot.params import is_real
 from robot.percept import Percept
-from robot.scenario import MAX_DURATION_S, Layout, Scenario
+from robot.scenario import Layout, Scenario
 from selection.plugins import is_plugin, plugin_identity
 
-from ..core.parameter_sets import behaviour_of, scenario_under_set
 from ..core.portable import numerics
 from ..core.seeding import streams
 from ..store.files import repository_name
@@ -45,16 +44,9 @@ from ..store.metrics import selection_stats
 from ..store.recorder import Recorder
 from ..store.results import TrialResult, effect_names, without_wall_fields
 from ..store.trace import trace_of
-from .agent import (
-    BODY_RESOURCES,
-    Agent,
-    check_disabled,
-    scenario_channels,
-    selection_parameters,
-    selector_of,
-    selector_overrides,
-)
+from .agent import Agent, check_disabled
 from .arbitration import NONE, Outcome
+from .settings import BODY_RESOURCES, Settings, resolve
 
 
 class Stop:
@@ -194,6 +186,11 @@ class Trial:
 
 @dataclass(frozen=True)
 class TrialConfig:
+    """One trial: a scenario under a parameter set and flags (resolved once into ``settings``,
+    `scenarios.cycle.settings.resolve`) and what is the trial's own: its seed, model, start
+    state, fixed rho, disabled channels and outputs. A bad value raises here, before a body
+    (a PyBullet client) is built."""
+
     scenario: Scenario
     seed: int = 0
     adaptive: bool = False
@@ -208,23 +205,19 @@ class TrialConfig:
     frames: str | Path | None = None  # folder for frame dumps
     frame_every: int = 1  # decision cycles between frames
     gui: bool = False  # open PyBullet's window (people at a screen; the camera then renders with OpenGL)
-    behaviour: BehaviourParams | None = None  # default: the scenario's ``behaviour:``
-    body: BodyParams | None = None  # default: the scenario's ``body:``
+    behaviour: BehaviourParams | None = None  # replaces the layers' behaviour whole (default: resolved)
+    body: BodyParams | None = None  # replaces the layers' body whole (default: resolved)
+    drive: str | None = None  # a drive model imposed over the scenario's (the ``--drive`` flag)
+    settings: Settings = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        if self.parameters is not None:  # the set's body: and behaviour:, under the scenario's own
-            object.__setattr__(self, "scenario", scenario_under_set(self.scenario, self.parameters))
-        if self.behaviour is None:
-            object.__setattr__(self, "behaviour", behaviour_of(self.scenario))
-        if self.body is None:
-            object.__setattr__(self, "body", self.scenario.body)
-        table = scenario_channels(self.scenario)
-        check_disabled(self.disabled, table)
+        settings = resolve(
+            self.scenario, self.parameters, self.selector, self.duration_s, self.drive, self.behaviour, self.body
+        )
+        object.__setattr__(self, "settings", settings)
+        check_disabled(self.disabled, settings.channels)
         if self.rho is not None:  # by channel name: the scenario's table may order its channels otherwise
-            table.by_name(self.rho, "rho")
-        d = self.duration_s
-        if d is not None and (not is_real(d) or not 0.0 < d <= MAX_DURATION_S):  # also refuses NaN and inf
-            raise ValueError(f"duration_s must be a number in (0, {MAX_DURATION_S:g}] s, got {d!r}")
+            settings.channels.by_name(self.rho, "rho")
         for name in ("E", "Ep"):  # checked here, before a body (a PyBullet client) is built from them
             value = getattr(self, name)
             if value is not None and (not is_real(value) or not 0.0 <= value <= 1.0):
@@ -276,25 +269,20 @@ class TrialParts:
 
 
 def build(cfg: TrialConfig, extra_stops: Sequence[Stop] = ()) -> TrialParts:
-    """The parts of the trial ``cfg`` describes, ending also at any of ``extra_stops``."""
-    scenario = cfg.scenario
-    params = selection_parameters(scenario, cfg.parameters)
-    selector = selector_of(scenario, cfg.selector)
+    """The parts of the trial ``cfg`` describes, ending also at any of ``extra_stops``: made
+    from its resolved `Settings` and the trial's own values, nothing else."""
+    settings = cfg.settings
+    scenario, params, body_params = settings.scenario, settings.selection, settings.body
     rng = streams(cfg.seed)
     layout = scenario.layout(rng.layout)
-    duration = scenario.duration_s if cfg.duration_s is None else cfg.duration_s
-    clocks = cfg.body.clocks
-    length = Duration.of(duration, clocks.decision_dt)
-    settings = selector_overrides(scenario, selector)
-    agent = Agent.build(
-        params, selector, clocks, rng.behaviour, cfg.behaviour, cfg.adaptive, cfg.rho, cfg.disabled, settings
-    )
-    recorder = Recorder(length.cycles, params.channels.names, stalls=cfg.body.drive.model == "kinematic")
+    length = Duration.of(settings.duration_s, body_params.clocks.decision_dt)
+    agent = Agent.of(settings, rng.behaviour, cfg.adaptive, cfg.rho, cfg.disabled)
+    recorder = Recorder(length.cycles, params.channels.names, stalls=body_params.drive.model == "kinematic")
     stops = (length, EnergyOut(), *extra_stops)
-    body = Body(scenario, layout, cfg.body, gui=cfg.gui, E=cfg.E, Ep=cfg.Ep)
+    body = Body(scenario, layout, body_params, gui=cfg.gui, E=cfg.E, Ep=cfg.Ep)
     try:
         frames = (
-            FrameWriter(cfg.frames, scenario, layout, hfov_deg=cfg.body.senses.camera.hfov_deg)
+            FrameWriter(cfg.frames, scenario, layout, hfov_deg=body_params.senses.camera.hfov_deg)
             if cfg.frames is not None
             else None
         )
@@ -302,7 +290,9 @@ def build(cfg: TrialConfig, extra_stops: Sequence[Stop] = ()) -> TrialParts:
         body.close()
         raise
     start = {"E": body.metabolism.E, "Ep": body.metabolism.Ep}
-    return TrialParts(params, selector, layout, duration, agent, recorder, stops, body, frames, start)
+    return TrialParts(
+        params, settings.selector, layout, settings.duration_s, agent, recorder, stops, body, frames, start
+    )
 
 
 def execute(cfg: TrialConfig, extra_stops: Sequence[Stop] = ()) -> TrialRun:
@@ -341,25 +331,26 @@ def _result(cfg: TrialConfig, parts: TrialParts, final_pose, wall: float) -> Tri
     counts = np.bincount(np.where(effects == NONE, len(names), effects), minlength=len(effect_keys))
     share = counts / max(1, n)
     a_E, a_Ep = motivation.availability
-    dt = cfg.body.clocks.decision_dt
+    settings = cfg.settings
+    dt = settings.body.clocks.decision_dt
     parameters = {
         "selection": params.to_dict(),
-        "behaviour": asdict(cfg.behaviour),
-        "body": plain(cfg.body),
+        "behaviour": asdict(settings.behaviour),
+        "body": plain(settings.body),
         "fixed_rho": (
             {n: float(v) for n, v in zip(names, params.channels.by_name(cfg.rho))} if cfg.rho is not None else None
         ),
     }
     if is_plugin(selector):  # which code made the decisions (only for plug-ins: built-in records keep their form)
         parameters["selector_identity"] = plugin_identity(selector)
-    if cfg.scenario.selectors:  # only when given, so that records without them keep their form
-        parameters["selectors"] = _jsonable(dict(cfg.scenario.selectors))
+    if settings.scenario.selectors:  # only when given, so that records without them keep their form
+        parameters["selectors"] = _jsonable(dict(settings.scenario.selectors))
     stats = selection_stats(
         effects, recorder.efficiencies[:n], recorder.gpi[:n], params.channels.of_kind("consumptive"), dt
     )
     return TrialResult(
-        scenario=cfg.scenario.name,
-        scenario_file=repository_name(cfg.scenario.source),
+        scenario=settings.scenario.name,
+        scenario_file=repository_name(settings.scenario.source),
         seed=cfg.seed,
         adaptive=cfg.adaptive,
         selector=selector,

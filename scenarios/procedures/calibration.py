@@ -26,13 +26,13 @@ from selection.motivation import A_REF_RANGE, period_availabilities
 from selection.params_io import DEFAULT_PARAMETER_FILE
 
 from ..core.errors import InputError
-from ..cycle.agent import scenario_channels
+from ..cycle.settings import resolve, scenario_channels
 from ..store.cache import cache_dir, read_cached, write_cached
 from ..store.files import atomic_path
 from ..store.fingerprint import digest
 from .conditions import motivation_of, run_condition
 from .runs import discard
-from .sweep import condition_path, condition_settings, own_settings
+from .sweep import condition_path, own_settings
 
 SEED_OFFSET = 100_000  # calibration seeds never coincide with the experiments' 0..N-1
 REFERENCE = "1E1Ep"
@@ -70,7 +70,7 @@ def fingerprint(
     ``reference``: the reference condition (a shipped name or a scenario file; its content
     counts); ``duration`` and ``selector``: None for the reference's own (`own_settings`)."""
     selector, duration = own_settings(reference, selector, duration)
-    cond = condition_settings(load_scenario(condition_path(reference)), selector, duration, parameters)
+    cond = resolve(load_scenario(condition_path(reference)), parameters, selector, duration).content()
     for key in NOT_READ:
         cond["selection"]["motivation"].pop(key)
     return digest({"kind": "calibration", "model": "NA", "condition": cond, "seeds": seeds_of(seeds)})

@@ -33,13 +33,13 @@ from typing import Any
 import numpy as np
 
 from robot.params import is_real
-from robot.scenario import Scenario, load_scenario, mirrored, with_drive
+from robot.scenario import Scenario, load_scenario, mirrored
 from selection.channels import ChannelTable
 
 from .. import LAYOUTS
 from ..analysis.figures import choice_map
 from ..core.errors import InputError
-from ..cycle.agent import scenario_channels
+from ..cycle.settings import resolve, scenario_channels
 from ..cycle.trial import OnResource, TrialConfig, execute
 from ..store.cache import read_cached
 from ..store.files import atomic_path, repository_name, write_text
@@ -47,7 +47,7 @@ from ..store.fingerprint import digest
 from ..store.results import ChoiceResult
 from .exposure import rho_problem
 from .runs import discard, run_kept
-from .sweep import condition_settings, run_settings
+from .sweep import run_settings
 
 ARENA = LAYOUTS / "choice.yaml"
 #: What a run's answer can be: a resource type of the arena, or none at the time limit.
@@ -130,7 +130,7 @@ class CellSetting:
 def cell_config(setting: CellSetting, mirror: bool = False) -> TrialConfig:
     """The trial of one choice run, in the arena or (``mirror``) its mirror image."""
     return TrialConfig(
-        with_drive(choice_arena(mirror, setting.arena), setting.drive),
+        choice_arena(mirror, setting.arena),
         seed=setting.seed,
         selector=setting.selector,
         duration_s=setting.time_limit,
@@ -138,6 +138,7 @@ def cell_config(setting: CellSetting, mirror: bool = False) -> TrialConfig:
         Ep=setting.Ep,
         rho=setting.rho_by_name,
         parameters=setting.parameters,
+        drive=setting.drive,
     )
 
 
@@ -148,7 +149,7 @@ def run_choice(setting: CellSetting, mirror: bool = False) -> ChoiceResult:
     config = cell_config(setting, mirror)
     run = execute(config, extra_stops=(on,))
     active = run.recorder.active[: run.recorder.n]
-    to_E, to_Ep = approach_channels(scenario_channels(config.scenario))
+    to_E, to_Ep = approach_channels(config.settings.channels)
     co_selected = bool(active.size and np.any(active[:, to_E].any(axis=1) & active[:, to_Ep].any(axis=1)))
     return ChoiceResult(
         chosen=on.resource or "none",
@@ -271,17 +272,17 @@ def grid_fingerprint(
     drive: str | None = None,
 ) -> str:
     """Digest of everything that decides a choice map: the arena (its channel table included),
-    every parameter (see `scenarios.procedures.sweep.condition_settings`), the frozen rho (in the arena's
+    every parameter (see `scenarios.cycle.settings.Settings.content`), the frozen rho (in the arena's
     channel order, taken by name), the grid step, seed and time limit; ``"mirrored": True``
     since every cell is run in both images, so a map made before that (one image only) is
     never reused as a mirrored one. ``drive``: a drive model imposed on the arena (its body
     settings then differ; None: the arena's own)."""
-    scenario = with_drive(load_scenario(arena), drive)
+    scenario = load_scenario(arena)
     values = scenario_channels(scenario).by_name(rho, "rho")
     return digest(
         {
             "kind": "choice-grid",
-            "arena": condition_settings(scenario, selector, time_limit, parameters),
+            "arena": resolve(scenario, parameters, selector, time_limit, drive).content(),
             "rho": [float(v) for v in values],
             "step": float(step),
             "seed": int(seed),

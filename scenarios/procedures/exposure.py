@@ -18,7 +18,7 @@ Computing it takes a minute, so it is kept:
 A stored file is used only if its ``fingerprint`` matches the current one: a digest of
 everything that shapes the exposure (the condition's validated scenario, the selection,
 behaviour and body parameters, the seeds, the duration and the project version; see
-`scenarios.procedures.sweep.condition_settings`), so changing any of them, in the code defaults or in
+`scenarios.cycle.settings.Settings.content`), so changing any of them, in the code defaults or in
 the condition's layout file, never silently reuses stale rho. A stored file that is
 unreadable, incomplete, or holds a rho outside the configured bounds is treated as absent
 (with one warning) and the exposure is recomputed.
@@ -36,18 +36,18 @@ import numpy as np
 
 from robot.errors import quote
 from robot.params import is_real
-from robot.scenario import Scenario, load_scenario, with_drive
+from robot.scenario import Scenario, load_scenario
 from selection.channels import DEFAULT_CHANNELS, ChannelTable
 from selection.motivation import MotivationParams, rho_bounds
 
 from .. import CONDITIONS
 from ..core.errors import InputError
-from ..cycle.agent import selection_parameters
+from ..cycle.settings import resolve, selection_parameters
 from ..store.cache import cache_dir, read_cached, write_cached
 from ..store.fingerprint import digest
 from .conditions import motivation_of, run_condition
 from .runs import discard
-from .sweep import condition_path, condition_settings, own_settings
+from .sweep import condition_path, own_settings
 
 SHIPPED = Path(__file__).resolve().parents[1] / "rho"
 SEED_BASE = 200_000
@@ -70,12 +70,12 @@ def settings(
     ``duration`` and ``selector``: None for the condition's own (`own_settings`); ``drive``: a
     drive model imposed on the condition (`robot.scenario.with_drive`; None: its own)."""
     selector, duration = own_settings(condition, selector, duration)
-    scenario = with_drive(load_scenario(condition_path(condition)), drive)
+    scenario = load_scenario(condition_path(condition))
     return {
         "kind": "exposure",
         "model": "A",
         "seeds": seeds_of(seeds),
-        "condition": condition_settings(scenario, selector, duration, parameters),
+        "condition": resolve(scenario, parameters, selector, duration, drive).content(),
     }
 
 

@@ -31,6 +31,7 @@ from ..analysis.report import EXPERIMENT_GRID, build_report, choice_key, planned
 from ..core.checks import check_conditions, check_duration, check_integer, shorten
 from ..core.errors import ConditionsError, InputError
 from ..core.seeding import parse_seeds
+from ..cycle.settings import resolve
 from ..store.cache import read_cached
 from ..store.files import write_text
 from ..store.fingerprint import digest
@@ -38,7 +39,7 @@ from ..store.results import read_json_object, read_manifest
 from . import calibration as calibration_protocol
 from .choice import choice_grid
 from .exposure import rho_for
-from .sweep import condition_path, condition_settings, make_plan, run_settings, run_sweep
+from .sweep import condition_path, make_plan, run_settings, run_sweep
 
 #: In each variant's folder: its row of the summary, and the fingerprint of what made it.
 ROW = "row.json"
@@ -184,12 +185,12 @@ def write_parameters(path: Path, params: dict, header: str) -> None:
 
 def variant_fingerprint(plan: dict, name: str) -> str:
     """Digest of everything that makes variant ``name``'s row of ``plan``: its complete
-    parameters (not the base's name), every condition's settings (`condition_settings`, the
+    parameters (not the base's name), every condition's settings (`scenarios.cycle.settings.Settings.content`, the
     project version included), the seeds, duration and selector, the calibration's seeds (and
     reference world) and whether it gets choice maps. A row is reused only under it."""
 
     def settings(condition: str) -> dict:
-        cond = condition_settings(load_scenario(condition_path(condition)), plan["selector"], plan["duration_s"])
+        cond = resolve(load_scenario(condition_path(condition)), None, plan["selector"], plan["duration_s"]).content()
         cond.pop("selection")  # the variant's own parameters enter below, complete
         return cond
 

@@ -29,25 +29,23 @@ import sys
 import time
 import traceback
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from tqdm import tqdm
 
 from robot.errors import ScenarioError
 from robot.params import ParameterError
-from robot.scenario import Scenario, load_scenario, with_drive
-from selection.plugins import is_plugin, plugin_identity
+from robot.scenario import Scenario, load_scenario
 
 from .. import LAYOUTS
 from ..core.errors import ConditionsError, InputError, SettingsMismatch, SweepFailed, SweepWriteError
-from ..core.parameter_sets import behaviour_of, scenario_under_set
 from ..core.portable import environment
 from ..core.version import __version__
-from ..cycle.agent import DEFAULT_SELECTOR, scenario_channels, selection_parameters, selector_of
+from ..cycle.settings import DEFAULT_SELECTOR, Settings, resolve, selector_of
 from ..cycle.trial import TrialConfig, run_trial
 from ..store.files import write_text
-from ..store.fingerprint import describe_diff, diff, digest, plain, trial_fingerprint
+from ..store.fingerprint import describe_diff, diff, digest, trial_fingerprint
 from ..store.lock import FolderLock
 from ..store.parallel import default_workers, imap_unordered
 from ..store.results import ERRORS, MANIFEST, MODELS, RESULTS, JsonlAppender, TrialRecord, read_folder, read_manifest
@@ -95,40 +93,6 @@ class TrialKey:
         )
 
 
-def scenario_content(scenario: Scenario) -> dict:
-    """The validated scenario as plain data, without its name and source path; a channel table
-    of its own enters as its rows (a table file by its content, not its path), the packaged one
-    not at all (so that the fingerprints of scenarios without ``channels:`` are unchanged)."""
-    data = plain(scenario)
-    for key in ("source", "name", "body", "behaviour", "given"):  # body and behaviour: under their own keys
-        data.pop(key, None)
-    if data.pop("channels", None) is not None:
-        data["channels"] = scenario_channels(scenario).to_list()
-    if not data.get("selectors"):  # fingerprinted only when given: older folders keep their fingerprints
-        data.pop("selectors", None)
-    return data
-
-
-def condition_settings(scenario: Scenario, selector: str, duration_s: float, parameters: str | None = None) -> dict:
-    """Everything shared by the trials of one condition that decides their outcome (the
-    parameter set enters through the selection parameters it gives, not by its name; a
-    plug-in selector through its import path and version; its ``body:`` and ``behaviour:``
-    through the values they give, `scenario_under_set`)."""
-    scenario = scenario_under_set(scenario, parameters)
-    settings = {
-        "scenario": scenario_content(scenario),
-        "selection": selection_parameters(scenario, parameters).to_dict(),
-        "behaviour": plain(behaviour_of(scenario)),
-        "body": plain(scenario.body),
-        "selector": selector,
-        "duration_s": float(duration_s),
-        "version": __version__,
-    }
-    if is_plugin(selector):
-        settings["selector_identity"] = plugin_identity(selector)
-    return settings
-
-
 def condition_path(condition: str) -> Path:
     """The layout file of a condition: a scenario file's path (it names a .yaml/.yml file or a
     folder), else a shipped scenario's name (``scenarios/layouts/<name>.yaml``)."""
@@ -138,7 +102,7 @@ def condition_path(condition: str) -> Path:
 
 
 def check_distinct(conditions: Sequence[str], settings: Mapping[str, dict]) -> None:
-    """Refuse two of ``conditions`` whose ``settings`` (`condition_settings`) are the same:
+    """Refuse two of ``conditions`` whose ``settings`` (`Settings.content`) are the same:
     one file under two spellings (``1E1Ep``, ``scenarios/layouts/1E1Ep.yaml``,
     ``./scenarios/...``) or two files of the same content (whatever their ``name:``). Their
     trials would have the same fingerprints: planned twice, run twice, and counted once in one
@@ -193,15 +157,15 @@ def _default_duration() -> float:
 
 def run_one(key: TrialKey) -> dict:
     """One trial of the sweep, as the line written to results.jsonl."""
-    scenario = with_drive(load_scenario(condition_path(key.condition)), key.drive)
     result = run_trial(
         TrialConfig(
-            scenario,
+            load_scenario(condition_path(key.condition)),
             seed=key.seed,
             adaptive=MODELS[key.model],
             selector=key.selector,
             duration_s=key.duration_s,
             parameters=key.parameters,
+            drive=key.drive,
         )
     )
     return TrialRecord(key.condition, key.model, key.fingerprint, __version__, result).to_json()
@@ -242,6 +206,7 @@ class Plan:
 
     settings: dict
     keys: tuple[TrialKey, ...]
+    sources: dict = field(default_factory=dict)  # condition -> {dotted key: layer} (`Settings.sources`)
 
     @property
     def fingerprints(self) -> list[str]:
@@ -271,7 +236,7 @@ def make_plan(
     One selector and both models give the settings an experiment has always had, so the
     fingerprints of folders made before comparisons existed still match."""
     conditions = list(conditions)
-    scenarios = {c: with_drive(load_scenario(condition_path(c)), drive) for c in conditions}
+    scenarios = {c: load_scenario(condition_path(c)) for c in conditions}
     selector, duration = run_settings(scenarios, selector, duration)
     selectors = [selector] if isinstance(selector, str) else list(selector)
     unknown = [m for m in models if m not in MODELS]
@@ -280,9 +245,10 @@ def make_plan(
     if not selectors or len(set(selectors)) != len(selectors):
         raise ValueError(f"selectors must be distinct names, got {selectors}")
     ordered_models = [m for m in MODELS if m in models]
-    per_selector = {
-        sel: {c: condition_settings(scenarios[c], sel, duration, parameters) for c in conditions} for sel in selectors
+    resolved: dict[str, dict[str, Settings]] = {
+        sel: {c: resolve(scenarios[c], parameters, sel, duration, drive) for c in conditions} for sel in selectors
     }
+    per_selector = {sel: {c: resolved[sel][c].content() for c in conditions} for sel in selectors}
     check_distinct(conditions, per_selector[selectors[0]])
     keys = []
     for c in conditions:
@@ -309,7 +275,8 @@ def make_plan(
         settings["parameter_set"] = str(parameters)
     if drive is not None:  # only when imposed: the settings of other folders keep their form
         settings["drive"] = drive
-    return Plan(settings, tuple(keys))
+    sources = {c: dict(resolved[selectors[0]][c].sources) for c in conditions}
+    return Plan(settings, tuple(keys), sources)
 
 
 def plan(
@@ -322,6 +289,7 @@ def plan(
 def write_manifest(out: Path, the_plan: Plan, command: Sequence[str] | None = None) -> Path:
     data = {
         "settings": the_plan.settings,
+        "sources": the_plan.sources,  # where each value not a default came from (not compared)
         "fingerprints": the_plan.fingerprints,
         "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
         "command": list(command or []),

@@ -4,7 +4,7 @@ A trial's outcome is decided by the validated scenario (every value, defaults in
 but not the file's name or path), the selection parameters after the scenario's
 overrides, the body (clocks, drive, camera, vision, rays, physics solver), the behaviour
 parameters, the selector, the model (NA or A), the duration, the seed, a fixed ρ if one is
-imposed, and the project version (`scenarios.core.version`). `scenarios.procedures.sweep.condition_settings`
+imposed, and the project version (`scenarios.core.version`). `scenarios.cycle.settings.Settings.content`
 gathers the part shared by every trial of a condition; `trial_fingerprint` adds the rest.
 This module is plain data in, plain data out: it imports no simulator.
 
