@@ -10,7 +10,8 @@ import pytest
 pytest.importorskip("optuna")
 
 from scenarios.core.parameter_sets import behaviour_of
-from scenarios.fit import PlanError, evaluation_files, fit, loss, read_plan  # noqa: E402
+from scenarios.procedures.fit_plan import PlanError, evaluation_files, read_plan  # noqa: E402
+from scenarios.procedures.fitting import fit, loss  # noqa: E402
 
 TINY = """name: tiny
 conditions: [1E1Ep]
@@ -66,7 +67,7 @@ def test_a_tiny_fit_runs_scores_and_resumes(tmp_path):
     assert sorted(float(t["survival_time_s"]) for t in trials) == sorted(r["survival_time_s"] for r in records)
     import yaml
 
-    from scenarios.fit import parameter_set
+    from scenarios.procedures.fit_plan import parameter_set
 
     assert yaml.safe_load((out / "best.yaml").read_text()) == parameter_set(plan, best["best"]["values"])
     again = fit(plan, out, workers=1, progress=False)  # a stopped (here: finished) fit resumes

@@ -13,8 +13,11 @@ from robot.scenario import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
 from scenarios.analysis.intervals import mean_half_width, wilson  # noqa: E402
 from scenarios.cycle.settings import resolve  # noqa: E402
-from scenarios.fit import evaluation_files, fit, parameter_set, read_plan  # noqa: E402
-from scenarios.fit_check import judge, main, moves, survivor_interval  # noqa: E402
+from scenarios.fit_check import main  # noqa: E402
+from scenarios.procedures.fit_checks import judge, survivor_interval  # noqa: E402
+from scenarios.procedures.fit_dependence import moves  # noqa: E402
+from scenarios.procedures.fit_plan import evaluation_files, parameter_set, read_plan  # noqa: E402
+from scenarios.procedures.fitting import fit  # noqa: E402
 
 TINY = """name: tiny-check
 conditions: [1E1Ep, 4E1Ep]

@@ -20,8 +20,6 @@ STILL_OVER = {
     "scenarios/analysis/video.py": 384,
     "scenarios/cycle/gym_env.py": 442,
     "scenarios/cycle/trial.py": 407,
-    "scenarios/fit.py": 478,
-    "scenarios/fit_check.py": 502,
     "scenarios/procedures/choice.py": 442,
     "scenarios/procedures/study.py": 416,
     "scenarios/procedures/sweep.py": 448,

@@ -136,3 +136,14 @@ def test_a_bad_scenario_value_names_the_file(tmp_path):
     with pytest.raises(ScenarioError) as caught:
         resolve(load_scenario(path))
     assert "bad.yaml" in str(caught.value) and "selector" in str(caught.value)
+
+
+def test_settings_pickle_and_copy_as_they_are(robot_set):
+    import copy
+    import pickle
+
+    settings = TrialConfig(load_scenario(LAYOUTS / "1E1Ep.yaml"), parameters=robot_set).settings
+    for twin in (pickle.loads(pickle.dumps(settings)), copy.deepcopy(settings)):
+        assert twin == settings and twin.sources == settings.sources and twin.content() == settings.content()
+        with pytest.raises(TypeError):
+            twin.sources["body"] = "me"

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from types import MappingProxyType
 from typing import Any
 
 from behaviours.params import BehaviourParams
@@ -49,6 +48,19 @@ DEFAULT_SELECTOR = "cbg"
 BODY_RESOURCES = ("E", "Ep")
 #: The source of a value no layer sets.
 DEFAULT = "default"
+
+
+class FrozenMapping(dict):
+    """A dict that refuses every change; unlike `types.MappingProxyType` it pickles (a
+    `TrialConfig` goes to worker processes, a Gymnasium env may be copied)."""
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError("a Settings mapping is frozen")
+
+    __setitem__ = __delitem__ = __ior__ = clear = pop = popitem = setdefault = update = _refuse
+
+    def __reduce__(self):
+        return (type(self), (dict(self),))
 
 
 @dataclass(frozen=True)
@@ -132,9 +144,9 @@ def resolve(
         selection=selection_parameters(scenario, parameters),
         behaviour=behaviour_of(scenario) if behaviour is None else behaviour,
         body=scenario.body if body is None else body,
-        selector_settings=MappingProxyType(selector_overrides(scenario, name)),
+        selector_settings=FrozenMapping(selector_overrides(scenario, name)),
         parameter_set=parameters,
-        sources=MappingProxyType(
+        sources=FrozenMapping(
             _sources(own, parameters, selector, duration_s, drive, behaviour is not None, body is not None)
         ),
     )

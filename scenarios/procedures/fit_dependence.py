@@ -1,0 +1,208 @@
+"""How much a fit's answer depends on the fit (issue 20): knife edges, the ten best settings, reach.
+
+- `robustness`: each continuous knob of the best setting moved by ±10 % (``step``), one at a
+  time, on the fit's own seeds (`scenarios.procedures.fitting.evaluate`, so the fit's cache
+  serves the centre); a knob is a knife edge if a move shifts a survivor count by more than
+  ``edge`` (4 of 20) -> ``OUT/robustness.md`` and ``.csv``.
+- `ten_best`: the settings within ``tolerance`` (ΔL <= 14.1) of the best, at most ten, each run NA
+  and A on fresh seeds and scored by the claims (`scenarios.analysis.claims.scorecard`; (e) needs
+  choice maps and is not run here) -> ``OUT/ten-best.md`` and ``.json``.
+- `reach`: per target, the closest any evaluation came (the smallest |z|), which one, and what
+  that evaluation gave up on the other targets; a target no evaluation brings within |z| <= 2 is
+  named unreached -> ``OUT/reach.md`` (from the study alone: nothing runs).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from ..analysis import claims
+from ..analysis.report import PAPER
+from ..store.files import atomic_path, write_text
+from .fit_checks import column, completed, setting_file, study_of, sweep
+from .fit_plan import FitPlan
+from .fitting import evaluate
+
+
+def moves(plan: FitPlan, values: Mapping[str, Any], step: float) -> list[tuple[str, float, dict]]:
+    """(knob, factor, values) for each continuous knob moved by ``1 - step`` and ``1 + step``."""
+    out = []
+    for knob in plan.knobs:
+        if knob.choices is None:
+            for factor in (1.0 - step, 1.0 + step):
+                out.append((knob.name, factor, {**values, knob.name: values[knob.name] * factor}))
+    return out
+
+
+def robustness(plan: FitPlan, out: Path, step: float, edge: int, workers: int | None, command: list[str]) -> list[Path]:
+    best = completed(study_of(plan, out))[0]
+    centre = evaluate(plan, out, best.params, workers)
+    rows = [("best", 1.0, centre)]
+    for name, factor, values in moves(plan, best.params, step):
+        print(f"{name} x {factor:g}")
+        rows.append((name, factor, evaluate(plan, out, values, workers)))
+    n = len(plan.seeds)
+    table, edges = [], set()
+    for name, factor, res in rows:
+        shift = max(abs(res["survived"][c] - centre["survived"][c]) for c in plan.conditions)
+        if shift > edge:
+            edges.add(name)
+        table.append(
+            {
+                "knob": name,
+                "factor": factor,
+                "loss": res["loss"],
+                "max_shift": shift,
+                **{f"{c}.survived": res["survived"][c] for c in plan.conditions},
+                **res["z"],
+            }
+        )
+    with atomic_path(out / "robustness.csv") as tmp, open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(table[0]))
+        w.writeheader()
+        w.writerows(table)
+    md = [
+        f"# Knife edges: the best setting's knobs moved by ±{step:.0%}, one at a time (model NA)",
+        "",
+        f"Seeds {min(plan.seeds)}-{max(plan.seeds)} (the fit's, {n} environments per condition). A knob is a "
+        f"knife edge if a move shifts a survivor count by more than {edge} of {n}.",
+        "",
+        "`" + " ".join(["python", "-m", *command]) + "`",
+        "",
+        "| knob | factor | " + " | ".join(f"{c} survived" for c in plan.conditions) + " | largest shift | loss |",
+        "|---|---|" + "---|" * len(plan.conditions) + "---|---|",
+    ]
+    for r in table:
+        md.append(
+            f"| {r['knob']} | {r['factor']:g} | "
+            + " | ".join(f"{r[f'{c}.survived']}/{n}" for c in plan.conditions)
+            + f" | {r['max_shift']} | {r['loss']:.1f} |"
+        )
+    md += ["", f"Knife edges: {', '.join(sorted(edges)) if edges else 'none'}.", ""]
+    return [write_text(out / "robustness.md", "\n".join(md)), out / "robustness.csv"]
+
+
+def ten_best(
+    plan: FitPlan, out: Path, seeds: Sequence[int], tolerance: float, most: int, workers: int | None, command: list[str]
+) -> list[Path]:
+    ranked = completed(study_of(plan, out))
+    chosen = [t for t in ranked if t.value <= ranked[0].value + tolerance][:most]
+    entries = []
+    for rank, trial in enumerate(chosen, 1):
+        print(f"setting {rank} of {len(chosen)}: evaluation {trial.number}, loss {trial.value:.2f}")
+        pset = setting_file(plan, out, trial)
+        records = sweep(
+            out / "ten-best" / pset.stem,
+            plan.conditions,
+            seeds,
+            plan.duration_s,
+            str(pset),
+            ("NA", "A"),
+            workers,
+            command,
+        )
+        card = claims.scorecard(records)
+        cols = {
+            f"{c}/{m}": column([r for r in records if r["condition"] == c and r["model"] == m])
+            for c in plan.conditions
+            for m in ("NA", "A")
+        }
+        entries.append(
+            {
+                "rank": rank,
+                "evaluation": trial.number,
+                "loss": trial.value,
+                "values": trial.params,
+                "parameter_set": str(pset),
+                "columns": cols,
+                "verdicts": {c["id"]: c["pass"] for c in card["claims"]},
+                "effect_sizes": {k: v["ours"] for k, v in card["effect_sizes"].items()},
+            }
+        )
+    data = {"seeds": [int(s) for s in seeds], "tolerance": tolerance, "settings": entries, "command": command}
+    ids = [c for c in ("a", "b", "c", "d") if entries and c in entries[0]["verdicts"]]
+    md = [
+        f"# The {len(entries)} best settings within ΔL <= {tolerance:g}: their A columns and the claims",
+        "",
+        f"Seeds {min(seeds)}-{max(seeds)} ({len(seeds)} environments per condition), models NA and A; claim (e) "
+        "needs the choice maps and is not run here.",
+        "",
+        "`" + " ".join(["python", "-m", *command]) + "`",
+        "",
+        "| rank | evaluation | loss | "
+        + " | ".join(f"{c} A survived [paper]" for c in plan.conditions)
+        + " | 4E1Ep Sleep A/NA | "
+        + " | ".join(f"({i})" for i in ids)
+        + " |",
+        "|---|---|---|" + "---|" * len(plan.conditions) + "---|" + "---|" * len(ids),
+    ]
+    for e in entries:
+        ratio = e["effect_sizes"].get("sleep_ratio_4E1Ep")
+        md.append(
+            f"| {e['rank']} | {e['evaluation']} | {e['loss']:.1f} | "
+            + " | ".join(
+                f"{e['columns'][f'{c}/A']['survivors']}/{len(seeds)} [{PAPER[(c, 'A')]['n']}/50]"
+                for c in plan.conditions
+            )
+            + f" | {'—' if ratio is None else f'{ratio:.2f}'} | "
+            + " | ".join(claims.verdict(e["verdicts"][i]) for i in ids)
+            + " |"
+        )
+    md += ["", "Spread: " + ", ".join(_spread(entries, i) for i in ids) + ".", ""]
+    return [
+        write_text(out / "ten-best.md", "\n".join(md)),
+        write_text(out / "ten-best.json", json.dumps(data, indent=1, sort_keys=True) + "\n"),
+    ]
+
+
+def _spread(entries: Sequence[dict], cid: str) -> str:
+    verdicts = [e["verdicts"][cid] for e in entries]
+    text = f"({cid}) passes in {sum(v is True for v in verdicts)} of {len(verdicts)}"
+    untestable = sum(v is None for v in verdicts)
+    return text + (f" (not testable in {untestable})" if untestable else "")
+
+
+REACHED = 2.0  # |z| at most this: within about two sampling errors of the paper's value
+
+
+def reach(plan: FitPlan, out: Path, command: list[str]) -> list[Path]:
+    done = completed(study_of(plan, out))
+    best = done[0]
+    keys = sorted(
+        {k[2:] for t in done for k in t.user_attrs if k.startswith("z.")},
+        key=lambda k: (plan.conditions.index(k.split(".")[0]), k),
+    )
+    z = lambda t, k: t.user_attrs.get(f"z.{k}", math.nan)  # noqa: E731
+    md = [
+        f"# Which targets the fit reaches ({len(done)} evaluations)",
+        "",
+        f"z: the misfit over its sampling error (PLAN.md); a target counts as reached by an evaluation with "
+        f"|z| <= {REACHED:g}. For each target, the evaluation that came closest, and the worst |z| that "
+        "evaluation has elsewhere (what reaching this target cost).",
+        "",
+        "`" + " ".join(["python", "-m", *command]) + "`",
+        "",
+        "| target | z of the best (eval. " + str(best.number) + ") | closest |z| | at evaluation | its loss | "
+        "its worst other target | evaluations reaching it |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    unreached = []
+    for k in keys:
+        closest = min(done, key=lambda t: abs(z(t, k)))
+        others = {o: abs(z(closest, o)) for o in keys if o != k}
+        worst = max(others, key=others.get) if others else None
+        hits = sum(abs(z(t, k)) <= REACHED for t in done)
+        if not hits:
+            unreached.append(k)
+        md.append(
+            f"| {k} | {z(best, k):+.1f} | {abs(z(closest, k)):.1f} | {closest.number} | {closest.value:.1f} | "
+            + (f"{worst} ({z(closest, worst):+.1f})" if worst else "—")
+            + f" | {hits} |"
+        )
+    md += ["", f"Unreached by every evaluation: {', '.join(unreached) if unreached else 'none'}.", ""]
+    return [write_text(out / "reach.md", "\n".join(md))]
