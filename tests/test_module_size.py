@@ -23,7 +23,6 @@ STILL_OVER = {
     "scenarios/procedures/choice.py": 442,
     "scenarios/procedures/study.py": 416,
     "scenarios/procedures/sweep.py": 448,
-    "scenarios/sensitivity.py": 456,
     "scenarios/store/results.py": 403,
     "selection/channels.py": 314,
     "selection/motivation.py": 391,

@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from scenarios import sensitivity as sens
+from scenarios.analysis import sensitivity as analysis
+from scenarios.procedures import sensitivity as plan_points
 from scenarios.procedures.study import variant_parameters
 from selection.parameters import resolve_parameter_set
 
@@ -13,29 +15,29 @@ BASE = resolve_parameter_set("v0.2-table1")
 
 
 def test_factor_changes_set_pairs_of_channels_and_round_integers():
-    changes = sens.factor_changes({"rho0_approach": 0.7, "window_periods": 6.6667, "k_sleep": 0.2})
+    changes = plan_points.factor_changes({"rho0_approach": 0.7, "window_periods": 6.6667, "k_sleep": 0.2})
     assert changes == {
         "motivation": {"rho0": {"ApproachE": 0.7, "ApproachEp": 0.7}, "window_periods": 7, "k_sleep": 0.2}
     }
 
 
 def test_every_morris_point_is_a_valid_parameter_set_and_moves_one_factor_per_step():
-    points = sens.morris_points(2, 4)
-    k = len(sens.FACTORS)
+    points = plan_points.morris_points(2, 4)
+    k = len(analysis.FACTORS)
     assert points.shape == (2 * (k + 1), k)
-    for changes in sens.morris_variants(points).values():
+    for changes in plan_points.morris_variants(points).values():
         variant_parameters(BASE, changes)  # raises if any point is out of bounds
     for t in range(2):
         steps = np.diff(points[t * (k + 1) : (t + 1) * (k + 1)], axis=0)
         assert ((np.abs(steps) > 1e-12).sum(axis=1) == 1).all()  # one factor at a time
-    lows = np.array([lo for _, lo, _, _ in sens.FACTORS.values()])
-    highs = np.array([hi for _, _, hi, _ in sens.FACTORS.values()])
+    lows = np.array([lo for _, lo, _, _ in analysis.FACTORS.values()])
+    highs = np.array([hi for _, _, hi, _ in analysis.FACTORS.values()])
     assert (points >= lows - 1e-9).all() and (points <= highs + 1e-9).all()
 
 
 def test_oat_variants_change_one_option_to_each_other_value():
     base = variant_parameters(BASE, {})
-    variants = sens.oat_variants(base)
+    variants = plan_points.oat_variants(base)
     assert variants["base"] == {}
     assert variants["oat-sleep_input-product"] == {"saliences": {"sleep_input": "product"}}
     assert "oat-sleep_input-thresholded" not in variants  # the base's own value
@@ -65,33 +67,33 @@ def _row(sleep_na=0.1, sleep_a=0.25, c_na=0.0064, c_a=0.006, surv_na=10, surv_a=
 
 
 def test_outcomes_of_a_row():
-    out = sens.outcomes(_row())
+    out = analysis.outcomes(_row())
     assert out["sleep_ratio_4E1Ep"] == pytest.approx(2.5)
     assert out["c_ep_fall_survivors_4E1Ep"] == pytest.approx(0.0004 / 0.0064)
     assert out["survival_change_4E1Ep"] == pytest.approx(-0.1)
     assert out["survival_change_1E1Ep"] == pytest.approx(-0.1)
     assert out["sleep_change_gap"] == pytest.approx(0.02 - 0.15)
     assert out["c_ep_fall_1E4Ep"] == pytest.approx(0.0)
-    assert sens.outcomes({})["sleep_ratio_4E1Ep"] is None
+    assert analysis.outcomes({})["sleep_ratio_4E1Ep"] is None
 
 
 def test_morris_analysis_ranks_the_factor_that_drives_an_outcome_first():
-    points = sens.morris_points(4, 4)
-    names = list(sens.FACTORS)
+    points = plan_points.morris_points(4, 4)
+    names = list(analysis.FACTORS)
     rows = {}
     for i, p in enumerate(points):
         k = p[names.index("k_sleep")]
         row = _row(sleep_a=0.1 + k)  # Sleep under A grows with k_sleep only
-        row["outcomes"] = sens.outcomes(row)
+        row["outcomes"] = analysis.outcomes(row)
         row["verdicts"] = {"a": True, "b": True, "c": bool(k > 0.15), "d": False}
         rows[f"morris-{i:03d}"] = row
-    result = sens.analyse_morris(points, rows, 4)
+    result = analysis.analyse_morris(points, rows, 4)
     mu = result["outcomes"]["sleep_ratio_4E1Ep"]
     assert max(mu, key=lambda f: mu[f]["mu_star"]) == "k_sleep"
     assert all(mu[f]["mu_star"] == pytest.approx(0.0) for f in names if f != "k_sleep")
     by_level = result["claims"]["k_sleep"]
     assert by_level["0.0"]["c"] == 0.0 and by_level["0.3"]["c"] == 1.0
-    text = sens.render(
+    text = analysis.render(
         None,
         [],
         result,
@@ -115,7 +117,7 @@ def test_the_written_plan_is_a_study_plan_that_finds_the_same_base(tmp_path, mon
     out = tmp_path / "deep" / "out"
     out.mkdir(parents=True)
     for base in ("mine.yaml", "v0.2-table1"):
-        where = sens.plan_places(out / "plan.yaml")
-        plan = check_plan(sens.plan_data(base, "1030", 1, {"base": {}}), where, Path.cwd())
-        again = read_plan(sens.write_plan(out, plan))
+        where = plan_points.plan_places(out / "plan.yaml")
+        plan = check_plan(plan_points.plan_data(base, "1030", 1, {"base": {}}), where, Path.cwd())
+        again = read_plan(plan_points.write_plan(out, plan))
         assert again["base"].resolve() == plan["base"].resolve() and again["seeds"] == [1030]
