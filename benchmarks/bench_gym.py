@@ -25,8 +25,10 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
-from scenarios.cycle.gym_env import SurvivalEnv, resolve_scenario  # noqa: E402
-from scenarios.cycle.trial import Trial, TrialConfig, build  # noqa: E402
+from scenarios.cycle.gym_arguments import resolve_scenario  # noqa: E402
+from scenarios.cycle.gym_env import SurvivalEnv  # noqa: E402
+from scenarios.cycle.loop import Trial  # noqa: E402
+from scenarios.cycle.trial import TrialConfig, build  # noqa: E402
 
 
 def time_trial(scenario, seed: int, seconds: float) -> float:

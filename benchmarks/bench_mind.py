@@ -4,7 +4,7 @@
 
 One 4E1Ep survival trial (seed 1, model A, CBG) is run once with the real body, and every
 cycle's `Percept` and pose is kept. The replay then drives a fresh agent and recorder with the
-same seed through the real `scenarios.cycle.trial.Trial.step`, with a `ReplayBody` in place of the
+same seed through the real `scenarios.cycle.loop.Trial.step`, with a `ReplayBody` in place of the
 body: ``perceive`` hands back the recorded percept, ``pose`` the recorded pose, ``drive``
 does nothing, ``live`` steps a real `robot.metabolism.Metabolism`. So each replayed cycle
 costs exactly the non-body work of a trial cycle (saliences, the selector, arbitration,
@@ -110,7 +110,7 @@ def build(frames, start, seconds: float):
     from robot.metabolism import Metabolism
     from scenarios.core.seeding import streams
     from scenarios.cycle.agent import Agent
-    from scenarios.cycle.trial import Duration, EnergyOut, Trial
+    from scenarios.cycle.loop import Duration, EnergyOut, Trial
     from scenarios.store.recorder import Recorder
 
     cfg = _config(seconds)

@@ -30,7 +30,8 @@ from .analysis.video import check_video_frames, check_video_request, write_video
 from .cli import ArgumentParser, OutputError, UsageError, check_output, check_parameters, run, shorten
 from .core.checks import scenario_file
 from .cycle.settings import scenario_channels, validate_scenario
-from .cycle.trial import RecordWriteError, TrialConfig, run_trial
+from .cycle.trial import TrialConfig, run_trial
+from .cycle.trial_result import RecordWriteError
 from .flags import check_selector_flags
 from .options import add_body, add_duration, add_fps, add_integer, add_seed, add_speed
 from .store.recorder import RECORDING_SUFFIXES, load_recording

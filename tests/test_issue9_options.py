@@ -427,7 +427,8 @@ def test_a_trial_with_every_new_option_runs_and_is_deterministic(tmp_path):
 def test_a_mirrored_choice_arena_gives_the_mirrored_trajectory(tmp_path, E, Ep):
     """A cell where one approach alone is selected: the trajectory in the mirror image is
     the reflection (y -> -y, yaw -> -yaw) of the shipped one, to within Bullet's drift."""
-    from scenarios.cycle.trial import OnResource, TrialConfig, execute
+    from scenarios.cycle.loop import OnResource
+    from scenarios.cycle.trial import TrialConfig, execute
     from scenarios.procedures.choice import choice_arena
     from scenarios.store.recorder import load_recording
 

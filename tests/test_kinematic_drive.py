@@ -399,7 +399,8 @@ def test_reusing_a_still_robots_senses_changes_no_recording(layout):
     """Senses.still_reuse: when the robot has not moved, the last views and ranges are reused;
     a trial records the same bits with it off. It fires for the kinematic robot (it stands
     still while it sleeps and reloads), never here for the wheeled one (Bullet keeps it jittering)."""
-    from scenarios.cycle.trial import Trial, TrialConfig, build
+    from scenarios.cycle.loop import Trial
+    from scenarios.cycle.trial import TrialConfig, build
 
     recordings, reused = {}, {}
     for reuse in (True, False):

@@ -4,42 +4,16 @@
     env = gymnasium.make("AdaptiveMotivation/Survival-v0", scenario="4E1Ep", action_mode="discrete")
 
 or ``SurvivalEnv(scenario="my_arena.yaml", ...)`` directly. The environment is the trial's own
-loop (`scenarios.cycle.trial.Trial`), not a copy of it: one `step` is one 100 ms decision cycle,
+loop (`scenarios.cycle.loop.Trial`), not a copy of it: one `step` is one 100 ms decision cycle,
 ``Trial.sense`` (the body's percept) then, with the action, ``Trial.live`` (the body drives and
 lives the cycle, the recorder records it, the motivation observes it). The body, the mind and
 the recorder are the ones `scenarios.cycle.trial.execute` builds (`scenarios.cycle.trial.build`) from the
 same `TrialConfig`; ``reset(seed=s)`` builds them for environment seed ``s`` (layout and
 behaviour noise as ``run_trial`` with ``seed=s``), so that the same seed gives the same trajectory.
 
-Action modes (``action_mode``):
-
-- ``"discrete"``: ``Discrete(n_channels)``, one channel of the table (`SurvivalEnv.channels`;
-  the packaged eight: WanderEp, ApproachEp, ReloadEp, WanderE, ApproachE, ReloadE,
-  AvoidObstacle, Sleep). It takes effect as a lone active channel would: a `selection.Decision` with that
-  channel alone active at efficiency 1 (no GPi) through the agent's arbitration (a movement
-  at full speed, a reload where the resource is under the robot, Sleep). The selector does not
-  run; ``info["gpi"]`` is None.
-- ``"saliences"``: ``Box(0, 1, (n_channels,))`` saliences handed to the selector (the CBG by
-  default) in place of Eq. 1's: the selector still selects, its frontal cortex fed the same
-  vector, and the arbitration does the rest. The action must be exactly that: shape
-  ``(n_channels,)``, real numbers in [0, 1].
-- ``"agent"``: ``Discrete(1)``, the action (0, the space's one element) carries nothing and the
-  robot's own mind acts (saliences, selection, arbitration: `scenarios.cycle.agent.Agent.act`): the
-  CBG robot driven through the environment, which reproduces ``run_trial`` for the same seed.
-
-An action outside its space is a ValueError naming it and the allowed values, before anything
-of the episode changes.
-
-Observation (``Dict``; R = the table's resources, ("E", "Ep"), in that order; float32 unless said):
-
-    E, Ep        (1,) in [0, 1]   the reserves
-    seen, on     MultiBinary(R)   a blob of the resource's colour is in the image / spans the on-width
-    bearing      (R,) in [-pi, pi] rad, + is left, of the widest blob (0 when not seen)
-    width        (R,) in [0, 2 pi] rad, of the widest blob
-    count        (R,) int64 >= 0  separate blobs of that colour
-    sfl, sfr     (1,) in [0, max_range] m, front-left / front-right range
-    ranges       (n_rays,) in [0, max_range] m, ray k at 2 pi (k + 0.5) / n_rays counter-clockwise
-    camera       (H, W, 3) uint8  the camera image (only with ``camera_image=True``)
+Action modes (``action_mode``: "discrete", one channel; "saliences", the selector's input; "agent",
+the robot's own mind) and the observation (a ``Dict`` of the percept) are described in
+`scenarios.cycle.gym_spaces`, which makes the spaces and checks every action.
 
 `step` returns ``(obs, reward, terminated, truncated, info)``: terminated when E reaches 0,
 truncated at the scenario's duration (or ``duration_s``). The reward is the survival time of the
@@ -73,8 +47,6 @@ would end the interpreter).
 
 from __future__ import annotations
 
-import math
-import numbers
 import os
 from collections.abc import Callable, Mapping
 from dataclasses import replace
@@ -87,53 +59,22 @@ import pybullet as pb
 
 try:
     import gymnasium
-    from gymnasium import spaces
 except ImportError as err:  # pragma: no cover - depends on the installation
     raise ImportError('scenarios.cycle.gym_env needs gymnasium: pip install ".[gym]"') from err
 
-from robot.display import display_problem
 from robot.errors import quote
 from robot.frames import enlarge, overhead_image
-from robot.scenario import Scenario, load_scenario
+from robot.scenario import Scenario
 from selection.decision import trusted_decision
 
-from .. import LAYOUTS
 from .arbitration import NONE
-from .trial import Trial, TrialConfig, build
+from .gym_arguments import check_modes, flag, render_modes, resolve_scenario, start_state
+from .gym_spaces import action_space, channel_action, observation, observation_space, saliences_action
+from .loop import Trial
+from .trial import TrialConfig, build
 
 #: The registered id (`gymnasium.make`); keyword arguments are `SurvivalEnv`'s.
 ENV_ID = "AdaptiveMotivation/Survival-v0"
-ACTION_MODES = ("discrete", "saliences", "agent")
-#: "rgb_array": `render` returns the overhead view and camera strip; "human": PyBullet's own
-#: window (needs a display: under Xvfb for a headless machine), `render` follows the robot with it.
-RENDER_MODES = ("rgb_array", "human")
-#: The keys of `SurvivalEnv.reset`'s ``options``: the episode's start state.
-RESET_OPTIONS = ("E", "Ep")
-
-
-def render_modes() -> list[str]:
-    """The render modes that work here: "human" only where PyBullet's window can open."""
-    return [m for m in RENDER_MODES if m != "human" or display_problem() is None]
-
-
-def _flag(name: str, value, meaning: str) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name}: must be True or False ({meaning}), got {quote(value, 40)}")
-    return bool(value)
-
-
-def resolve_scenario(scenario: str | Path | Scenario) -> Scenario:
-    """A loaded scenario, a shipped layout's name ("4E1Ep", one of ``scenarios/layouts``) or a file."""
-    if isinstance(scenario, Scenario):
-        return scenario
-    text = str(scenario)
-    shipped = LAYOUTS / f"{text}.yaml"
-    if "/" not in text and not text.endswith((".yaml", ".yml")):
-        if not shipped.is_file():
-            names = sorted(p.stem for p in LAYOUTS.glob("*.yaml"))
-            raise ValueError(f"scenario: no shipped layout {text!r}; allowed: {', '.join(names)} or a .yaml file")
-        return load_scenario(shipped)
-    return load_scenario(text)
 
 
 class SurvivalEnv(gymnasium.Env):
@@ -155,21 +96,11 @@ class SurvivalEnv(gymnasium.Env):
         E: float | None = None,
         Ep: float | None = None,
     ):
-        if action_mode not in ACTION_MODES:
-            raise ValueError(f"action_mode: {action_mode!r} is not allowed; allowed: {', '.join(ACTION_MODES)}")
-        if render_mode is not None and render_mode not in RENDER_MODES:
-            raise ValueError(
-                f"render_mode: {quote(render_mode, 40)} is not allowed; allowed: None, {', '.join(render_modes())}"
-            )
-        if render_mode == "human" and (problem := display_problem()) is not None:
-            raise ValueError(
-                f"render_mode: 'human' needs PyBullet's window, which cannot open here ({problem}); "
-                f"allowed here: None, {', '.join(render_modes())}"
-            )
+        check_modes(action_mode, render_mode)
         if reward is not None and not callable(reward):
             raise ValueError(f"reward: must be a callable reward(info) -> float, got {type(reward).__name__}")
-        adaptive = _flag("adaptive", adaptive, "True: model A, rho adapts; False: model NA")
-        camera_image = _flag("camera_image", camera_image, "whether the observation holds the camera image")
+        adaptive = flag("adaptive", adaptive, "True: model A, rho adapts; False: model NA")
+        camera_image = flag("camera_image", camera_image, "whether the observation holds the camera image")
         if parameters is not None and not isinstance(parameters, (str, os.PathLike)):
             raise ValueError(f"parameters: must be None, a preset name or a YAML file, got {quote(parameters, 40)}")
         self.scenario = resolve_scenario(scenario)
@@ -199,30 +130,8 @@ class SurvivalEnv(gymnasium.Env):
         n, r = len(self.channels), len(self.resources)
         body = settings.body
         self.dt = body.clocks.decision_dt
-        if action_mode == "discrete":
-            self.action_space = spaces.Discrete(n)
-        elif action_mode == "saliences":
-            self.action_space = spaces.Box(0.0, 1.0, (n,), np.float32)
-        else:
-            self.action_space = spaces.Discrete(1)
-        far = float(body.senses.rays.max_range)
-        unit = spaces.Box(0.0, 1.0, (1,), np.float32)
-        obs = {
-            "E": unit,
-            "Ep": spaces.Box(0.0, 1.0, (1,), np.float32),
-            "seen": spaces.MultiBinary(r),
-            "on": spaces.MultiBinary(r),
-            "bearing": spaces.Box(-math.pi, math.pi, (r,), np.float32),
-            "width": spaces.Box(0.0, 2 * math.pi, (r,), np.float32),
-            "count": spaces.Box(0, np.iinfo(np.int64).max, (r,), np.int64),
-            "sfl": spaces.Box(0.0, far, (1,), np.float32),
-            "sfr": spaces.Box(0.0, far, (1,), np.float32),
-            "ranges": spaces.Box(0.0, far, (body.senses.rays.n_rays,), np.float32),
-        }
-        if self.camera_image:
-            cam = body.senses.camera
-            obs["camera"] = spaces.Box(0, 255, (cam.height, cam.width, 3), np.uint8)
-        self.observation_space = spaces.Dict(obs)
+        self.action_space = action_space(action_mode, n)
+        self.observation_space = observation_space(body, r, self.camera_image)
         self._lone = [(np.eye(n)[i], np.eye(n, dtype=bool)[i]) for i in range(n)]
         self.parts = None  # the episode's scenarios.cycle.trial.TrialParts
         self.trial: Trial | None = None
@@ -263,54 +172,13 @@ class SurvivalEnv(gymnasium.Env):
         return self._observation(), info
 
     def _start_state(self, options: Mapping | None) -> dict:
-        """``options`` checked: the start state it sets ({"E": ..., "Ep": ...}, either or none)."""
-        if options is None:
-            return {}
-        if not isinstance(options, Mapping):
-            raise ValueError(
-                f"options: must be None or a mapping with keys among {', '.join(RESET_OPTIONS)}, "
-                f"got {quote(options, 40)}"
-            )
-        unknown = [k for k in options if k not in RESET_OPTIONS]
-        if unknown:
-            raise ValueError(
-                f"options: unknown key {quote(unknown[0], 40)}; allowed: {', '.join(RESET_OPTIONS)} "
-                "(the episode's start state, each in [0, 1])"
-            )
-        start = dict(options)
-        try:
-            replace(self._config, **start)  # TrialConfig's own check of E and Ep
-        except ValueError as err:
-            raise ValueError(f"options: {err}") from None
-        return start
+        return start_state(options, self._config)
 
     def _channel(self, action) -> int:
-        """A discrete action checked: an integer (not a bool) of the action space."""
-        n = self.action_space.n
-        value = action.item() if isinstance(action, np.ndarray) and action.shape == () else action
-        if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) or not 0 <= value < n:
-            allowed = "0 (the robot's own mind acts)" if self.action_mode == "agent" else f"an integer in [0, {n})"
-            raise ValueError(f"action: {quote(action, 40)} is not allowed; allowed: {allowed}")
-        return int(value)
+        return channel_action(action, self.action_space.n, self.action_mode)
 
     def _saliences(self, action) -> np.ndarray:
-        """A saliences action checked: exactly ``(n_channels,)`` real numbers in [0, 1], as float64."""
-        n = len(self.channels)
-        try:
-            s = np.asarray(action)
-        except Exception:  # an object numpy cannot hold
-            s = np.asarray(None)
-        if s.dtype.kind not in "iuf" or s.shape != (n,):
-            got = f"shape {s.shape} of {s.dtype}" if s.dtype.kind != "O" else quote(action, 40)
-            raise ValueError(f"action: saliences must be {n} finite numbers in [0, 1] (shape ({n},)), got {got}")
-        s = s.astype(np.float64)
-        bad = ~(np.isfinite(s) & (s >= 0.0) & (s <= 1.0))
-        if bad.any():
-            k = int(np.argmax(bad))
-            raise ValueError(
-                f"action: saliences must be {n} finite numbers in [0, 1], got {s[k]!r} for {self.channels[k]}"
-            )
-        return s
+        return saliences_action(action, self.channels)
 
     def step(self, action):
         if self.trial is None or self._done:
@@ -363,23 +231,8 @@ class SurvivalEnv(gymnasium.Env):
         return self._observation(), reward, terminated, truncated, info
 
     def _observation(self) -> dict[str, Any]:
-        p = self._percept
-        views = [p.view(r) for r in self.resources]
-        obs = {
-            "E": np.array([p.E], np.float32),
-            "Ep": np.array([p.Ep], np.float32),
-            "seen": np.array([v.seen for v in views], np.int8),
-            "on": np.array([v.on for v in views], np.int8),
-            "bearing": np.array([v.bearing for v in views], np.float32),
-            "width": np.array([v.width for v in views], np.float32),
-            "count": np.array([v.count for v in views], np.int64),
-            "sfl": np.array([p.sfl], np.float32),
-            "sfr": np.array([p.sfr], np.float32),
-            "ranges": np.array(p.ranges, np.float32),
-        }
-        if self.camera_image:
-            obs["camera"] = np.array(self.parts.body.image, np.uint8)
-        return obs
+        image = self.parts.body.image if self.camera_image else None
+        return observation(self._percept, self.resources, image)
 
     # -- rendering and closing ------------------------------------------------------------
 

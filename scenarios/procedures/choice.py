@@ -39,8 +39,9 @@ from selection.channels import ChannelTable
 from .. import LAYOUTS
 from ..analysis.figures import choice_map
 from ..core.errors import InputError
+from ..cycle.loop import OnResource
 from ..cycle.settings import resolve, scenario_channels
-from ..cycle.trial import OnResource, TrialConfig, execute
+from ..cycle.trial import TrialConfig, execute
 from ..store.cache import read_cached
 from ..store.files import atomic_path, repository_name, write_text
 from ..store.fingerprint import digest
