@@ -5,7 +5,7 @@
 # file, the row and the allowed values). Everything per-channel is derived from here: the salience
 # inputs (selection/inputs.py), the behaviour each channel drives (behaviours/registry.py), the
 # arbitration classes (scenarios/cycle/arbitration.py, from `kind`), the rho laws' channel sets
-# (selection/motivation.py, from `kind` and `resource`), the if-then-else rule
+# (selection/rho_laws.py, from `kind` and `resource`), the if-then-else rule
 # (selection/if_then_else.py) and the figures' colours. Per-channel parameters (weight, persistence,
 # rho0) are keyed by channel name in selection/parameters.yaml.
 #

@@ -32,7 +32,8 @@ import numpy as np
 from robot.params import Params, param
 from robot.percept import Percept
 
-from .channels import DEFAULT_CHANNELS, ChannelTable
+from .channel_table import ChannelTable
+from .channels import DEFAULT_CHANNELS
 from .decision import Decision
 
 

@@ -22,8 +22,9 @@ from pathlib import Path
 from typing import Any
 
 from .arbitration_params import ArbitrationParams
-from .channels import DEFAULT_CHANNELS, ChannelTable
-from .motivation import MotivationParams
+from .channel_table import ChannelTable
+from .channels import DEFAULT_CHANNELS
+from .motivation_params import MotivationParams
 from .params_io import DEFAULT_PARAMETER_FILE, ParameterError, kind, packaged_section, quote, read_yaml
 from .saliences import SalienceParams
 

@@ -23,7 +23,8 @@ from robot.params import context, param
 from robot.percept import Percept
 
 from .actions import ACTIONS
-from .channels import DEFAULT_CHANNELS, ChannelTable
+from .channel_table import ChannelTable
+from .channels import DEFAULT_CHANNELS
 from .inputs import compile_inputs
 from .params_io import SectionParams
 from .transfer import g_exponent, g_unchecked, tanh_each

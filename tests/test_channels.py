@@ -17,17 +17,17 @@ from scenarios.cycle.settings import scenario_channels, scenario_content, valida
 from scenarios.cycle.trial import TrialConfig, run_trial
 from scenarios.store.recorder import load_recording
 from selection import ACTIONS, Action, IfThenElse, ParameterError, load_parameters
+from selection.channel_table import ChannelTable
 from selection.channels import (
     BEHAVIOURS,
     DEFAULT_CHANNEL_FILE,
     DEFAULT_CHANNELS,
     KINDS,
-    ChannelTable,
     channels_from_data,
     load_channels,
 )
 from selection.inputs import INPUTS, NEEDS
-from selection.motivation import rho_bounds, rho_laws
+from selection.rho_laws import rho_bounds, rho_laws
 from selection.saliences import salience_inputs
 
 NINTH = {

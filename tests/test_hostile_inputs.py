@@ -25,7 +25,7 @@ from scenarios.cycle.settings import selection_parameters
 from scenarios.store.recorder import INITIAL_ROWS, Recorder
 from selection import ParameterError, load_parameters
 from selection.decision import Decision
-from selection.motivation import MIN_PERIOD_S
+from selection.motivation_params import MIN_PERIOD_S
 
 REPO = Path(__file__).resolve().parents[1]
 LAYOUTS = REPO / "scenarios" / "layouts"

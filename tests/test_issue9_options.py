@@ -18,8 +18,9 @@ from scenarios.cycle.arbitration import NONE, arbitrate
 from selection import ACTIONS, Action, AdaptiveMotivation, Decision, ParameterError, load_parameters
 from selection.arbitration_params import ArbitrationParams
 from selection.channels import DEFAULT_CHANNELS
-from selection.motivation import MotivationParams, law_form, period_availabilities, rho_laws
+from selection.motivation_params import MotivationParams
 from selection.parameters import preset_names, resolve_parameter_set
+from selection.rho_laws import law_form, period_availabilities, rho_laws
 from selection.saliences import SalienceParams, salience_inputs
 
 REPO = Path(__file__).resolve().parents[1]

@@ -22,8 +22,6 @@ STILL_OVER = {
     "scenarios/procedures/study.py": 416,
     "scenarios/procedures/sweep.py": 448,
     "scenarios/store/results.py": 403,
-    "selection/channels.py": 314,
-    "selection/motivation.py": 391,
 }
 
 

@@ -18,7 +18,8 @@ import yaml
 from scenarios.cli import run
 from scenarios.procedures import choice
 from selection.channels import DEFAULT_CHANNELS, channels_from_data
-from selection.motivation import AdaptiveMotivation, MotivationParams
+from selection.motivation import AdaptiveMotivation
+from selection.motivation_params import MotivationParams
 
 REPO = Path(__file__).resolve().parents[1]
 NINTH = {

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from robot.percept import Percept, ResourceView
 from selection import Action, AdaptiveMotivation, MotivationParams, ParameterError
-from selection.motivation import rho_laws
+from selection.rho_laws import rho_laws
 
 DT = 0.1
 PERIOD_CYCLES = 250  # 25 s of 100 ms cycles

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from selection.channels import DEFAULT_CHANNELS, ChannelTable
+#: The colour of "no action took effect".
+from selection.channel_table import ChannelTable
+from selection.channels import DEFAULT_CHANNELS
 
 #: The colour of "no action took effect".
 NONE_COLOUR = "#d9d9d9"

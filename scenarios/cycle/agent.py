@@ -28,7 +28,8 @@ from robot.metabolism import Activity
 from robot.percept import Percept
 from selection import SELECTORS, AdaptiveMotivation, Decision, make_selector
 from selection.basal_ganglia import BasalGangliaModel
-from selection.channels import DEFAULT_CHANNELS, ChannelTable
+from selection.channel_table import ChannelTable
+from selection.channels import DEFAULT_CHANNELS
 from selection.parameters import SelectionParameters
 from selection.plugins import CheckedSelector, is_plugin
 from selection.saliences import check_percept, saliences_trusted

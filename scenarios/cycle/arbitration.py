@@ -39,7 +39,7 @@ from robot.metabolism import Activity
 from robot.percept import Percept
 from selection import Decision
 from selection.arbitration_params import ArbitrationParams
-from selection.channels import ChannelTable
+from selection.channel_table import ChannelTable
 
 NONE = -1
 #: What a consumptive channel of each resource does to the metabolism when on it.

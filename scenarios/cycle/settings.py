@@ -32,7 +32,8 @@ from robot.errors import ScenarioError, quote
 from robot.params import is_real
 from robot.scenario import MAX_DURATION_S, Scenario, with_drive
 from selection import SELECTORS, ParameterError, load_parameters
-from selection.channels import DEFAULT_CHANNELS, ChannelTable, channels_from_data, load_channels
+from selection.channel_table import ChannelTable
+from selection.channels import DEFAULT_CHANNELS, channels_from_data, load_channels
 from selection.parameters import ROBOT_SECTIONS, SelectionParameters, resolve_parameter_set
 from selection.params_io import read_yaml
 from selection.plugins import SelectorError, is_plugin, load_plugin, plugin_identity

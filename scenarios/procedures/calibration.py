@@ -22,8 +22,9 @@ import numpy as np
 
 from robot.scenario import load_scenario
 from selection import ParameterError, SelectionParameters, load_parameters
-from selection.motivation import A_REF_RANGE, period_availabilities
+from selection.motivation_params import A_REF_RANGE
 from selection.params_io import DEFAULT_PARAMETER_FILE
+from selection.rho_laws import period_availabilities
 
 from ..core.errors import InputError
 from ..cycle.settings import resolve, scenario_channels

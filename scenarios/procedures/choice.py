@@ -34,7 +34,7 @@ import numpy as np
 
 from robot.params import is_real
 from robot.scenario import Scenario, load_scenario, mirrored
-from selection.channels import ChannelTable
+from selection.channel_table import ChannelTable
 
 from .. import LAYOUTS
 from ..analysis.figures import choice_map

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from selection import load_parameters
-from selection.motivation import MotivationParams
+from selection.motivation_params import MotivationParams
 from selection.parameters import resolve_parameter_set
 
 from ..store.results import TrialRecord, TrialResult, record_problem

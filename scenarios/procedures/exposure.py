@@ -37,8 +37,10 @@ import numpy as np
 from robot.errors import quote
 from robot.params import is_real
 from robot.scenario import Scenario, load_scenario
-from selection.channels import DEFAULT_CHANNELS, ChannelTable
-from selection.motivation import MotivationParams, rho_bounds
+from selection.channel_table import ChannelTable
+from selection.channels import DEFAULT_CHANNELS
+from selection.motivation_params import MotivationParams
+from selection.rho_laws import rho_bounds
 
 from .. import CONDITIONS
 from ..core.errors import InputError
