@@ -35,3 +35,19 @@ def body_factory():
     yield factory
     for body in made:
         body.close()
+
+
+#: A parameter set of a whole robot: body, behaviour and a selection section (tests of the layers).
+ROBOT_SET = """\
+body: {senses: {camera: {far: 12.0}}, drive: {model: kinematic}}
+behaviour: {cruise_speed: 0.3, avoid_turn_rate: 0.7}
+saliences: {weights: {Sleep: 0.6}}
+"""
+
+
+@pytest.fixture
+def robot_set(tmp_path):
+    """The path of `ROBOT_SET` written to a file."""
+    path = tmp_path / "robot.yaml"
+    path.write_text(ROBOT_SET)
+    return str(path)

@@ -17,18 +17,6 @@ from scenarios.cycle.trial import TrialConfig, run_trial
 from selection import ParameterError, load_parameters
 
 REPO = Path(__file__).resolve().parents[1]
-SET = """\
-body: {senses: {camera: {far: 12.0}}, drive: {model: kinematic}}
-behaviour: {cruise_speed: 0.3}
-saliences: {weights: {Sleep: 0.6}}
-"""
-
-
-@pytest.fixture
-def robot_set(tmp_path):
-    path = tmp_path / "robot.yaml"
-    path.write_text(SET)
-    return str(path)
 
 
 def test_the_sets_body_and_behaviour_reach_the_trial_and_its_fingerprint(robot_set):
@@ -49,7 +37,8 @@ def test_a_set_gives_the_same_settings_as_the_same_values_in_an_extending_scenar
     top = tmp_path / "1E1Ep.yaml"
     top.write_text(
         f"extends: {LAYOUTS / '1E1Ep.yaml'}\nname: 1E1Ep\n"
-        "body: {senses: {camera: {far: 12.0}}, drive: {model: kinematic}}\nbehaviour: {cruise_speed: 0.3}\n"
+        "body: {senses: {camera: {far: 12.0}}, drive: {model: kinematic}}\n"
+        "behaviour: {cruise_speed: 0.3, avoid_turn_rate: 0.7}\n"
         "selection: {saliences: {weights: {Sleep: 0.6}}}\n"
     )
     fitted = resolve(load_scenario(top), None, "cbg", 1800.0).content()

@@ -17,19 +17,6 @@ from scenarios.store.fingerprint import trial_fingerprint
 from scenarios.store.results import read_manifest
 from selection import ParameterError
 
-SET = """\
-body: {senses: {camera: {far: 12.0}}, drive: {model: kinematic}}
-behaviour: {cruise_speed: 0.3, avoid_turn_rate: 0.7}
-saliences: {weights: {Sleep: 0.6}}
-"""
-
-
-@pytest.fixture
-def robot_set(tmp_path):
-    path = tmp_path / "robot.yaml"
-    path.write_text(SET)
-    return str(path)
-
 
 @pytest.fixture
 def own_scenario(tmp_path):
