@@ -55,7 +55,8 @@ sys.path.insert(0, str(ROOT))
 from robot.body_params import DRIVE_MODELS  # noqa: E402
 from robot.camera import Camera  # noqa: E402
 from robot.rangefinder import RangeRing  # noqa: E402
-from robot.scenario import load_scenario, scenario_from_dict  # noqa: E402
+from robot.scenario_files import load_scenario  # noqa: E402
+from robot.scenario_schema import scenario_from_dict  # noqa: E402
 from robot.senses import Senses  # noqa: E402
 from robot.vision import BlobDetector  # noqa: E402
 from robot.world import World  # noqa: E402

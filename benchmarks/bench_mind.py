@@ -76,7 +76,7 @@ class ReplayBody:
 
 
 def _config(seconds: float):
-    from robot.scenario import load_scenario
+    from robot.scenario_files import load_scenario
     from scenarios import LAYOUTS
     from scenarios.cycle.trial import TrialConfig
 

@@ -35,7 +35,7 @@ sys.path.insert(0, str(ROOT))
 
 from robot.body import Body  # noqa: E402
 from robot.camera import Camera  # noqa: E402
-from robot.scenario import load_scenario  # noqa: E402
+from robot.scenario_files import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
 from scenarios.core.seeding import streams  # noqa: E402
 from scenarios.cycle.trial import TrialConfig, run_trial  # noqa: E402

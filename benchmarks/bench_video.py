@@ -23,7 +23,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from robot.scenario import load_scenario  # noqa: E402
+from robot.scenario_files import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
 from scenarios.analysis.video import DEFAULT_FPS, DEFAULT_SPEED, ffmpeg_available, frame_count, write_video  # noqa: E402
 from scenarios.cycle.trial import TrialConfig, run_trial  # noqa: E402

@@ -18,7 +18,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from robot.body import Body  # noqa: E402
-from robot.scenario import load_scenario  # noqa: E402
+from robot.scenario_files import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
 from scenarios.core.seeding import streams  # noqa: E402
 
@@ -69,7 +69,7 @@ def solver_sweep(iterations=(10, 15, 20, 30, 50), metres: float = 5.0) -> list[t
     import math
 
     from robot.body import BodyParams
-    from robot.scenario import scenario_from_dict
+    from robot.scenario_schema import scenario_from_dict
 
     scenario = scenario_from_dict(
         {"name": "straight", "resources": {"random": {"E": 1}}, "robot": {"position": [-6.0, 0.0], "yaw_deg": 0.0}}

@@ -39,7 +39,7 @@ print(f"trials of {SECONDS:g} s, files in {WORK}")
 # cycle.
 
 # %%
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from scenarios import LAYOUTS
 from scenarios.analysis.figures import time_course
 from scenarios.cycle.trial import TrialConfig, run_trial

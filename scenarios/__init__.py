@@ -45,4 +45,4 @@ MAX_FRAMES = 1_000_000
 DEFAULT_SPEED = 10.0
 DEFAULT_FPS = 5
 MAX_FPS = 60
-MAX_SPEED = 86_400.0  # the longest trial, robot.scenario.MAX_DURATION_S (tests/test_video.py checks)
+MAX_SPEED = 86_400.0  # the longest trial, robot.scenario_schema.MAX_DURATION_S (tests/test_video.py checks)

@@ -38,7 +38,8 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.scenario import load_scenario, mirrored
+from robot.scenario import mirrored
+from robot.scenario_files import load_scenario
 from selection import SELECTORS
 
 from . import CONDITIONS

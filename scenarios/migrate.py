@@ -23,7 +23,7 @@ from pathlib import Path
 
 from behaviours.params import BehaviourParams
 from robot.body import BodyParams
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_conditions, check_output, run

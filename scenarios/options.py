@@ -18,7 +18,7 @@ before any work: the size of a whole plan (`scenarios.cli.check_plan_size`, at m
 ``--seeds SEEDS``        (experiment, sensitivity) the seeds themselves: ranges and lists,
                          ``1000-1019 3,5,7`` (`scenarios.core.seeding.parse_seeds`)
 ``--environments N``     the seeds 0 .. N-1, N in 1 .. `scenarios.core.seeding.MAX_SEED_COUNT`
-``--duration S``         seconds, > 0 and at most `robot.scenario.MAX_DURATION_S` (one day);
+``--duration S``         seconds, > 0 and at most `robot.scenario_schema.MAX_DURATION_S` (one day);
                          ``--time-limit`` alike
 ``--speed X``            trial seconds per video second, > 0 and at most one day
 ``--fps N``              video frames per second, 1 .. `MAX_FPS`
@@ -41,7 +41,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from robot.body_params import DRIVE_MODELS
-from robot.scenario import MAX_DURATION_S
+from robot.scenario_schema import MAX_DURATION_S
 
 from . import DEFAULT_FPS, DEFAULT_SPEED, MAX_FPS, MAX_RUNS, MAX_SEEDS, MAX_SPEED  # noqa: F401 (the video flags' bounds)
 from .core.checks import check_duration, check_integer, check_number

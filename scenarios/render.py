@@ -20,7 +20,8 @@ from pathlib import Path
 
 from robot.body import Body, BodyParams
 from robot.frames import FrameWriter
-from robot.scenario import Scenario, load_scenario
+from robot.scenario import Scenario
+from robot.scenario_files import load_scenario
 
 from .analysis.video import check_video_frames, check_video_request, write_video
 from .cli import ArgumentParser, OutputError, UsageError, check_output, run, shorten

@@ -22,7 +22,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from selection import ACTIONS
 
 from .analysis.figures import FIGURE_SUFFIXES, time_course

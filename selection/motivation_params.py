@@ -48,7 +48,7 @@ FIXED = ("consumptive", "avoidance")
 MIN_PERIOD_S = 0.1
 
 
-#: Longest `period_s`: 24 h, the longest trial a scenario may ask for (robot.scenario.MAX_DURATION_S).
+#: Longest `period_s`: 24 h, the longest trial a scenario may ask for (robot.scenario_schema.MAX_DURATION_S).
 MAX_PERIOD_S = 86_400.0
 
 

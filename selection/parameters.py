@@ -30,7 +30,7 @@ from .saliences import SalienceParams
 
 SECTIONS = {"saliences": SalienceParams, "motivation": MotivationParams, "arbitration": ArbitrationParams}
 #: Sections a parameter set (a file, not the overrides) may hold beside `SECTIONS`: the robot's
-#: settings, which the trial lays under the scenario's own (`robot.scenario.under_settings`); not read here.
+#: settings, which the trial lays under the scenario's own (`robot.scenario_layers.under_settings`); not read here.
 ROBOT_SECTIONS = ("body", "behaviour")
 #: The folder of the named parameter sets.
 PRESETS = Path(__file__).with_name("presets")

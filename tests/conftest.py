@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from robot.body import Body
-from robot.scenario import scenario_from_dict
+from robot.scenario_schema import scenario_from_dict
 
 
 def make_body(resources=(), position=(0.0, 0.0), yaw_deg=0.0, obstacles=(), E=1.0, Ep=0.0, size=15.0):

@@ -10,7 +10,8 @@ import yaml
 from behaviours.registry import BEHAVIOURS as BEHAVIOUR_IMPLEMENTATIONS
 from robot.errors import ScenarioError
 from robot.percept import Percept, ResourceView
-from robot.scenario import load_scenario, scenario_from_dict
+from robot.scenario_files import load_scenario
+from robot.scenario_schema import scenario_from_dict
 from scenarios import LAYOUTS
 from scenarios.analysis.figures import FALLBACK_COLOURS, NONE_COLOUR, channel_colour
 from scenarios.cycle.settings import scenario_channels, scenario_content, validate_scenario

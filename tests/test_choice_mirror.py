@@ -8,7 +8,9 @@ import sys
 import pytest
 
 from robot.errors import ScenarioError
-from robot.scenario import load_scenario, mirrored, scenario_from_dict
+from robot.scenario import mirrored
+from robot.scenario_files import load_scenario
+from robot.scenario_schema import scenario_from_dict
 from scenarios.procedures import choice as choice_test
 from scenarios.procedures import exposure
 

@@ -26,7 +26,7 @@ from robot.camera import CameraParams
 from robot.clocks import Clocks
 from robot.on_resource import ON_WIDTH, ON_WIDTH_DEG
 from robot.percept import Percept, ResourceView
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from robot.senses import SensesParams
 from robot.vision import BlobDetector, VisionParams
 from scenarios.cycle import agent

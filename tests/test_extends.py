@@ -1,9 +1,9 @@
-"""Scenario files that extend another (``extends:``, robot/scenario.py): merged key by key."""
+"""Scenario files that extend another (``extends:``, robot/scenario_files.py): merged key by key."""
 
 import pytest
 
 from robot.errors import ScenarioError
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from scenarios import LAYOUTS
 from scenarios.core.parameter_sets import behaviour_of
 from scenarios.cycle.settings import resolve, scenario_content

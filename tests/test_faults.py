@@ -411,7 +411,7 @@ def test_choice_test_refuses_an_absurd_time_limit_before_anything_runs(value, ca
 
 
 def test_check_duration_is_the_one_rule():
-    from robot.scenario import MAX_DURATION_S
+    from robot.scenario_schema import MAX_DURATION_S
 
     assert check_duration(None, "--x") is None
     assert check_duration(1800, "--x") == 1800.0 and check_duration(MAX_DURATION_S, "--x") == MAX_DURATION_S

@@ -76,7 +76,7 @@ def test_a_tiny_fit_runs_scores_and_resumes(tmp_path):
 
 def test_an_evaluation_file_extends_the_shipped_layout(tmp_path):
     plan = read_plan(plan_file(tmp_path))
-    from robot.scenario import load_scenario
+    from robot.scenario_files import load_scenario
     from scenarios.cycle.settings import selection_parameters
 
     (path,) = evaluation_files(plan, tmp_path, {"drive": "kinematic", "sleep_weight": 0.7, "wander": 0.5})

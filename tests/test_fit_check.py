@@ -9,7 +9,7 @@ import pytest
 
 pytest.importorskip("optuna")
 
-from robot.scenario import load_scenario  # noqa: E402
+from robot.scenario_files import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
 from scenarios.analysis.intervals import mean_half_width, wilson  # noqa: E402
 from scenarios.cycle.settings import resolve  # noqa: E402

@@ -12,7 +12,8 @@ import pytest
 from robot.body import Body, BodyParams
 from robot.camera import CameraParams
 from robot.frustum import MARGIN_DEG, MARGIN_M, ViewFrustum, resource_boxes
-from robot.scenario import load_scenario, scenario_from_dict
+from robot.scenario_files import load_scenario
+from robot.scenario_schema import scenario_from_dict
 from robot.senses import Senses
 from robot.vision import BlobDetector
 from scenarios import LAYOUTS

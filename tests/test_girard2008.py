@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from robot.percept import NOT_SEEN, Percept, ResourceView
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from scenarios import LAYOUTS
 from scenarios.cycle.settings import scenario_channels, selection_parameters, validate_scenario
 from scenarios.cycle.trial import TrialConfig, run_trial

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from scenarios import LAYOUTS
 from scenarios.cycle.gym_env import ENV_ID, SurvivalEnv
 from scenarios.cycle.trial import TrialConfig, execute
@@ -352,7 +352,7 @@ def test_human_mode_without_a_display_is_an_exception_not_the_end_of_the_interpr
         "    SurvivalEnv(render_mode='human', duration_s=1.0).reset(seed=0)\n"
         "except ValueError as err:\n"
         "    print('env:', err)\n"
-        "from robot.scenario import load_scenario\n"
+        "from robot.scenario_files import load_scenario\n"
         "from robot.world import World\n"
         "from scenarios import LAYOUTS\n"
         "from scenarios.core.seeding import streams\n"

@@ -19,7 +19,9 @@ import pytest
 from robot import strict_yaml
 from robot.clocks import Clocks
 from robot.errors import ScenarioError, quote
-from robot.scenario import MAX_DURATION_S, MAX_RESOURCES, load_scenario, max_random_resources
+from robot.scenario import MAX_RESOURCES, max_random_resources
+from robot.scenario_files import load_scenario
+from robot.scenario_schema import MAX_DURATION_S
 from scenarios.cli import run
 from scenarios.cycle.settings import selection_parameters
 from scenarios.store.recorder import INITIAL_ROWS, Recorder
@@ -450,7 +452,7 @@ def test_the_recorder_stops_at_max_cycles_and_saves_what_it_recorded(tmp_path):
 
 @pytest.mark.parametrize("duration", [float("inf"), float("nan"), 1e15, 0.0, -1.0])
 def test_a_trial_config_refuses_absurd_durations_given_in_code(duration):
-    from robot.scenario import load_scenario
+    from robot.scenario_files import load_scenario
     from scenarios import LAYOUTS
     from scenarios.cycle.trial import TrialConfig
 

@@ -407,7 +407,7 @@ OPTIONS = {
 def test_a_trial_with_every_new_option_runs_and_is_deterministic(tmp_path):
     import yaml
 
-    from robot.scenario import load_scenario
+    from robot.scenario_files import load_scenario
     from scenarios.cycle.trial import TrialConfig, run_trial
     from scenarios.store.results import without_wall_fields
 

@@ -14,7 +14,8 @@ from robot.body import Body
 from robot.body_params import BodyParams, DriveParams
 from robot.bullet import pb
 from robot.kinematic import KinematicDrive, arc
-from robot.scenario import load_scenario, scenario_from_dict
+from robot.scenario_files import load_scenario
+from robot.scenario_schema import scenario_from_dict
 from scenarios import LAYOUTS
 from scenarios.cycle.settings import resolve
 from scenarios.store.fingerprint import plain
@@ -256,7 +257,7 @@ def test_the_wheeled_drive_keeps_its_plain_data_and_fingerprints():
 
 
 def test_an_unknown_drive_model_is_refused():
-    from robot.scenario import ScenarioError
+    from robot.errors import ScenarioError
 
     with pytest.raises(ScenarioError, match=r"body\.drive\.model.*'dynamic', 'kinematic'"):
         scenario_from_dict({"resources": {"random": {"E": 1}}, "body": {"drive": {"model": "stage"}}}, source="x.yaml")

@@ -14,13 +14,12 @@ LIMIT = 300
 #: Modules still over the limit (path: lines when listed). Remove a module once it is split.
 STILL_OVER = {
     "robot/params.py": 428,
-    "robot/scenario.py": 659,
     "scenarios/analysis/claims.py": 609,
     "scenarios/analysis/report.py": 451,
     "scenarios/analysis/video.py": 384,
-    "scenarios/procedures/choice.py": 443,
+    "scenarios/procedures/choice.py": 444,
     "scenarios/procedures/study.py": 416,
-    "scenarios/procedures/sweep.py": 448,
+    "scenarios/procedures/sweep.py": 449,
     "scenarios/store/results.py": 403,
 }
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from scenarios.core.errors import InputError
 from scenarios.procedures.sweep import make_plan, run_settings
 from tests.helpers import refused

@@ -9,7 +9,8 @@ from pathlib import Path
 import pytest
 
 from robot.errors import ScenarioError
-from robot.scenario import load_scenario, with_drive
+from robot.scenario_files import load_scenario
+from robot.scenario_layers import with_drive
 from scenarios import LAYOUTS
 from scenarios.core.parameter_sets import scenario_under_set
 from scenarios.cycle.settings import resolve

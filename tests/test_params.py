@@ -23,7 +23,7 @@ from behaviours.params import BehaviourParams
 from robot.body_params import BodyParams, CameraParams
 from robot.errors import ScenarioError
 from robot.params import SOURCES, ParameterError, Params, is_context, param, spec_of
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from scenarios.core.parameter_sets import behaviour_of
 from scenarios.cycle.settings import resolve, scenario_content
 from scenarios.cycle.trial import TrialConfig, run_trial

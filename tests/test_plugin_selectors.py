@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from scenarios import LAYOUTS
 from scenarios.cli import run
 from scenarios.core.errors import SettingsMismatch

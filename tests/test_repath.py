@@ -41,7 +41,7 @@ def test_no_committed_result_names_a_machine_path():
 
 
 def test_a_trial_names_its_scenario_file_relative_to_the_repository():
-    from robot.scenario import load_scenario
+    from robot.scenario_files import load_scenario
     from scenarios import LAYOUTS
     from scenarios.cycle.trial import TrialConfig, run_trial
 

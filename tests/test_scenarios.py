@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from robot.errors import ScenarioError
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from scenarios import LAYOUTS
 from scenarios.core.seeding import streams
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from robot.clocks import Clocks
-from robot.scenario import scenario_from_dict
+from robot.scenario_schema import scenario_from_dict
 from scenarios.cycle.agent import build_selector
 from scenarios.cycle.settings import resolve, selector_overrides
 from scenarios.cycle.trial import TrialConfig, run_trial

@@ -8,7 +8,7 @@ import json
 import pytest
 
 from robot.errors import ScenarioError
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from scenarios import LAYOUTS
 from scenarios.cycle.settings import DEFAULT, resolve
 from scenarios.cycle.trial import TrialConfig, build, run_trial

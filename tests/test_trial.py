@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robot.scenario import load_scenario, scenario_from_dict
+from robot.scenario_files import load_scenario
+from robot.scenario_schema import scenario_from_dict
 from scenarios import LAYOUTS
 from scenarios.cycle.trial import TrialConfig, run_trial
 from scenarios.store.recorder import load_recording

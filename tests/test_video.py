@@ -14,7 +14,7 @@ import pytest
 
 iio = pytest.importorskip("imageio.v3")
 
-from robot.scenario import load_scenario  # noqa: E402
+from robot.scenario_files import load_scenario  # noqa: E402
 from scenarios import figures as figures_cli  # noqa: E402 (the command lines)
 from scenarios import survival  # noqa: E402
 from scenarios.analysis import video  # noqa: E402
@@ -360,7 +360,7 @@ def test_a_video_that_fails_or_is_interrupted_midway_leaves_nothing(recording, t
 
 
 def test_the_longest_video_speed_is_the_longest_trial():
-    from robot.scenario import MAX_DURATION_S
+    from robot.scenario_schema import MAX_DURATION_S
     from scenarios import MAX_SPEED
 
     assert MAX_SPEED == MAX_DURATION_S

@@ -34,7 +34,7 @@ from matplotlib.patches import Circle, Rectangle  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from robot.errors import ScenarioError  # noqa: E402
-from robot.scenario import load_scenario  # noqa: E402
+from robot.scenario_files import load_scenario  # noqa: E402
 
 from .. import DEFAULT_FPS, DEFAULT_SPEED, LAYOUTS, MAX_FPS, MAX_FRAMES, MAX_SPEED  # noqa: E402,F401 (re-exported)
 from ..core.checks import check_integer, check_number  # noqa: E402

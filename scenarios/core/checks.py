@@ -9,7 +9,7 @@ from pathlib import Path
 
 from robot.errors import quote
 from robot.params import is_real
-from robot.scenario import MAX_DURATION_S
+from robot.scenario_schema import MAX_DURATION_S
 
 from .. import CONDITIONS, LAYOUTS, in_paper_order
 from .errors import InputError
@@ -32,7 +32,7 @@ def _shown(value) -> str:
 
 def check_duration(value: float | None, flag: str, maximum: float = MAX_DURATION_S) -> float | None:
     """A duration in seconds from the command line: finite, > 0 and at most ``maximum``
-    (`robot.scenario.MAX_DURATION_S`, one day). None (flag not given) passes through."""
+    (`robot.scenario_schema.MAX_DURATION_S`, one day). None (flag not given) passes through."""
     if value is None:
         return None
     if not is_real(value):

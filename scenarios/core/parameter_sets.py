@@ -7,8 +7,8 @@ behaviours' parameters (`behaviour_of`), and a parameter set's ``body:`` and ``b
 are read by `selection.load_parameters`; this module reads the other two, so that a named
 preset (``--parameters coninx2011-fit``) can carry a whole robot: its drive, camera and speeds
 as well as its weights. The layers are, bottom to top: the declared defaults, the parameter
-set, the scenario file's own keys, the ``--body`` flag (`robot.scenario.under_settings`,
-`robot.scenario.with_drive`).
+set, the scenario file's own keys, the ``--body`` flag (`robot.scenario_layers.under_settings`,
+`robot.scenario_layers.with_drive`).
 """
 
 from __future__ import annotations
@@ -19,7 +19,8 @@ from typing import Any
 from behaviours.params import BehaviourParams
 from robot.errors import ScenarioError
 from robot.params import ParameterError
-from robot.scenario import Scenario, merged, under_settings
+from robot.scenario import Scenario
+from robot.scenario_layers import merged, under_settings
 from selection.parameters import resolve_parameter_set
 from selection.params_io import read_yaml
 

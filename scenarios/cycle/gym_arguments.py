@@ -13,7 +13,8 @@ import numpy as np
 
 from robot.display import display_problem
 from robot.errors import quote
-from robot.scenario import Scenario, load_scenario
+from robot.scenario import Scenario
+from robot.scenario_files import load_scenario
 
 from .. import LAYOUTS
 from .gym_spaces import ACTION_MODES

@@ -30,7 +30,9 @@ from behaviours.params import BehaviourParams
 from robot.body import BodyParams
 from robot.errors import ScenarioError, quote
 from robot.params import is_real
-from robot.scenario import MAX_DURATION_S, Scenario, with_drive
+from robot.scenario import Scenario
+from robot.scenario_layers import with_drive
+from robot.scenario_schema import MAX_DURATION_S
 from selection import SELECTORS, ParameterError, load_parameters
 from selection.channel_table import ChannelTable
 from selection.channels import DEFAULT_CHANNELS, channels_from_data, load_channels
@@ -285,7 +287,7 @@ def selector_overrides(scenario: Scenario, name: str) -> dict:
 
 
 def validate_scenario(scenario: Scenario) -> None:
-    """Everything of a loaded scenario that `robot.scenario` cannot check itself: its
+    """Everything of a loaded scenario that `robot.scenario_schema` cannot check itself: its
     ``channels:`` table, its ``selection:`` and ``behaviour:`` overrides, its ``selector:`` name and every
     selector's parameters under ``selectors:``. Raises ScenarioError (file, key)."""
     resolve(scenario)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from selection import ParameterError, SelectionParameters, load_parameters
 from selection.motivation_params import A_REF_RANGE
 from selection.params_io import DEFAULT_PARAMETER_FILE

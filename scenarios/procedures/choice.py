@@ -33,7 +33,8 @@ from typing import Any
 import numpy as np
 
 from robot.params import is_real
-from robot.scenario import Scenario, load_scenario, mirrored
+from robot.scenario import Scenario, mirrored
+from robot.scenario_files import load_scenario
 from selection.channel_table import ChannelTable
 
 from .. import LAYOUTS
@@ -97,7 +98,7 @@ class CellSetting:
     time_limit: float = 60.0
     parameters: str | None = None
     arena: str = str(ARENA)
-    drive: str | None = None  # a drive model imposed on the arena (`robot.scenario.with_drive`), if any
+    drive: str | None = None  # a drive model imposed on the arena (`robot.scenario_layers.with_drive`), if any
 
     def __post_init__(self) -> None:
         rho = self.rho

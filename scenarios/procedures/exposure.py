@@ -36,7 +36,8 @@ import numpy as np
 
 from robot.errors import quote
 from robot.params import is_real
-from robot.scenario import Scenario, load_scenario
+from robot.scenario import Scenario
+from robot.scenario_files import load_scenario
 from selection.channel_table import ChannelTable
 from selection.channels import DEFAULT_CHANNELS
 from selection.motivation_params import MotivationParams
@@ -70,7 +71,7 @@ def settings(
 ) -> dict:
     """Everything that decides an exposure's rho (its fingerprint is the digest of this);
     ``duration`` and ``selector``: None for the condition's own (`own_settings`); ``drive``: a
-    drive model imposed on the condition (`robot.scenario.with_drive`; None: its own)."""
+    drive model imposed on the condition (`robot.scenario_layers.with_drive`; None: its own)."""
     selector, duration = own_settings(condition, selector, duration)
     scenario = load_scenario(condition_path(condition))
     return {

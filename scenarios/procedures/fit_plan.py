@@ -25,7 +25,7 @@ import yaml
 from robot import strict_yaml
 from robot.errors import ScenarioError
 from robot.params import ParameterError
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 
 from .. import LAYOUTS
 from ..core.errors import InputError

@@ -19,7 +19,7 @@ from typing import Any
 
 import yaml
 
-from robot.scenario import load_scenario
+from robot.scenario_files import load_scenario
 from robot.strict_yaml import load as strict_load
 from robot.strict_yaml import read_text
 from selection import ParameterError, load_parameters

@@ -36,7 +36,8 @@ from tqdm import tqdm
 
 from robot.errors import ScenarioError
 from robot.params import ParameterError
-from robot.scenario import Scenario, load_scenario
+from robot.scenario import Scenario
+from robot.scenario_files import load_scenario
 
 from .. import LAYOUTS
 from ..core.errors import ConditionsError, InputError, SettingsMismatch, SweepFailed, SweepWriteError
@@ -230,7 +231,7 @@ def make_plan(
     scenarios' own ``duration_s:`` (`run_settings`). The conditions must be distinct
     scenarios (`check_distinct`); `ConditionsError` otherwise.
 
-    ``drive``: a drive model imposed on every condition's scenario (`robot.scenario.with_drive`;
+    ``drive``: a drive model imposed on every condition's scenario (`robot.scenario_layers.with_drive`;
     None: each scenario's own ``body.drive.model``).
 
     One selector and both models give the settings an experiment has always had, so the
