@@ -2,7 +2,7 @@
 
 A Pioneer 2-DX cruises at 0.3-0.5 m/s; the 2008 robot's behaviours are described, not
 parameterised, so every number here is a documented choice, declared with
-`robot.params.param` and overridable by a scenario's ``behaviour:`` mapping (docs/guides/scenario-files.md). The on-resource width the approach slows down towards is not one of
+`robot.param_spec.param` and overridable by a scenario's ``behaviour:`` mapping (docs/guides/scenario-files.md). The on-resource width the approach slows down towards is not one of
 them: it is the vision's, `robot.on_resource.ON_WIDTH` (45 degrees, Girard et al. 2008).
 """
 
@@ -11,7 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from robot.params import Params, param
+from robot.param_spec import param
+from robot.params import Params
 
 
 @dataclass(frozen=True)

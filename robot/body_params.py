@@ -16,7 +16,9 @@ import numpy as np
 
 from .clocks import Clocks
 from .on_resource import ON_WIDTH_DEG
-from .params import ParameterError, Params, param
+from .param_spec import param
+from .param_values import ParameterError
+from .params import Params
 
 #: The drive models (`DriveParams.model`): the wheeled Bullet multibody, and Stage's kinematic position model.
 DRIVE_MODELS = ("dynamic", "kinematic")

@@ -13,7 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .params import ParameterError, Params, param
+from .param_spec import param
+from .param_values import ParameterError
+from .params import Params
 
 
 @dataclass(frozen=True)

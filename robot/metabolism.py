@@ -17,7 +17,8 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
-from .params import Params, param
+from .param_spec import param
+from .params import Params
 
 
 class Activity(enum.Enum):

@@ -14,7 +14,8 @@ import math
 from typing import Any
 
 from .errors import ScenarioError, quote
-from .params import ParameterError, Params, is_real
+from .param_values import ParameterError, is_real
+from .params import Params
 
 #: Longest scenario name (or other text value), characters.
 MAX_NAME_LENGTH = 100

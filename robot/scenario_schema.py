@@ -27,7 +27,7 @@ from typing import Any
 from .body_params import BodyParams
 from .errors import ScenarioError, quote
 from .metabolism import MetabolismParams
-from .params import is_real
+from .param_values import is_real
 from .scenario import (
     MAX_RESOURCES,
     RESOURCE_TYPES,

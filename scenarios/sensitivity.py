@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.params import is_real
+from robot.param_values import is_real
 
 from . import CONDITIONS
 from .analysis.sensitivity import FACTORS, analyse_morris, figure, outcomes, render

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robot.params import param
+from robot.param_spec import param
 
 from .params_io import SectionParams
 

@@ -28,7 +28,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from robot.params import Params, is_real, param
+from robot.param_spec import param
+from robot.param_values import is_real
+from robot.params import Params
 from robot.percept import Percept
 
 from .decision import Decision, check_vector, trusted_decision

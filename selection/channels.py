@@ -29,7 +29,7 @@ from typing import Any
 
 import yaml
 
-from robot.params import is_real
+from robot.param_values import is_real
 
 from .channel_table import Channel, ChannelTable
 from .inputs import INPUTS, NEEDS

@@ -29,7 +29,8 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from robot.params import Params, param
+from robot.param_spec import param
+from robot.params import Params
 from robot.percept import Percept
 
 from .channel_table import ChannelTable

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robot.params import context, param
+from robot.param_spec import context, param
 
 from .actions import ACTIONS
 from .channel_table import ChannelTable

@@ -2,16 +2,17 @@
 
 The packaged defaults are `selection/parameters.yaml`, one top-level section per group. A
 group (`SectionParams` subclass, a frozen dataclass of `robot.params.Params`) declares its
-fields with `robot.params.param` (bounds, allowed values, provenance) and gets its
+fields with `robot.param_spec.param` (bounds, allowed values, provenance) and gets its
 defaults from its section of that file, where every value's source is commented. Fields
 declared per channel follow the group's ``channels`` context, the
 `selection.channels.ChannelTable` in use (the packaged table by default; it is not a
 parameter: not settable, not in `to_dict`): they are given per channel name in YAML and
 held as tuples in channel order. Reading is `robot.params.Params.from_mapping`, the one
 reader of the project: unknown keys or channels, missing keys and bad values raise
-`ParameterError`, one line naming the key path and what is allowed. Files are read with
-`robot.strict_yaml` (no anchors, aliases, duplicate keys or deep nesting). Both robot
-modules import nothing but PyYAML: ``import selection`` still loads no simulator.
+`ParameterError` (`robot.param_values`), one line naming the key path and what is allowed.
+Files are read with `robot.strict_yaml` (no anchors, aliases, duplicate keys or deep
+nesting). These robot modules import nothing but PyYAML: ``import selection`` still loads no
+simulator.
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ import yaml
 
 from robot import strict_yaml
 from robot.errors import quote
-from robot.params import ParameterError, Params, described, spec_of
+from robot.param_values import ParameterError, described
+from robot.params import Params, spec_of
 
 #: The packaged parameter file.
 DEFAULT_PARAMETER_FILE = Path(__file__).with_name("parameters.yaml")

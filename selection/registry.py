@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Any
 
-from robot.params import ParameterError, described
+from robot.param_values import ParameterError, described
 
 from .basal_ganglia import BasalGangliaModel
 from .cbg import CBG

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robot.params import context, param
+from robot.param_spec import context, param
 from robot.percept import Percept
 
 from .actions import ACTIONS

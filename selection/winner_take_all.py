@@ -12,7 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robot.params import Params, finite_number, param
+from robot.param_spec import param
+from robot.param_values import finite_number
+from robot.params import Params
 from robot.percept import Percept
 
 from .decision import Decision, check_vector

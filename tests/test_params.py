@@ -1,6 +1,6 @@
-"""The one parameter mechanism (robot/params.py): every parameter class uses it, every
-declared value refuses what it must, and a scenario can override the body, the behaviours
-and the metabolism."""
+"""The one parameter mechanism (robot/params.py, param_spec.py, param_values.py): every
+parameter class uses it, every declared value refuses what it must, and a scenario can
+override the body, the behaviours and the metabolism."""
 
 from __future__ import annotations
 
@@ -22,7 +22,9 @@ import selection
 from behaviours.params import BehaviourParams
 from robot.body_params import BodyParams, CameraParams
 from robot.errors import ScenarioError
-from robot.params import SOURCES, ParameterError, Params, is_context, param, spec_of
+from robot.param_spec import SOURCES, param
+from robot.param_values import ParameterError
+from robot.params import Params, is_context, spec_of
 from robot.scenario_files import load_scenario
 from scenarios.core.parameter_sets import behaviour_of
 from scenarios.cycle.settings import resolve, scenario_content

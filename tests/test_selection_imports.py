@@ -11,8 +11,9 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 #: The robot modules `selection` may use: the Percept contract and the shared, pure parameter and YAML
-#: modules (robot/params.py and what it imports, robot/strict_yaml.py), none of which loads a simulator.
-PURE = ("robot.percept", "robot.params", "robot.errors", "robot.strict_yaml")
+#: modules (robot/params.py, robot/param_spec.py and what they import, robot/strict_yaml.py), none of which
+#: loads a simulator.
+PURE = ("robot.percept", "robot.params", "robot.param_spec", "robot.param_values", "robot.errors", "robot.strict_yaml")
 
 
 def test_importing_selection_does_not_import_pybullet():

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from robot.errors import quote
-from robot.params import is_real
+from robot.param_values import is_real
 from robot.scenario_schema import MAX_DURATION_S
 
 from .. import CONDITIONS, LAYOUTS, in_paper_order

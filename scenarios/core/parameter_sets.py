@@ -18,7 +18,7 @@ from typing import Any
 
 from behaviours.params import BehaviourParams
 from robot.errors import ScenarioError
-from robot.params import ParameterError
+from robot.param_values import ParameterError
 from robot.scenario import Scenario
 from robot.scenario_layers import merged, under_settings
 from selection.parameters import resolve_parameter_set

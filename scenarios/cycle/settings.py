@@ -29,7 +29,7 @@ from typing import Any
 from behaviours.params import BehaviourParams
 from robot.body import BodyParams
 from robot.errors import ScenarioError, quote
-from robot.params import is_real
+from robot.param_values import is_real
 from robot.scenario import Scenario
 from robot.scenario_layers import with_drive
 from robot.scenario_schema import MAX_DURATION_S

@@ -20,7 +20,7 @@ from behaviours.params import BehaviourParams
 from robot.body import Body, BodyParams
 from robot.errors import quote
 from robot.frames import FrameWriter
-from robot.params import is_real
+from robot.param_values import is_real
 from robot.scenario import Layout, Scenario
 
 from ..core.seeding import streams

@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from robot.params import is_real
+from robot.param_values import is_real
 from robot.scenario import Scenario, mirrored
 from robot.scenario_files import load_scenario
 from selection.channel_table import ChannelTable

@@ -24,7 +24,7 @@ import yaml
 
 from robot import strict_yaml
 from robot.errors import ScenarioError
-from robot.params import ParameterError
+from robot.param_values import ParameterError
 from robot.scenario_files import load_scenario
 
 from .. import LAYOUTS

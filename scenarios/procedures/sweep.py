@@ -35,7 +35,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from robot.errors import ScenarioError
-from robot.params import ParameterError
+from robot.param_values import ParameterError
 from robot.scenario import Scenario
 from robot.scenario_files import load_scenario
 

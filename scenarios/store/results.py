@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from robot.errors import quote
-from robot.params import is_real
+from robot.param_values import is_real
 from selection.actions import ACTIONS
 
 from ..core.errors import ResultsFileError
