@@ -29,8 +29,7 @@ from robot.percept import Percept, ResourceView
 from robot.scenario_files import load_scenario
 from robot.senses import SensesParams
 from robot.vision import BlobDetector, VisionParams
-from scenarios.cycle import agent
-from scenarios.cycle import trial as trial_module
+from scenarios.cycle import agent, trial_result
 from scenarios.cycle.agent import build_selector
 from scenarios.cycle.trial import TrialConfig, run_trial
 from scenarios.store.recorder import load_recording
@@ -163,7 +162,7 @@ def test_the_on_resource_width_has_one_source():
 
 
 def test_the_recorded_parameters_keep_one_copy_of_each():
-    body = trial_module._jsonable(asdict(BodyParams()))
+    body = trial_result._jsonable(asdict(BodyParams()))
     assert body["senses"]["camera"]["hfov_deg"] == 60.0
     assert body["senses"]["vision"] == {"on_width_deg": 45.0, "min_blob_px": 1}
     senses = replace(SensesParams(), camera=CameraParams(hfov_deg=90.0))
