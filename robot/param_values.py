@@ -62,9 +62,9 @@ def finite_number(value: Any, key: str, root: str = "") -> float:
     return float(value)
 
 
-def described(value: Any) -> str:
-    """What a YAML value is, in words, with the (cut) value: "a mapping {...}", "nothing (null)"."""
-    kind = {
+def kind_of(value: Any) -> str:
+    """What a YAML value is, in words, for messages ("a mapping", "a list", "nothing (null)", ...)."""
+    return {
         dict: "a mapping",
         list: "a list",
         str: "a string",
@@ -73,4 +73,9 @@ def described(value: Any) -> str:
         int: "a number",
         float: "a number",
     }.get(type(value), type(value).__name__)
+
+
+def described(value: Any) -> str:
+    """What a YAML value is, in words, with the (cut) value: "a mapping {...}", "nothing (null)"."""
+    kind = kind_of(value)
     return kind if value is None else f"{kind} {quote(value)}"

@@ -14,7 +14,7 @@ import math
 from typing import Any
 
 from .errors import ScenarioError, quote
-from .param_values import ParameterError, is_real
+from .param_values import ParameterError, is_real, kind_of
 from .params import Params
 
 #: Longest scenario name (or other text value), characters.
@@ -112,13 +112,6 @@ class Reader:
             return cls.from_mapping(self.data.get(name), root=self.key(name))
         except ParameterError as err:
             raise ScenarioError(self.source, err.path, err.detail) from None
-
-
-def kind_of(value: Any) -> str:
-    """What a YAML value is, in words ("a mapping", "nothing"), for the refusals."""
-    return {dict: "a mapping", list: "a list", str: "a string", type(None): "nothing"}.get(
-        type(value), type(value).__name__
-    )
 
 
 def _range_text(lo, hi, lo_open) -> str:

@@ -11,9 +11,10 @@ from typing import Any
 
 import numpy as np
 
+from robot.errors import quote
+from robot.param_values import kind_of
+
 from .inputs import NEEDS
-from .params_io import kind as kind_of
-from .params_io import quote
 
 
 @dataclass(frozen=True)

@@ -29,12 +29,12 @@ from typing import Any
 
 import yaml
 
-from robot.param_values import is_real
+from robot.errors import quote
+from robot.param_values import ParameterError, is_real, kind_of
 
 from .channel_table import Channel, ChannelTable
 from .inputs import INPUTS, NEEDS
-from .params_io import ParameterError, quote, read_yaml
-from .params_io import kind as kind_of
+from .params_io import read_yaml
 
 #: The packaged table (the eight channels of the paper).
 DEFAULT_CHANNEL_FILE = Path(__file__).with_name("channels.yaml")

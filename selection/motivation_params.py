@@ -8,11 +8,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from robot.param_spec import context, param
+from robot.param_values import ParameterError
 
 from .actions import ACTIONS
 from .channel_table import ChannelTable
 from .channels import DEFAULT_CHANNELS
-from .params_io import ParameterError, SectionParams
+from .params_io import SectionParams
 
 #: Allowed values of `MotivationParams.count`.
 COUNT_MODES = ("appearances", "frames")

@@ -21,11 +21,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from robot.errors import quote
+from robot.param_values import ParameterError, kind_of
+
 from .arbitration_params import ArbitrationParams
 from .channel_table import ChannelTable
 from .channels import DEFAULT_CHANNELS
 from .motivation_params import MotivationParams
-from .params_io import DEFAULT_PARAMETER_FILE, ParameterError, kind, packaged_section, quote, read_yaml
+from .params_io import DEFAULT_PARAMETER_FILE, packaged_section, read_yaml
 from .saliences import SalienceParams
 
 SECTIONS = {"saliences": SalienceParams, "motivation": MotivationParams, "arbitration": ArbitrationParams}
@@ -125,7 +128,7 @@ def load_parameters(
     for origin, data in layers:
         if not isinstance(data, Mapping):
             raise ParameterError(
-                f"{origin}: parameters must be a mapping of sections {list(SECTIONS)}, got {kind(data)}"
+                f"{origin}: parameters must be a mapping of sections {list(SECTIONS)}, got {kind_of(data)}"
             )
         for section in data:
             if section not in SECTIONS:

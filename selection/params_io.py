@@ -27,7 +27,7 @@ import yaml
 
 from robot import strict_yaml
 from robot.errors import quote
-from robot.param_values import ParameterError, described
+from robot.param_values import ParameterError
 from robot.params import Params, spec_of
 
 #: The packaged parameter file.
@@ -35,12 +35,8 @@ DEFAULT_PARAMETER_FILE = Path(__file__).with_name("parameters.yaml")
 
 __all__ = [
     "DEFAULT_PARAMETER_FILE",
-    "ParameterError",
     "SectionParams",
-    "described",
-    "kind",
     "packaged_section",
-    "quote",
     "read_yaml",
 ]
 
@@ -78,19 +74,6 @@ def packaged_section(section: str) -> dict:
     if section not in data:
         raise ParameterError(f"{DEFAULT_PARAMETER_FILE}: missing section {section!r}")
     return dict(data[section])
-
-
-def kind(value: Any) -> str:
-    """What a YAML value is, in words, for messages ("a mapping", "a list", "nothing", ...)."""
-    return {
-        dict: "a mapping",
-        list: "a list",
-        str: "a string",
-        type(None): "nothing (null)",
-        bool: "a bool",
-        int: "a number",
-        float: "a number",
-    }.get(type(value), type(value).__name__)
 
 
 class SectionParams(Params):

@@ -42,8 +42,9 @@ from typing import Any
 
 import numpy as np
 
+from robot.param_values import ParameterError
+
 from .decision import Decision
-from .params_io import ParameterError
 
 
 class SelectorError(ParameterError):

@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 
 from robot.clocks import Clocks
+from robot.param_values import ParameterError
 from robot.scenario_schema import scenario_from_dict
 from scenarios.cycle.agent import build_selector
 from scenarios.cycle.settings import resolve, selector_overrides
 from scenarios.cycle.trial import TrialConfig, run_trial
 from scenarios.store.recorder import load_recording
-from selection.params_io import ParameterError
 from selection.registry import selector_settings
 
 REPO = Path(__file__).resolve().parents[1]
