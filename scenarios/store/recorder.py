@@ -148,23 +148,7 @@ class Recorder:
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded rows of every signal (views, in the saved order)."""
         n = self.n
-        names = (
-            "time_s",
-            "pose",
-            "E",
-            "Ep",
-            "saliences",
-            "gpi",
-            "efficiencies",
-            "active",
-            "effect",
-            "command",
-            "a_E",
-            "a_Ep",
-            "rho",
-            *(k for k in OPTIONAL if k in self._arrays),
-        )
-        return {k: self._arrays[k][:n] for k in names}
+        return {k: self._arrays[k][:n] for k in self.names}  # FIELDS' order, the optional ones if recorded
 
     def save(self, path: str | Path, meta: dict) -> Path:
         """Write the recording atomically (temporary file, then rename)."""
