@@ -2,9 +2,41 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+from pathlib import Path
+
 import pytest
 
 from scenarios.cli import run
+
+REPO = Path(__file__).resolve().parents[1]
+#: A ninth channel for the packaged table (a constant-drive wander of Ep), and what it needs
+#: besides its row: its per-channel parameters.
+NINTH = {
+    "name": "WanderConst",
+    "kind": "appetitive",
+    "behaviour": "wander",
+    "input": "constant",
+    "value": 1.0,
+    "resource": "Ep",
+    "colour": "#e7298a",
+}
+NINTH_PARAMETERS = {
+    "saliences": {"weights": {"WanderConst": 0.6}, "persistence": {"WanderConst": 0.0}},
+    "motivation": {"rho0": {"WanderConst": 0.5}},
+}
+
+
+def survival_cli(scenario, *argv: str, timeout: float = 120) -> subprocess.CompletedProcess:
+    """``python -m scenarios.survival --scenario SCENARIO ARGV...`` in a fresh interpreter."""
+    return subprocess.run(
+        [sys.executable, "-m", "scenarios.survival", "--scenario", str(scenario), *argv],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 def run_cli(module: str, argv: list[str], capsys) -> tuple[int, list[str]]:

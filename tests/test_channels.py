@@ -30,21 +30,7 @@ from selection.channels import (
 from selection.inputs import INPUTS, NEEDS
 from selection.rho_laws import rho_bounds, rho_laws
 from selection.saliences import salience_inputs
-
-NINTH = {
-    "name": "WanderConst",
-    "kind": "appetitive",
-    "behaviour": "wander",
-    "input": "constant",
-    "value": 1.0,
-    "resource": "Ep",
-    "colour": "#e7298a",
-}
-#: What the ninth channel needs besides its row: its per-channel parameters.
-NINTH_PARAMETERS = {
-    "saliences": {"weights": {"WanderConst": 0.6}, "persistence": {"WanderConst": 0.0}},
-    "motivation": {"rho0": {"WanderConst": 0.5}},
-}
+from tests.helpers import NINTH, NINTH_PARAMETERS
 
 
 def nine_channels() -> ChannelTable:

@@ -8,8 +8,6 @@ physical sense in a scenario, and a recorder asked for an absurd number of cycle
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -28,6 +26,7 @@ from scenarios.store.recorder import INITIAL_ROWS, Recorder
 from selection import ParameterError, load_parameters
 from selection.decision import Decision
 from selection.motivation_params import MIN_PERIOD_S
+from tests.helpers import survival_cli
 
 REPO = Path(__file__).resolve().parents[1]
 LAYOUTS = REPO / "scenarios" / "layouts"
@@ -90,23 +89,7 @@ def test_an_alias_bomb_is_refused_at_once_by_the_cli(tmp_path):
     assert len(BOMB) < 600
     record = tmp_path / "trial.npz"
     start = time.perf_counter()
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "scenarios.survival",
-            "--scenario",
-            str(path),
-            "--duration",
-            "1",
-            "--record",
-            str(record),
-        ],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    result = survival_cli(path, "--duration", "1", "--record", str(record))
     assert time.perf_counter() - start < 60
     assert result.returncode == 2, result.stderr
     lines = result.stderr.splitlines()

@@ -8,8 +8,6 @@ import dataclasses
 import importlib
 import math
 import pkgutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -32,6 +30,7 @@ from scenarios.cycle.trial import TrialConfig, run_trial
 from scenarios.params_table import BEGIN, END, table
 from selection import CBGParams, GPRParams, MotivationParams, SalienceParams
 from selection.arbitration_params import ArbitrationParams
+from tests.helpers import survival_cli
 
 REPO = Path(__file__).resolve().parents[1]
 OK = "name: x\nresources: {random: {E: 1, Ep: 1}}\n"
@@ -315,23 +314,7 @@ def test_a_bad_override_names_the_file_and_the_key(tmp_path, text, message):
 def test_a_bad_override_exits_2_with_one_line_from_the_cli(tmp_path):
     path = _scenario(tmp_path, "body: {senses: {camera: {hfov_deg: 200}}}\n", "bad.yaml")
     record = tmp_path / "trial.npz"
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "scenarios.survival",
-            "--scenario",
-            str(path),
-            "--duration",
-            "1",
-            "--record",
-            str(record),
-        ],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    result = survival_cli(path, "--duration", "1", "--record", str(record))
     assert result.returncode == 2, result.stderr
     assert result.stderr.splitlines() == [
         f"error: {path}: body.senses.camera.hfov_deg: must be a number in [1, 170], got 200"

@@ -20,21 +20,9 @@ from scenarios.procedures import choice
 from selection.channels import DEFAULT_CHANNELS, channels_from_data
 from selection.motivation import AdaptiveMotivation
 from selection.motivation_params import MotivationParams
+from tests.helpers import NINTH, NINTH_PARAMETERS
 
 REPO = Path(__file__).resolve().parents[1]
-NINTH = {
-    "name": "WanderConst",
-    "kind": "appetitive",
-    "behaviour": "wander",
-    "input": "constant",
-    "value": 1.0,
-    "resource": "Ep",
-    "colour": "#e7298a",
-}
-NINTH_PARAMETERS = {
-    "saliences": {"weights": {"WanderConst": 0.6}, "persistence": {"WanderConst": 0.0}},
-    "motivation": {"rho0": {"WanderConst": 0.5}},
-}
 #: An exposure-like rho: every value different, so that a value on the wrong channel shows.
 RHO = {
     "WanderEp": 0.87,
