@@ -18,22 +18,19 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Sequence
-from dataclasses import asdict
 from pathlib import Path
 
-from behaviours.params import BehaviourParams
-from robot.body import BodyParams
 from robot.scenario_files import load_scenario
 
 from . import CONDITIONS
 from .cli import ArgumentParser, UsageError, check_conditions, check_output, run
 from .core.seeding import streams
 from .core.version import __version__
-from .cycle.settings import selection_parameters
+from .cycle.settings import resolve
 from .options import add_duration, add_environments
 from .procedures.sweep import Plan, condition_path, make_plan, write_manifest
 from .store.files import write_text
-from .store.fingerprint import describe_diff, diff, plain
+from .store.fingerprint import describe_diff, diff
 from .store.results import MANIFEST, RESULTS, read_file_bytes, read_manifest
 
 #: Recorded parameters that version 0.2.0 moved without changing any value: the stored key,
@@ -117,17 +114,8 @@ def stamp(out: Path, the_plan: Plan) -> int:
     by_key = {(k.condition, k.seed, k.model, k.selector, k.duration_s): k for k in the_plan.keys}
     expected = {}
     for c in the_plan.settings["conditions"]:
-        scenario = load_scenario(condition_path(c))
-        # as scenarios.cycle.trial records them, through JSON (tuples become lists)
-        expected[c] = json.loads(
-            json.dumps(
-                {
-                    "selection": selection_parameters(scenario).to_dict(),
-                    "behaviour": asdict(BehaviourParams()),
-                    "body": plain(BodyParams()),
-                }
-            )
-        )
+        content = resolve(load_scenario(condition_path(c))).content()  # what a trial records of its settings
+        expected[c] = json.loads(json.dumps({k: content[k] for k in ("selection", "behaviour", "body")}))
     layouts: dict = {}
     seen = set()
     for n, record in enumerate(lines, 1):

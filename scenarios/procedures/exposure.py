@@ -45,7 +45,7 @@ from selection.rho_laws import rho_bounds
 
 from .. import CONDITIONS
 from ..core.errors import InputError
-from ..cycle.settings import resolve, selection_parameters
+from ..cycle.settings import resolve
 from ..store.cache import cache_dir, read_cached, write_cached
 from ..store.fingerprint import digest
 from .conditions import motivation_of, run_condition
@@ -230,7 +230,7 @@ def rho_for(
     imposed on the condition; None: its own)."""
     if label == "rho0":
         motivation = (
-            motivation_of(parameters) if scenario is None else selection_parameters(scenario, parameters).motivation
+            motivation_of(parameters) if scenario is None else resolve(scenario, parameters).selection.motivation
         )
         return {n: float(v) for n, v in zip(motivation.channels.names, motivation.rho0)}
     return {a: float(v) for a, v in exposure_rho(label, parameters=parameters, drive=drive)["rho"].items()}

@@ -30,7 +30,7 @@ from robot.scenario_files import load_scenario
 from .. import LAYOUTS
 from ..core.errors import InputError
 from ..core.seeding import parse_seeds
-from ..cycle.settings import selection_parameters
+from ..cycle.settings import resolve
 from ..store.files import write_text
 from ..store.fingerprint import digest
 
@@ -229,7 +229,7 @@ def check_overrides(plan: FitPlan, data: dict, where: str) -> None:
             path = Path(tmp) / f"{c}.yaml"
             path.write_text(evaluation_text(c, Path(tmp), data))
             try:
-                selection_parameters(load_scenario(path))
+                resolve(load_scenario(path))  # every value of the extended file checked
             except (ScenarioError, ParameterError) as err:
                 detail = " ".join(str(err).split()).replace(str(path), f"{c} with {where}")
                 raise PlanError(f"{plan.source}: {detail}") from None
