@@ -68,13 +68,14 @@ display(Image(filename=str(figure)))
 # ## 2. A small sweep and the paper's claims
 #
 # A sweep runs every condition × seed × model, each trial fingerprinted, into one folder
-# (resumable: run it again and nothing is recomputed). The claims module scores the paper's
+# (resumable: run it again and nothing is recomputed). The claims scorecard scores the paper's
 # five claims from the records alone; with two environments per condition the verdicts are
 # noise, so read this as a demonstration of the machinery, not of the result
 # (`results/table1/claims.md` is the real one, 50 environments).
 
 # %%
-from scenarios.analysis import claims
+from scenarios.analysis.scorecard import scorecard
+from scenarios.analysis.scorecard_render import summary_table
 from scenarios.procedures.sweep import make_plan, run_sweep
 from scenarios.store.results import read_folder
 
@@ -82,8 +83,8 @@ plan = make_plan(["1E1Ep", "4E1Ep", "1E4Ep"], seeds=[1000, 1001], duration=SECON
 run_sweep(WORK / "sweep", plan, workers=1, progress=False)
 records = read_folder(WORK / "sweep")
 print(len(records), "trials")
-card = claims.scorecard(records)
-print(claims.summary_table(card))
+card = scorecard(records)
+print(summary_table(card))
 
 # %% [markdown]
 # ## 3. A selector of your own

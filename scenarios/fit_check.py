@@ -16,7 +16,7 @@ PLAN.md fixed before the fit:
   a knob is a knife edge if a move shifts a survivor count by more than ``--edge`` (4 of 20) ->
   ``OUT/robustness.md`` and ``.csv``.
 - ``ten-best``: the settings within ``--tolerance`` (ΔL <= 14.1) of the best, at most ten, each
-  run NA and A on ``--ten-best-seeds`` and scored by the claims (`scenarios.analysis.claims.scorecard`;
+  run NA and A on ``--ten-best-seeds`` and scored by the claims (`scenarios.analysis.scorecard.scorecard`;
   (e) needs choice maps and is not run here) -> ``OUT/ten-best.md`` and ``.json``.
 - ``reach``: per target, the closest any evaluation came (the smallest |z|), which one, and what
   that evaluation gave up on the other targets; a target no evaluation brings within |z| <= 2
@@ -38,7 +38,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .analysis import claims, fit_figures
+from .analysis import fit_figures, scorecard
 from .cli import ArgumentParser, UsageError, run
 from .options import SeedList, add_out, add_workers
 from .procedures.fit_checks import validate
@@ -86,7 +86,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise UsageError(str(err)) from None
     validation, tenbest = args.validation_seeds, args.ten_best_seeds
     for flag, seeds in (("--validation-seeds", validation), ("--ten-best-seeds", tenbest)):
-        if min(seeds) < claims.EXPLORATION_SEED_MIN or set(seeds) & set(plan.seeds):
+        if min(seeds) < scorecard.EXPLORATION_SEED_MIN or set(seeds) & set(plan.seeds):
             raise UsageError(f"{flag}: exploration seeds (1000 and up) the fit did not use, got {min(seeds)}..")
     if (
         not (0.0 < args.step < 1.0)

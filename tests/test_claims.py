@@ -1,5 +1,6 @@
-"""The claims scorecard (scenarios.analysis.claims): one passing and one failing fixture per claim, the
-not-testable cases, and claims.md / claims.json written by the report of a tiny real sweep."""
+"""The claims scorecard (scenarios.analysis: claims, claim_stats, choice_claim, effect_sizes, scorecard,
+scorecard_render): one passing and one failing fixture per claim, the not-testable cases, and
+claims.md / claims.json written by the report of a tiny real sweep."""
 
 import json
 import re
@@ -9,7 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from scenarios.analysis import claims
+from scenarios.analysis import claim_stats, claims, scorecard_render
+from scenarios.analysis.choice_claim import claim_e
+from scenarios.analysis.scorecard import scorecard, seed_set
 
 REPO = Path(__file__).resolve().parents[1]
 ACTIONS = ("ApproachE", "ApproachEp", "AvoidObstacle", "ReloadE", "ReloadEp", "Sleep", "WanderE", "WanderEp")
@@ -58,19 +61,19 @@ def by_name(claim, words):
 
 
 def test_fisher_p_of_known_tables():
-    table, p = claims.fisher_survival(
+    table, p = claim_stats.fisher_survival(
         [rec(survived=True)] * 3 + [rec(survived=False)], [rec(survived=True)] + [rec(survived=False)] * 3
     )
     assert table == [[3, 1], [1, 3]] and p == pytest.approx(34 / 70)  # the lady tasting tea
-    _, p = claims.fisher_survival([rec(survived=True)] * 4, [rec(survived=False)] * 4)
+    _, p = claim_stats.fisher_survival([rec(survived=True)] * 4, [rec(survived=False)] * 4)
     assert p == pytest.approx(2 / 70)
 
 
 def test_seed_sets():
-    assert claims.seed_set(range(50)) == "reported"
-    assert claims.seed_set(range(1000, 1050)) == "exploration"
-    assert claims.seed_set([3, 1000]) == "mixed"
-    assert claims.seed_set([60, 70]) == "other"
+    assert seed_set(range(50)) == "reported"
+    assert seed_set(range(1000, 1050)) == "exploration"
+    assert seed_set([3, 1000]) == "mixed"
+    assert seed_set([60, 70]) == "other"
 
 
 # ----------------------------------------------------------------------------- (a)
@@ -250,7 +253,7 @@ def _maps(e=(0.15, 0.12, 0.08, 0.33), split=None):
 
 
 def test_e_passes_when_mirrored_maps_shift_towards_the_less_abundant_resource():
-    e = claims.claim_e(_maps(split=0.05))
+    e = claim_e(_maps(split=0.05))
     assert e["pass"] is True
     assert by_name(e, "after 4E1Ep")["value"] == pytest.approx(-0.04)
     assert by_name(e, "map 1E4Ep")["value"] == pytest.approx(0.05)
@@ -258,7 +261,7 @@ def test_e_passes_when_mirrored_maps_shift_towards_the_less_abundant_resource():
 
 
 def test_e_fails_unmirrored_even_when_the_directions_hold():
-    e = claims.claim_e(_maps())
+    e = claim_e(_maps())
     assert e["pass"] is False and "maps not mirrored" in e["note"] and "directions hold" in e["note"]
     assert by_name(e, "after 1E4Ep")["pass"] is True
 
@@ -271,16 +274,16 @@ def test_e_fails_unmirrored_even_when_the_directions_hold():
     ],
 )
 def test_e_fails_on_direction_or_split(maps, failing):
-    e = claims.claim_e(maps)
+    e = claim_e(maps)
     assert e["pass"] is False and by_name(e, failing)["pass"] is False
 
 
 def test_e_not_testable_without_the_maps():
     maps = _maps(split=0.05)
     del maps["1E4Ep"]
-    e = claims.claim_e(maps)
+    e = claim_e(maps)
     assert e["pass"] is None and "1E4Ep" in e["note"]
-    assert claims.claim_e({})["pass"] is None
+    assert claim_e({})["pass"] is None
 
 
 # ----------------------------------------------------------------------------- the card
@@ -288,7 +291,7 @@ def test_e_not_testable_without_the_maps():
 
 def test_scorecard_effect_sizes_and_rendering():
     records = _economy() + [rec("1E4Ep", m, s, C=0.0057, sleep=0.3) for s in range(10) for m in ("NA", "A")]
-    card = claims.scorecard(
+    card = scorecard(
         records,
         _maps(),
         {"selector": "cbg", "duration_s": 1800.0, "seeds": list(range(1000, 1010)), "version": "0.2.0"},
@@ -301,10 +304,10 @@ def test_scorecard_effect_sizes_and_rendering():
     assert fx["c_ep_relative_fall_4E1Ep"]["paper"] == pytest.approx(1 / 6)
     assert fx["ks_d_c_ep_4E1Ep"]["ours"] == pytest.approx(1.0) and fx["ks_d_c_ep_1E4Ep"]["ours"] == 0.0
     assert card["settings"]["seed_set"] == "exploration"
-    json.loads(claims.render_json(card))
-    md = claims.render_markdown(card)
+    json.loads(scorecard_render.render_json(card))
+    md = scorecard_render.render_markdown(card)
     assert "EXPLORATION seeds" in md and "NOT TESTABLE" in md and "## (e) FAIL" in md
-    b_md = claims.render_markdown(claims.scorecard(_stable()))
+    b_md = scorecard_render.render_markdown(scorecard(_stable()))
     for text in (md, b_md):  # a | inside a cell is escaped: every row of a table has its header's columns
         rows = [line for line in text.splitlines() if line.startswith("|")]
         cells = [len(re.findall(r"(?<!\\)\|", line)) for line in rows]
@@ -314,7 +317,7 @@ def test_scorecard_effect_sizes_and_rendering():
 
 def test_claims_imports_no_simulator():
     code = (
-        "import sys, scenarios.analysis.claims; bad = [m for m in ('pybullet', 'cv2', 'numba', 'scenarios.cycle.trial', "
+        "import sys, scenarios.analysis.scorecard, scenarios.analysis.scorecard_render; bad = [m for m in ('pybullet', 'cv2', 'numba', 'scenarios.cycle.trial', "
         "'scenarios.procedures.sweep', 'robot') if m in sys.modules]; assert not bad, bad"
     )
     res = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=60)

@@ -25,7 +25,7 @@ from ..core.published import PUBLISHED
 from ..store.files import atomic_path, write_text
 from ..store.recorder import load_recording
 from ..store.results import EFFECT_NAMES
-from .claims import mean_share
+from .claim_stats import mean_share
 from .figures import behaviour_comparison, plt, save
 
 #: Subfolder of recorded trials (one .npz per selector) drawn side by side (Figs. 7-8 style).

@@ -37,7 +37,7 @@ from .. import CONDITIONS, in_paper_order
 from ..store.files import atomic_path, write_text
 from ..store.fingerprint import digest
 from ..store.results import MANIFEST, MODELS, RESULTS, read_folder, read_manifest
-from . import claims, compare
+from . import claim_stats, compare, scorecard, scorecard_render
 from .figures import table1_figures
 from .intervals import mean_half_width, wilson
 
@@ -62,7 +62,7 @@ def summarise(records: list[dict]) -> dict:
     # The effect names are the records' own (their channel table's names, then "none"), in order.
     effects = list(dict.fromkeys(a for r in records for a in r["action_share"]))
     rows = {}
-    for key, rs in claims.groups(records).items():
+    for key, rs in claim_stats.groups(records).items():
         T = np.array([r["survival_time_s"] for r in rs])
         rows[key] = {
             "trials": len(rs),
@@ -441,11 +441,11 @@ def build_report(out: Path, warn=lambda m: print(m, file=sys.stderr), echo=print
     choice = _choice_summaries(out, settings, warn)
     paths = write_tables(out, rows, ks_results, choice, settings)
     paths += table1_figures(out, rows)
-    card = claims.scorecard(records, {c["exposure"]: c for c in choice}, settings)
+    card = scorecard.scorecard(records, {c["exposure"]: c for c in choice}, settings)
     paths += [
-        write_text(out / "claims.json", claims.render_json(card)),
-        write_text(out / "claims.md", claims.render_markdown(card)),
+        write_text(out / "claims.json", scorecard_render.render_json(card)),
+        write_text(out / "claims.md", scorecard_render.render_markdown(card)),
     ]
     if echo is not None:
-        echo(claims.summary_table(card))
+        echo(scorecard_render.summary_table(card))
     return paths

@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import binom
 
-from ..analysis import claims
 from ..analysis.intervals import Z95, wilson
+from ..analysis.scorecard import seed_set
 from ..core.errors import InputError
 from ..store.files import write_text
 from ..store.fingerprint import digest
@@ -179,7 +179,7 @@ def validate(plan: FitPlan, out: Path, seeds: Sequence[int], workers: int | None
     md = [
         "# The fit's best setting on fresh seeds (validation, model NA)",
         "",
-        f"Evaluation {best.number} (loss {best.value:.2f} on the fit's {claims.seed_set(plan.seeds)} seeds "
+        f"Evaluation {best.number} (loss {best.value:.2f} on the fit's {seed_set(plan.seeds)} seeds "
         f"{min(plan.seeds)}-{max(plan.seeds)}), run on seeds {min(seeds)}-{max(seeds)} "
         f"({len(seeds)} environments per condition) as the parameter set `{pset}`.",
         "",

@@ -5,7 +5,7 @@
   serves the centre); a knob is a knife edge if a move shifts a survivor count by more than
   ``edge`` (4 of 20) -> ``OUT/robustness.md`` and ``.csv``.
 - `ten_best`: the settings within ``tolerance`` (ΔL <= 14.1) of the best, at most ten, each run NA
-  and A on fresh seeds and scored by the claims (`scenarios.analysis.claims.scorecard`; (e) needs
+  and A on fresh seeds and scored by the claims (`scenarios.analysis.scorecard.scorecard`; (e) needs
   choice maps and is not run here) -> ``OUT/ten-best.md`` and ``.json``.
 - `reach`: per target, the closest any evaluation came (the smallest |z|), which one, and what
   that evaluation gave up on the other targets; a target no evaluation brings within |z| <= 2 is
@@ -21,8 +21,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ..analysis import claims
 from ..analysis.report import PAPER
+from ..analysis.scorecard import scorecard
+from ..analysis.scorecard_render import verdict
 from ..store.files import atomic_path, write_text
 from .fit_checks import column, completed, setting_file, study_of, sweep
 from .fit_plan import FitPlan
@@ -106,7 +107,7 @@ def ten_best(
             workers,
             command,
         )
-        card = claims.scorecard(records)
+        card = scorecard(records)
         cols = {
             f"{c}/{m}": column([r for r in records if r["condition"] == c and r["model"] == m])
             for c in plan.conditions
@@ -150,7 +151,7 @@ def ten_best(
                 for c in plan.conditions
             )
             + f" | {'—' if ratio is None else f'{ratio:.2f}'} | "
-            + " | ".join(claims.verdict(e["verdicts"][i]) for i in ids)
+            + " | ".join(verdict(e["verdicts"][i]) for i in ids)
             + " |"
         )
     md += ["", "Spread: " + ", ".join(_spread(entries, i) for i in ids) + ".", ""]

@@ -26,7 +26,7 @@ from selection import ParameterError, load_parameters
 from selection.parameters import preset_names, resolve_parameter_set
 
 from .. import CONDITIONS, MAX_SEEDS
-from ..analysis.claims import groups, mean_share
+from ..analysis.claim_stats import groups, mean_share
 from ..analysis.report import EXPERIMENT_GRID, build_report, choice_key, planned_records
 from ..core.checks import check_conditions, check_duration, check_integer, shorten
 from ..core.errors import ConditionsError, InputError
