@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .analysis import drives
-from .analysis.report import ReportError
+from .analysis.records import ReportError
 from .cli import ArgumentParser, UsageError, run
 
 

@@ -45,7 +45,8 @@ from pathlib import Path
 from selection import SELECTORS
 
 from . import CONDITIONS
-from .analysis.report import EXPERIMENT_GRID, build_report, choice_key
+from .analysis.choice_maps import EXPERIMENT_GRID, choice_key
+from .analysis.report import build_report
 from .cli import ArgumentParser, UsageError, check_conditions, check_parameters, check_plan_size, run
 from .core.checks import layout_names
 from .core.errors import ConditionsError

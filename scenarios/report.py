@@ -7,6 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .analysis import report
+from .analysis.records import ReportError
 from .cli import ArgumentParser, UsageError, check_output, run
 from .store.results import RESULTS
 
@@ -21,7 +22,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     check_output(args.dir, "the experiment folder", folder=True)  # the report is written into it
     try:
         paths = report.build_report(out)
-    except report.ReportError as err:
+    except ReportError as err:
         raise UsageError(str(err)) from None
     for path in paths:
         print(path)

@@ -3,7 +3,7 @@
 Any ``OUT/choice/choice_*.json`` used to be scored as claim (e), e.g. one-cell WTA maps
 written there by ``choice_test --grid --selector wta --step 0.5 --out OUT/choice``, under a
 text that said "9 × 9 cells" whatever the grid. A map now carries the key of the experiment
-it was made for (`scenarios.analysis.report.choice_key`: the fingerprint of its selector, parameters
+it was made for (`scenarios.analysis.choice_maps.choice_key`: the fingerprint of its selector, parameters
 and grid); any other is left out with one warning naming it, and the text states the real grid.
 """
 
@@ -13,7 +13,7 @@ import json
 
 import pytest
 
-from scenarios.analysis import report
+from scenarios.analysis import choice_maps, report
 from scenarios.procedures import choice, exposure
 from scenarios.procedures.sweep import sweep
 from scenarios.store.results import read_manifest
@@ -56,8 +56,8 @@ def test_the_experiments_own_maps_are_scored_and_their_grid_stated(folder, tmp_p
     out.mkdir()
     for name in ("manifest.json", "results.jsonl"):
         (out / name).write_bytes((folder / name).read_bytes())
-    monkeypatch.setattr(report, "EXPERIMENT_GRID", TINY_GRID)  # the experiment's grid, made tiny
-    key = report.choice_key(read_manifest(out)["settings"])
+    monkeypatch.setattr(choice_maps, "EXPERIMENT_GRID", TINY_GRID)  # the experiment's grid, made tiny
+    key = choice_maps.choice_key(read_manifest(out)["settings"])
     for label in MAPS:
         choice.choice_grid(
             out / "choice", label, exposure.rho_for(label), step=0.5, time_limit=2.0, workers=1, experiment=key
@@ -72,14 +72,14 @@ def test_the_experiments_own_maps_are_scored_and_their_grid_stated(folder, tmp_p
 
 def test_the_key_follows_the_selector_the_parameters_and_the_grid(folder, monkeypatch, tmp_path):
     settings = read_manifest(folder)["settings"]
-    key = report.choice_key(settings)
-    assert report.choice_key(json.loads(json.dumps(settings))) == key
-    assert report.choice_key({**settings, "selector": "wta"}) != key
+    key = choice_maps.choice_key(settings)
+    assert choice_maps.choice_key(json.loads(json.dumps(settings))) == key
+    assert choice_maps.choice_key({**settings, "selector": "wta"}) != key
     changed = json.loads(json.dumps(settings))
     changed["conditions"]["1E1Ep"]["selection"]["saliences"]["weights"]["Sleep"] = 0.6
-    assert report.choice_key(changed) != key
-    monkeypatch.setattr(report, "EXPERIMENT_GRID", TINY_GRID)
-    assert report.choice_key(settings) != key
+    assert choice_maps.choice_key(changed) != key
+    monkeypatch.setattr(choice_maps, "EXPERIMENT_GRID", TINY_GRID)
+    assert choice_maps.choice_key(settings) != key
 
 
 def test_a_reused_map_is_stamped_for_the_experiment_that_reuses_it(tmp_path, monkeypatch):

@@ -333,7 +333,7 @@ def test_the_acceleration_defaults_are_the_wheeled_bodys_response(body_factory):
 
 
 def test_an_imposed_drive_reaches_every_trial_map_and_exposure():
-    from scenarios.analysis.report import choice_key
+    from scenarios.analysis.choice_maps import choice_key
     from scenarios.procedures import choice, exposure
     from scenarios.procedures.sweep import TrialKey, make_plan, run_one
 

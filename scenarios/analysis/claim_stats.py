@@ -8,7 +8,7 @@
 - a check (`check`): one criterion's statistic, value, threshold and pass/fail (None: not
   testable), and how checks combine into a claim's verdict (`combine`).
 
-Pure functions of trial records (as `scenarios.analysis.report.planned_records` returns them);
+Pure functions of trial records (as `scenarios.analysis.records.planned_records` returns them);
 numpy and scipy only (no simulator).
 """
 

@@ -30,7 +30,7 @@ with the thresholds here. The statistics are `scenarios.analysis.claim_stats`'s;
 sizes beside the paper's (reported, not targeted) are `scenarios.analysis.effect_sizes`'s;
 `scenarios.analysis.scorecard` puts them in one card and `scenarios.analysis.scorecard_render`
 writes it. Every computation is a pure function of a list of trial records (as
-``scenarios.analysis.report.planned_records`` returns them). This module imports numpy and
+``scenarios.analysis.records.planned_records`` returns them). This module imports numpy and
 scipy only (no simulator).
 """
 

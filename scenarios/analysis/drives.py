@@ -24,7 +24,7 @@ from scipy.stats import fisher_exact, ks_2samp
 
 from .. import in_paper_order
 from ..store.files import atomic_path, write_text
-from .report import ReportError, planned_records
+from .records import ReportError, planned_records
 
 DRIVES = ("dynamic", "kinematic")
 COLUMNS = (

@@ -17,7 +17,7 @@ packaged channels in another order, or others) gets each value on its own channe
 rho without a value for one of its channels is refused naming it. A grid keeps each
 finished run as it finishes (`progress_file`, `scenarios.procedures.runs`) and resumes from
 them; its summary carries its fingerprint and, when made for an experiment, that
-experiment's key (`scenarios.analysis.report.choice_key`), so that a report uses its own maps only.
+experiment's key (`scenarios.analysis.choice_maps.choice_key`), so that a report uses its own maps only.
 """
 
 from __future__ import annotations
@@ -321,7 +321,7 @@ def choice_grid(
     (CSV) and summary (JSON) into ``out`` as ``choice_<label>.*``; return the summary (shares
     of each choice, files). ``selector`` and ``time_limit``: None for the arena's own
     ``selector:`` (else cbg) and ``duration_s:`` (`scenarios.procedures.sweep.run_settings`).
-    ``experiment``: the key of the experiment the map is made for (`scenarios.analysis.report.choice_key`),
+    ``experiment``: the key of the experiment the map is made for (`scenarios.analysis.choice_maps.choice_key`),
     stored in the summary so that its report uses the map and no other.
 
     With ``reuse``, a map already in ``out`` whose fingerprint matches is returned as it is

@@ -21,9 +21,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ..analysis.report import PAPER
 from ..analysis.scorecard import scorecard
 from ..analysis.scorecard_render import verdict
+from ..analysis.table1_rows import PAPER
 from ..store.files import atomic_path, write_text
 from .fit_checks import column, completed, setting_file, study_of, sweep
 from .fit_plan import FitPlan

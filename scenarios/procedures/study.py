@@ -26,8 +26,8 @@ from selection import ParameterError, load_parameters
 from selection.parameters import preset_names, resolve_parameter_set
 
 from .. import CONDITIONS, MAX_SEEDS
-from ..analysis.claim_stats import groups, mean_share
-from ..analysis.report import EXPERIMENT_GRID, build_report, choice_key, planned_records
+from ..analysis import choice_maps, claim_stats, report
+from ..analysis.records import planned_records
 from ..core.checks import check_conditions, check_duration, check_integer, shorten
 from ..core.errors import ConditionsError, InputError
 from ..core.seeding import parse_seeds
@@ -287,16 +287,16 @@ def run_variant(out: Path, name: str, plan: dict, workers: int | None, progress:
                     folder / "choice",
                     label,
                     rho_for(label, str(params_path)),
-                    EXPERIMENT_GRID["step"],
-                    EXPERIMENT_GRID["seed"],
+                    choice_maps.EXPERIMENT_GRID["step"],
+                    choice_maps.EXPERIMENT_GRID["seed"],
                     None,
-                    EXPERIMENT_GRID["time_limit_s"],
+                    choice_maps.EXPERIMENT_GRID["time_limit_s"],
                     workers=workers,
                     parameters=str(params_path),
-                    experiment=choice_key(the_plan.settings),
+                    experiment=choice_maps.choice_key(the_plan.settings),
                 )
             )
-    build_report(folder, echo=lambda *_: None)
+    report.build_report(folder, echo=lambda *_: None)
     row = summarise_folder(folder, name, changes, calibration, counts)
     write_text(
         folder / ROW,
@@ -331,7 +331,7 @@ def with_versions(rows: Sequence[dict], out: Path) -> list[dict]:
 
 def summarise_variant(name: str, changes: Mapping, card: dict, records: Sequence[dict], calibration, counts) -> dict:
     """One row of the study's summary: verdicts, survival, Sleep and idle shares, C_Ep."""
-    g = groups(records)
+    g = claim_stats.groups(records)
     row: dict[str, Any] = {
         "variant": name,
         "changes": changes,
@@ -347,8 +347,8 @@ def summarise_variant(name: str, changes: Mapping, card: dict, records: Sequence
         row[f"{condition}_{model}"] = {
             "n": len(rs),
             "survived": len(survivors),
-            "sleep": mean_share(rs, "Sleep"),
-            "idle": mean_share(rs, "none"),
+            "sleep": claim_stats.mean_share(rs, "Sleep"),
+            "idle": claim_stats.mean_share(rs, "none"),
             "c_ep": sum(r["ep_consumption_rate"] for r in rs) / len(rs),
             "c_ep_survivors": (
                 sum(r["ep_consumption_rate"] for r in survivors) / len(survivors) if survivors else None
