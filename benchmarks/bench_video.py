@@ -24,8 +24,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from robot.scenario_files import load_scenario  # noqa: E402
-from scenarios import LAYOUTS  # noqa: E402
-from scenarios.analysis.video import DEFAULT_FPS, DEFAULT_SPEED, ffmpeg_available, frame_count, write_video  # noqa: E402
+from scenarios import DEFAULT_FPS, DEFAULT_SPEED, LAYOUTS  # noqa: E402
+from scenarios.analysis.video import ffmpeg_available, frame_count, write_video  # noqa: E402
 from scenarios.cycle.trial import TrialConfig, run_trial  # noqa: E402
 from scenarios.store.recorder import load_recording  # noqa: E402
 

@@ -13,7 +13,6 @@ PACKAGES = ("robot", "selection", "behaviours", "scenarios")
 LIMIT = 300
 #: Modules still over the limit (path: lines when listed). Remove a module once it is split.
 STILL_OVER = {
-    "scenarios/analysis/video.py": 384,
     "scenarios/procedures/choice.py": 444,
     "scenarios/procedures/study.py": 416,
     "scenarios/procedures/sweep.py": 449,

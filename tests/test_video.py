@@ -1,4 +1,4 @@
-"""Trial videos (scenarios.analysis.video): frame count and size read back, the GIF fallback, the overhead
+"""Trial videos (scenarios.analysis.video, video_frames): frame count and size read back, the GIF fallback, the overhead
 view's arena, and the --video flags of scenarios.analysis.figures and scenarios.survival."""
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ iio = pytest.importorskip("imageio.v3")
 from robot.scenario_files import load_scenario  # noqa: E402
 from scenarios import figures as figures_cli  # noqa: E402 (the command lines)
 from scenarios import survival  # noqa: E402
-from scenarios.analysis import video  # noqa: E402
+from scenarios.analysis import video, video_frames  # noqa: E402
 from scenarios.cli import OUTPUT_ERROR, USAGE_ERROR, run  # noqa: E402
 from scenarios.cycle.trial import TrialConfig, run_trial  # noqa: E402
 from scenarios.store.recorder import load_recording  # noqa: E402
@@ -65,7 +65,7 @@ def test_a_short_mp4_has_the_asserted_frame_count_and_size(recording, tmp_path):
     out = video.write_video(load_recording(recording), tmp_path / "trial.mp4", speed=10, fps=5, progress=False)
     assert out == tmp_path / "trial.mp4" and files(tmp_path) == ["trial.mp4"]  # no temporary file left
     frames = iio.imread(out)
-    width, height = video.FRAME_SIZE
+    width, height = video_frames.FRAME_SIZE
     assert frames.shape == (10, height, width, 3)
     assert iio.immeta(out)["fps"] == pytest.approx(5)
     # the robot moves and its trail grows: the first and last frames differ
@@ -75,7 +75,7 @@ def test_a_short_mp4_has_the_asserted_frame_count_and_size(recording, tmp_path):
 def test_a_gif_path_gives_a_gif_of_the_same_frames(recording, tmp_path):
     out = video.write_video(load_recording(recording), tmp_path / "trial.gif", speed=20, fps=4, progress=False)
     frames = iio.imread(out)
-    width, height = video.FRAME_SIZE
+    width, height = video_frames.FRAME_SIZE
     assert out.suffix == ".gif" and frames.shape[:3] == (video.frame_count(19.9, 20, 4), height, width)
     assert frames.shape[0] == 4
     assert iio.immeta(out)["duration"] == 250  # ms a frame at 4 fps
@@ -90,12 +90,12 @@ def test_without_ffmpeg_an_mp4_request_writes_a_gif_and_says_so(recording, tmp_p
 
 
 def test_the_frames_follow_the_recording_in_time(recording):
-    renderer = video.FrameRenderer(load_recording(recording))
+    renderer = video_frames.FrameRenderer(load_recording(recording))
     try:
         assert renderer.row_at(0.0) == 0 and renderer.row_at(2.0) == 20 and renderer.row_at(2.05) == 20
         assert renderer.row_at(1e9) == 199 and renderer.row_at(-5.0) == 0
         a, b = renderer.frame(0), renderer.frame(199)
-        assert a.shape == (video.FRAME_SIZE[1], video.FRAME_SIZE[0], 3) and a.dtype == np.uint8
+        assert a.shape == (video_frames.FRAME_SIZE[1], video_frames.FRAME_SIZE[0], 3) and a.dtype == np.uint8
         assert not np.array_equal(a, b)
         assert np.array_equal(renderer.frame(0), a)  # a frame depends only on its cycle (blitting restores the rest)
     finally:
@@ -104,15 +104,15 @@ def test_the_frames_follow_the_recording_in_time(recording):
 
 def test_the_arena_comes_from_the_scenario_file_else_from_the_path(recording, tmp_path):
     rec = load_recording(recording)
-    arena = video.arena_of(rec)
+    arena = video_frames.arena_of(rec)
     assert arena["half"] == 7.5 and arena["obstacles"] == []  # 1E1Ep: a 15 m square
     assert sorted(t for t, _ in arena["resources"]) == ["E", "Ep"]
     lost = dict(rec, meta=dict(rec["meta"], scenario_file=str(tmp_path / "gone.yaml")))
-    half = video.arena_of(lost)["half"]
+    half = video_frames.arena_of(lost)["half"]
     reach = max(np.abs(rec["pose"][:, :2]).max(), *(np.abs(p).max() for _, p in arena["resources"]))
     assert half == pytest.approx(reach + 0.5)
     elsewhere = dict(rec, meta=dict(rec["meta"], scenario_file="../somewhere/scenarios/layouts/girard2008.yaml"))
-    assert video.arena_of(elsewhere)["half"] == 5.0  # a shipped layout found by name (a 10 m arena)
+    assert video_frames.arena_of(elsewhere)["half"] == 5.0  # a shipped layout found by name (a 10 m arena)
     walled = tmp_path / "walled.yaml"
     walled.write_text(
         "name: walled\narena: {size: 8.0}\nobstacles:\n  - {position: [1.0, 2.0], size: [1.0, 0.5], "
@@ -120,8 +120,8 @@ def test_the_arena_comes_from_the_scenario_file_else_from_the_path(recording, tm
         "robot: {position: [2, -2], yaw_deg: 0}\n"
     )
     with_obstacle = dict(rec, meta=dict(rec["meta"], scenario_file=str(walled)))
-    assert video.arena_of(with_obstacle)["half"] == 4.0
-    assert video.arena_of(with_obstacle)["obstacles"] == [((1.0, 2.0), (1.0, 0.5), 30.0)]
+    assert video_frames.arena_of(with_obstacle)["half"] == 4.0
+    assert video_frames.arena_of(with_obstacle)["obstacles"] == [((1.0, 2.0), (1.0, 0.5), 30.0)]
 
 
 def test_figures_writes_the_video_of_a_recording(recording, tmp_path, capsys):
@@ -208,7 +208,7 @@ def test_survival_reports_a_video_it_cannot_write_at_the_end(tmp_path, capsys, m
 
 def test_the_effect_label_changes_with_the_action_that_took_effect(recording):
     rec = load_recording(recording)
-    renderer = video.FrameRenderer(rec)
+    renderer = video_frames.FrameRenderer(rec)
     try:
         effect = rec["effect"]
         i = 0
@@ -223,18 +223,18 @@ def test_the_effect_label_changes_with_the_action_that_took_effect(recording):
 
 
 def test_the_camera_strip_holds_the_image_scaled_to_its_height_and_centred():
-    frame = np.zeros((video.FRAME_SIZE[1], video.FRAME_SIZE[0], 3), np.uint8)
+    frame = np.zeros((video_frames.FRAME_SIZE[1], video_frames.FRAME_SIZE[0], 3), np.uint8)
     camera = np.zeros((16, 80, 3), np.uint8)
     camera[:, :40] = (255, 0, 0)  # left half red, right half black
-    out = video.with_camera_strip(frame, camera)
-    assert out.shape == (video.FRAME_SIZE[1] + video.CAMERA_STRIP_HEIGHT, video.FRAME_SIZE[0], 3)
-    strip = out[video.FRAME_SIZE[1] :]
-    left = (video.FRAME_SIZE[0] - 640) // 2  # 80 x 16 scaled to 128 px high: 640 wide
+    out = video_frames.with_camera_strip(frame, camera)
+    assert out.shape == (video_frames.FRAME_SIZE[1] + video_frames.CAMERA_STRIP_HEIGHT, video_frames.FRAME_SIZE[0], 3)
+    strip = out[video_frames.FRAME_SIZE[1] :]
+    left = (video_frames.FRAME_SIZE[0] - 640) // 2  # 80 x 16 scaled to 128 px high: 640 wide
     assert (strip[5:-5, left + 1 : left + 319] == (255, 0, 0)).all() and (
         strip[5:-5, left + 321 : left + 639] == 0
     ).all()
     assert (strip[:, : left - 1] == 255).all() and (strip[:, left + 641 :] == 255).all()
-    assert (video.with_camera_strip(frame, None)[video.FRAME_SIZE[1] :] == 255).all()
+    assert (video_frames.with_camera_strip(frame, None)[video_frames.FRAME_SIZE[1] :] == 255).all()
 
 
 def test_survival_camera_strip_puts_the_robots_view_under_each_frame(tmp_path, capsys):
@@ -253,8 +253,8 @@ def test_survival_camera_strip_puts_the_robots_view_under_each_frame(tmp_path, c
     )
     assert code == 0 and files(tmp_path) == ["trial.mp4"]  # the camera frames went to a temporary folder
     frames = iio.imread(tmp_path / "trial.mp4")
-    width, height = video.FRAME_SIZE
-    assert frames.shape == (video.frame_count(4.9), height + video.CAMERA_STRIP_HEIGHT, width, 3)
+    width, height = video_frames.FRAME_SIZE
+    assert frames.shape == (video.frame_count(4.9), height + video_frames.CAMERA_STRIP_HEIGHT, width, 3)
     strip = frames[0, height + 4 : -4, (width - 640) // 2 + 4 : (width + 640) // 2 - 4].astype(int)
     assert (np.abs(strip - 255).sum(axis=2) > 150).any()  # the choice arena's resources are in view at the start
 
@@ -341,7 +341,7 @@ def test_a_signal_during_a_video_leaves_no_temporary_file_and_no_encoder(recordi
 def test_a_video_that_fails_or_is_interrupted_midway_leaves_nothing(recording, tmp_path, monkeypatch, fmt, error):
     import psutil
 
-    real = video.FrameRenderer.frame
+    real = video_frames.FrameRenderer.frame
     calls = {"n": 0}
 
     def frame(self, i):
@@ -350,7 +350,7 @@ def test_a_video_that_fails_or_is_interrupted_midway_leaves_nothing(recording, t
             raise error
         return real(self, i)
 
-    monkeypatch.setattr(video.FrameRenderer, "frame", frame)
+    monkeypatch.setattr(video_frames.FrameRenderer, "frame", frame)
     before = psutil.Process().children()
     with pytest.raises(type(error)):
         video.write_video(load_recording(recording), tmp_path / f"v{fmt}", speed=1, fps=10, progress=False)
