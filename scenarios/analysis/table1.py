@@ -18,10 +18,9 @@ from pathlib import Path
 
 from ..store.files import atomic_path, write_text
 from ..store.fingerprint import digest
-from ..store.results import MODELS
 from .choice_maps import grid_text
 from .table1_intervals import interval_table
-from .table1_rows import NO_PAPER, PAPER, PAPER_KS, conditions_of
+from .table1_rows import PAPER_KS, paper_rows
 
 
 def _paper(value, fmt="{}") -> str:
@@ -71,26 +70,22 @@ def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict], se
         "paper_sleep_share",
     ]
     lines = []
-    for c in conditions_of(rows):
-        for m in MODELS:
-            if (c, m) not in rows:
-                continue
-            r, p = rows[(c, m)], PAPER.get((c, m), NO_PAPER)
-            lines.append(
-                [
-                    c,
-                    m,
-                    r["trials"],
-                    f"{r['T'].mean():.1f}",
-                    f"{r['C'].mean():.5f}",
-                    int(r["survived"].sum()),
-                    f"{r['sleep']:.3f}",
-                    f"{r['none']:.3f}",
-                    f"{r['a_E']:.2f}",
-                    f"{r['a_Ep']:.2f}",
-                    *("" if p[k] is None else p[k] for k in ("T", "C", "n", "sleep")),
-                ]
-            )
+    for c, m, r, p in paper_rows(rows):
+        lines.append(
+            [
+                c,
+                m,
+                r["trials"],
+                f"{r['T'].mean():.1f}",
+                f"{r['C'].mean():.5f}",
+                int(r["survived"].sum()),
+                f"{r['sleep']:.3f}",
+                f"{r['none']:.3f}",
+                f"{r['a_E']:.2f}",
+                f"{r['a_Ep']:.2f}",
+                *("" if p[k] is None else p[k] for k in ("T", "C", "n", "sleep")),
+            ]
+        )
     with atomic_path(out / "table1.csv") as tmp, open(tmp, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(header)
@@ -123,18 +118,14 @@ def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict], se
         "| resources | model | trials | ⟨T_survival⟩ (s) | ⟨C_Ep⟩ (Ep/s) | n_survival | Sleep share | idle share |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for c in conditions_of(rows):
-        for m in MODELS:
-            if (c, m) not in rows:
-                continue
-            r, p = rows[(c, m)], PAPER.get((c, m), NO_PAPER)
-            ps = "" if p["sleep"] is None else f" [{p['sleep']:.1%}]"
-            pn = "" if p["n"] is None else f" [{p['n']}/50]"
-            md.append(
-                f"| {c} | {m} | {r['trials']} | {r['T'].mean():.1f} [{_paper(p['T'])}] | {r['C'].mean():.4f} "
-                f"[{_paper(p['C'])}] | {int(r['survived'].sum())}/{r['trials']}{pn} | {r['sleep']:.1%}{ps} | "
-                f"{r['none']:.1%} |"
-            )
+    for c, m, r, p in paper_rows(rows):
+        ps = "" if p["sleep"] is None else f" [{p['sleep']:.1%}]"
+        pn = "" if p["n"] is None else f" [{p['n']}/50]"
+        md.append(
+            f"| {c} | {m} | {r['trials']} | {r['T'].mean():.1f} [{_paper(p['T'])}] | {r['C'].mean():.4f} "
+            f"[{_paper(p['C'])}] | {int(r['survived'].sum())}/{r['trials']}{pn} | {r['sleep']:.1%}{ps} | "
+            f"{r['none']:.1%} |"
+        )
     md += [
         "",
         "Idle share: the time no channel was selected (the robot stands still at the waking rate); "
@@ -167,10 +158,8 @@ def write_tables(out: Path, rows: dict, ks_results: dict, choice: list[dict], se
         "| resources | model | " + " | ".join(any_row["shares"]) + " |",
         "|---|---|" + "---|" * len(any_row["shares"]),
     ]
-    for c in conditions_of(rows):
-        for m in MODELS:
-            if (c, m) in rows:
-                md.append(f"| {c} | {m} | " + " | ".join(f"{v:.1%}" for v in rows[(c, m)]["shares"].values()) + " |")
+    for c, m, r, _ in paper_rows(rows):
+        md.append(f"| {c} | {m} | " + " | ".join(f"{v:.1%}" for v in r["shares"].values()) + " |")
     if choice:
         grids = list(dict.fromkeys(grid_text(s) for s in choice))
         md += [

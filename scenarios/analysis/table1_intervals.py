@@ -7,9 +7,8 @@ environments); mean survival time, C_Ep and Sleep share ± 1.96 sd / √n over t
 
 from __future__ import annotations
 
-from ..store.results import MODELS
 from .intervals import mean_half_width, wilson
-from .table1_rows import NO_PAPER, PAPER, conditions_of
+from .table1_rows import paper_rows
 
 
 def interval_table(rows: dict) -> list[str]:
@@ -24,20 +23,16 @@ def interval_table(rows: dict) -> list[str]:
         "| resources | model | n_survival (95 %) | ⟨T_survival⟩ (s) | ⟨C_Ep⟩ (Ep/s) | Sleep share |",
         "|---|---|---|---|---|---|",
     ]
-    for c in conditions_of(rows):
-        for m in MODELS:
-            if (c, m) not in rows:
-                continue
-            r, p = rows[(c, m)], PAPER.get((c, m), NO_PAPER)
-            n, k = r["trials"], int(r["survived"].sum())
-            lo, hi = wilson(k, n)
-            paper = ""
-            if p["n"] is not None:
-                plo, phi = wilson(p["n"], 50)
-                paper = f" [{p['n']}/50: {plo * 50:.1f}–{phi * 50:.1f}]"
-            md.append(
-                f"| {c} | {m} | {k}/{n}: {lo * n:.1f}–{hi * n:.1f}{paper} | {r['T'].mean():.1f} ± "
-                f"{mean_half_width(r['T']):.1f} | {r['C'].mean():.4f} ± {mean_half_width(r['C']):.4f} | "
-                f"{r['sleep']:.1%} ± {mean_half_width(r['sleep_values']):.1%} |"
-            )
+    for c, m, r, p in paper_rows(rows):
+        n, k = r["trials"], int(r["survived"].sum())
+        lo, hi = wilson(k, n)
+        paper = ""
+        if p["n"] is not None:
+            plo, phi = wilson(p["n"], 50)
+            paper = f" [{p['n']}/50: {plo * 50:.1f}–{phi * 50:.1f}]"
+        md.append(
+            f"| {c} | {m} | {k}/{n}: {lo * n:.1f}–{hi * n:.1f}{paper} | {r['T'].mean():.1f} ± "
+            f"{mean_half_width(r['T']):.1f} | {r['C'].mean():.4f} ± {mean_half_width(r['C']):.4f} | "
+            f"{r['sleep']:.1%} ± {mean_half_width(r['sleep_values']):.1%} |"
+        )
     return md

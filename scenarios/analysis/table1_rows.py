@@ -13,10 +13,13 @@ between NA and A for the survival times, the durations of the unsuccessful runs 
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 from scipy.stats import ks_2samp
 
 from .. import in_paper_order
+from ..store.results import MODELS
 from .claim_stats import groups
 
 # Coninx et al., Table 1 and §3 (Sleep shares in the text; none given for 1E1Ep)
@@ -74,6 +77,15 @@ NO_PAPER = {"T": None, "C": None, "n": None, "sleep": None}
 def conditions_of(rows) -> list[str]:
     """The conditions of ``rows`` (keys (condition, model)), in the paper's order (`in_paper_order`)."""
     return in_paper_order(c for c, _ in rows)
+
+
+def paper_rows(rows: dict) -> Iterator[tuple[str, str, dict, dict]]:
+    """(condition, model, our row, the paper's values or `NO_PAPER`) of every row of ``rows``, the
+    conditions in the paper's order (`conditions_of`), each with its models in `MODELS`' order."""
+    for c in conditions_of(rows):
+        for m in MODELS:
+            if (c, m) in rows:
+                yield c, m, rows[(c, m)], PAPER.get((c, m), NO_PAPER)
 
 
 def tests(rows: dict) -> dict:
