@@ -15,6 +15,7 @@ import pytest
 from scenarios.analysis import report
 from scenarios.cli import run
 from scenarios.core.errors import SettingsMismatch
+from scenarios.cycle import settings as settings_module
 from scenarios.experiment import main as experiment_main
 from scenarios.procedures import calibration, exposure
 from scenarios.procedures import choice as choice_test
@@ -111,10 +112,9 @@ def test_fingerprints_follow_every_setting_that_decides_a_trial(layouts, monkeyp
     path.write_text(text + "body: {senses: {camera: {hfov_deg: 61}}}\n")
     changed["body override"] = make_plan(["1E1Ep"], [0, 1], "cbg", 10.0)
     path.write_text(text)
-    version = sweep_module.__version__
-    monkeypatch.setattr(sweep_module, "__version__", "9.9.9")
-    changed["project version"] = make_plan(["1E1Ep"], [0, 1], "cbg", 10.0)
-    monkeypatch.setattr(sweep_module, "__version__", version)
+    with monkeypatch.context() as patched:  # the version a condition's Settings.content() carries
+        patched.setattr(settings_module, "__version__", "9.9.9")
+        changed["project version"] = make_plan(["1E1Ep"], [0, 1], "cbg", 10.0)
     for what, p in changed.items():
         assert not set(p.fingerprints) & set(base.fingerprints), what
     # a comment or the key order of the file decides nothing
