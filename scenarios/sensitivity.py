@@ -47,15 +47,9 @@ from .procedures.sensitivity import (
     plan_places,
     write_plan,
 )
-from .procedures.study import (
-    check_plan,
-    check_variant_folder,
-    records_version,
-    render_summary,
-    run_variant,
-    variant_parameters,
-    with_versions,
-)
+from .procedures.study import check_variant_folder, run_variant
+from .procedures.study_plan import check_plan, variant_parameters
+from .procedures.study_summary import records_version, render_summary, with_versions
 from .store.files import repository_name, write_text
 from .store.results import JsonlAppender, read_json_object, read_log
 

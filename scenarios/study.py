@@ -33,7 +33,8 @@ Each variant's row is kept in ``OUT/<variant>/row.json`` under the fingerprint o
 it (its complete parameters, the conditions' settings, seeds, duration, calibration, choice
 maps, project version). A variant not run this time (``--only``) is summarised only from a
 row this plan would make: a folder left by another plan is named and left out, never mixed in.
-The procedure is `scenarios.procedures.study`; this module is its command line.
+The procedure is `scenarios.procedures.study` (its plan `study_plan`, its summary
+`study_summary`); this module is its command line.
 """
 
 from __future__ import annotations
@@ -46,15 +47,9 @@ from pathlib import Path
 
 from .cli import ArgumentParser, UsageError, check_output, check_plan_size, run
 from .options import add_out, add_workers
-from .procedures.study import (
-    check_variant_folder,
-    read_plan,
-    render_summary,
-    reused_row,
-    run_variant,
-    variant_fingerprint,
-    with_versions,
-)
+from .procedures.study import check_variant_folder, reused_row, run_variant, variant_fingerprint
+from .procedures.study_plan import read_plan
+from .procedures.study_summary import render_summary, with_versions
 from .store.files import write_text
 from .store.results import read_json_object
 

@@ -8,7 +8,7 @@ import pytest
 from scenarios import sensitivity as sens
 from scenarios.analysis import sensitivity as analysis
 from scenarios.procedures import sensitivity as plan_points
-from scenarios.procedures.study import variant_parameters
+from scenarios.procedures.study_plan import variant_parameters
 from selection.parameters import resolve_parameter_set
 
 BASE = resolve_parameter_set("v0.2-table1")
@@ -110,7 +110,7 @@ def test_the_sensitivity_study_refuses_reported_seeds(tmp_path):
 
 
 def test_the_written_plan_is_a_study_plan_that_finds_the_same_base(tmp_path, monkeypatch):
-    from scenarios.procedures.study import check_plan, read_plan
+    from scenarios.procedures.study_plan import check_plan, read_plan
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "mine.yaml").write_text("motivation: {rho0: {Sleep: 0.3}}\n")

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from scenarios.core.errors import InputError
-from scenarios.procedures.study import deep_merge, read_plan, variant_parameters
+from scenarios.procedures.study_plan import deep_merge, read_plan, variant_parameters
 from selection import load_parameters
 from selection.parameters import resolve_parameter_set
 

@@ -29,7 +29,7 @@ FACTORS = {
 }
 
 
-#: Outcomes of one point, from its study row (`scenarios.study.summarise_variant`).
+#: Outcomes of one point, from its study row (`scenarios.procedures.study_summary.summarise_variant`).
 OUTCOMES = {
     "sleep_ratio_4E1Ep": "Sleep share A / NA in 4E1Ep",
     "c_ep_fall_survivors_4E1Ep": "relative fall of C_Ep over survivors, (NA − A) / NA, 4E1Ep",
