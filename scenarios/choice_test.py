@@ -4,7 +4,8 @@
         [--seed 0] [--selector NAME] [--time-limit S] [--body dynamic|kinematic] [--json]
     python -m scenarios.choice_test --grid --exposure 4E1Ep [--step 0.1] [--out results/choice]
 
-The command line of `scenarios.procedures.choice` (the procedure is described there).
+The command line of `scenarios.procedures.choice` and `scenarios.procedures.choice_grid` (the
+procedure is described there).
 
 The robot stands in the choice arena (``scenarios/layouts/choice.yaml``) facing one E and
 one Ep resource at equal distance, with its inner state set to (E, Ep) and its rho set to
@@ -48,7 +49,8 @@ from .core.checks import scenario_file
 from .cycle.settings import scenario_channels, selector_of, validate_scenario
 from .flags import check_selector_flags
 from .options import add_body, add_duration, add_grid_step, add_number, add_out, add_seed, add_workers
-from .procedures.choice import ARENA, CellSetting, arena_rho, choice_grid, run_cell
+from .procedures.choice import ARENA, CellSetting, arena_rho, run_cell
+from .procedures.choice_grid import choice_grid
 from .procedures.exposure import load_rho_file, rho_for
 
 #: Where ``--grid`` writes without ``--out``.

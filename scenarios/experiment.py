@@ -52,7 +52,7 @@ from .core.checks import layout_names
 from .core.errors import ConditionsError
 from .flags import check_selector_flags
 from .options import add_body, add_duration, add_environments, add_out, add_seed_list, add_workers
-from .procedures.choice import choice_grid
+from .procedures.choice_grid import choice_grid
 from .procedures.exposure import rho_for
 from .procedures.sweep import make_plan, run_sweep
 from .store.results import MODELS, JsonlAppender

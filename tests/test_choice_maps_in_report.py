@@ -14,7 +14,8 @@ import json
 import pytest
 
 from scenarios.analysis import choice_maps, report
-from scenarios.procedures import choice, exposure
+from scenarios.procedures import choice_grid as grid
+from scenarios.procedures import exposure
 from scenarios.procedures.sweep import sweep
 from scenarios.store.results import read_manifest
 
@@ -39,7 +40,7 @@ def test_maps_not_made_for_the_experiment_are_left_out_with_one_warning_each(fol
     for name in ("manifest.json", "results.jsonl"):
         (out / name).write_bytes((folder / name).read_bytes())
     for label in MAPS:  # what choice_test --grid --selector wta --step 0.5 --out OUT/choice writes
-        choice.choice_grid(
+        grid.choice_grid(
             out / "choice", label, exposure.rho_for(label), step=0.5, selector="wta", time_limit=2.0, workers=1
         )
     warnings = []
@@ -59,7 +60,7 @@ def test_the_experiments_own_maps_are_scored_and_their_grid_stated(folder, tmp_p
     monkeypatch.setattr(choice_maps, "EXPERIMENT_GRID", TINY_GRID)  # the experiment's grid, made tiny
     key = choice_maps.choice_key(read_manifest(out)["settings"])
     for label in MAPS:
-        choice.choice_grid(
+        grid.choice_grid(
             out / "choice", label, exposure.rho_for(label), step=0.5, time_limit=2.0, workers=1, experiment=key
         )
     warnings = []
@@ -84,10 +85,10 @@ def test_the_key_follows_the_selector_the_parameters_and_the_grid(folder, monkey
 
 def test_a_reused_map_is_stamped_for_the_experiment_that_reuses_it(tmp_path, monkeypatch):
     runs = []
-    real = choice.run_grid
-    monkeypatch.setattr(choice, "run_grid", lambda *a, **k: runs.append(1) or real(*a, **k))
+    real = grid.run_grid
+    monkeypatch.setattr(grid, "run_grid", lambda *a, **k: runs.append(1) or real(*a, **k))
     rho = exposure.rho_for("rho0")
-    choice.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
-    again = choice.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1, experiment="K")
+    grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
+    again = grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1, experiment="K")
     assert len(runs) == 1 and again["reused"] and again["experiment"] == "K"
     assert json.loads((tmp_path / "choice_rho0.json").read_text())["experiment"] == "K"

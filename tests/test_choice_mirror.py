@@ -12,6 +12,7 @@ from robot.scenario import mirrored
 from robot.scenario_files import load_scenario
 from robot.scenario_schema import scenario_from_dict
 from scenarios.procedures import choice as choice_test
+from scenarios.procedures import choice_grid as grid
 from scenarios.procedures import exposure
 
 
@@ -77,7 +78,7 @@ def test_a_mirrored_cell_has_E_on_the_right():
 
 def test_the_grid_summary_reports_the_split_share(tmp_path):
     rho = exposure.rho_for("rho0")
-    s = choice_test.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=5.0, workers=1)
+    s = grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=5.0, workers=1)
     assert s["cells"] == 1 and 0.0 <= s["split_share"] <= 1.0 and 0.0 <= s["share_E_mirrored"] <= 1.0
     saved = json.loads((tmp_path / "choice_rho0.json").read_text())
     assert saved["split_share"] == s["split_share"]
@@ -100,7 +101,7 @@ def test_the_grid_fingerprint_marks_mirrored_maps():
             "seed": 0,
         }
     )
-    assert choice_test.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0) != old
+    assert grid.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0) != old
 
 
 def test_the_one_cell_command_says_whether_the_answers_agree():

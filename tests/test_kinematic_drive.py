@@ -334,7 +334,7 @@ def test_the_acceleration_defaults_are_the_wheeled_bodys_response(body_factory):
 
 def test_an_imposed_drive_reaches_every_trial_map_and_exposure():
     from scenarios.analysis.choice_maps import choice_key
-    from scenarios.procedures import choice, exposure
+    from scenarios.procedures import choice, choice_grid, exposure
     from scenarios.procedures.sweep import TrialKey, make_plan, run_one
 
     plain_plan = make_plan(["1E1Ep"], [3], duration=2.0)
@@ -349,7 +349,7 @@ def test_an_imposed_drive_reaches_every_trial_map_and_exposure():
     assert choice_key(plan.settings) != choice_key(plain_plan.settings)
     assert exposure.fingerprint("1E1Ep", 6, drive="kinematic") != exposure.fingerprint("1E1Ep", 6)
     rho = exposure.rho_for("rho0")
-    assert choice.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0, drive="kinematic") != choice.grid_fingerprint(
+    assert choice_grid.grid_fingerprint(rho, 0.1, 0, "cbg", 60.0, drive="kinematic") != choice_grid.grid_fingerprint(
         rho, 0.1, 0, "cbg", 60.0
     )
     cell = choice.CellSetting(0.4, 0.7, rho, time_limit=1.0, drive="kinematic")

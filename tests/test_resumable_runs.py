@@ -14,7 +14,8 @@ import pytest
 
 from scenarios import choice_test as choice_cli
 from scenarios.cli import run
-from scenarios.procedures import calibration, choice, conditions, exposure, runs
+from scenarios.procedures import calibration, conditions, exposure, runs
+from scenarios.procedures import choice_grid as grid
 
 FAST = "motivation:\n  period_s: 5.0\n"
 
@@ -47,26 +48,26 @@ def lines(path):
 
 def test_an_interrupted_grid_keeps_its_finished_runs_and_resumes(tmp_path, monkeypatch):
     rho = exposure.rho_for("rho0")
-    interrupt_at(monkeypatch, choice, "_run", 2)
+    interrupt_at(monkeypatch, grid, "_run", 2)
     with pytest.raises(KeyboardInterrupt):
-        choice.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
+        grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
     assert not list(tmp_path.glob("choice_rho0.json")) and not list(tmp_path.glob("choice_rho0.csv"))
     kept = list(tmp_path.glob("choice_rho0.*.runs.jsonl"))
     assert len(kept) == 1 and len(lines(kept[0])) == 1  # the first run (the arena as shipped), kept
-    again = interrupt_at(monkeypatch, choice, "_run", 0)
-    summary = choice.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
+    again = interrupt_at(monkeypatch, grid, "_run", 0)
+    summary = grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
     assert [mirror for _, mirror in again] == [True]  # only the run that was missing
     assert summary["cells"] == 1 and not kept[0].exists()  # the map holds it all: the progress file goes
 
 
 def test_an_interrupted_grid_command_exits_130_and_the_same_command_resumes(tmp_path, monkeypatch, capsys):
     argv = ["--grid", "--step", "0.5", "--time-limit", "2", "--workers", "1", "--out", str(tmp_path / "maps")]
-    interrupt_at(monkeypatch, choice, "_run", 2)
+    interrupt_at(monkeypatch, grid, "_run", 2)
     with pytest.raises(SystemExit) as exit_:
         run(choice_cli.main, argv)
     assert exit_.value.code == 130 and capsys.readouterr().err.strip() == "interrupted"
     assert not (tmp_path / "maps" / "choice_rho0.json").exists()
-    calls = interrupt_at(monkeypatch, choice, "_run", 0)
+    calls = interrupt_at(monkeypatch, grid, "_run", 0)
     with pytest.raises(SystemExit) as exit_:
         run(choice_cli.main, argv)
     assert exit_.value.code == 0 and len(calls) == 1
@@ -75,15 +76,15 @@ def test_an_interrupted_grid_command_exits_130_and_the_same_command_resumes(tmp_
 
 def test_a_damaged_kept_run_is_run_again_with_one_warning(tmp_path, monkeypatch, capsys):
     rho = exposure.rho_for("rho0")
-    interrupt_at(monkeypatch, choice, "_run", 2)
+    interrupt_at(monkeypatch, grid, "_run", 2)
     with pytest.raises(KeyboardInterrupt):
-        choice.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
+        grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
     kept = next(tmp_path.glob("choice_rho0.*.runs.jsonl"))
     entry = lines(kept)[0]
     entry["result"]["chosen"] = "X"
     kept.write_text(json.dumps(entry) + "\n" + '{"run": "torn')
-    calls = interrupt_at(monkeypatch, choice, "_run", 0)
-    choice.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
+    calls = interrupt_at(monkeypatch, grid, "_run", 0)
+    grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=2.0, workers=1)
     assert len(calls) == 2
     warning = [line for line in capsys.readouterr().err.splitlines() if "unusable" in line]
     assert len(warning) == 1 and "line 1 (not a run)" in warning[0] and "line 2 (torn" in warning[0]

@@ -16,7 +16,7 @@ import pytest
 import yaml
 
 from scenarios.cli import run
-from scenarios.procedures import choice
+from scenarios.procedures import choice, choice_grid
 from selection.channels import DEFAULT_CHANNELS, channels_from_data
 from selection.motivation import AdaptiveMotivation
 from selection.motivation_params import MotivationParams
@@ -204,4 +204,6 @@ def test_a_choice_grid_fingerprint_takes_rho_by_name(tmp_path):
     """The same rho given in another key order is the same map; for the shipped arena the
     fingerprint is the one it always was (rho in the table's order)."""
     again = dict(reversed(list(RHO.items())))
-    assert choice.grid_fingerprint(RHO, 0.5, 0, "cbg", 5.0) == choice.grid_fingerprint(again, 0.5, 0, "cbg", 5.0)
+    assert choice_grid.grid_fingerprint(RHO, 0.5, 0, "cbg", 5.0) == choice_grid.grid_fingerprint(
+        again, 0.5, 0, "cbg", 5.0
+    )

@@ -18,7 +18,7 @@ from scenarios.core.errors import SettingsMismatch
 from scenarios.cycle import settings as settings_module
 from scenarios.experiment import main as experiment_main
 from scenarios.procedures import calibration, exposure
-from scenarios.procedures import choice as choice_test
+from scenarios.procedures import choice_grid as grid
 from scenarios.procedures import sweep as sweep_module
 from scenarios.procedures.sweep import make_plan, sweep
 from scenarios.store.cache import read_cached
@@ -336,18 +336,18 @@ def test_a_corrupt_exposure_cache_is_treated_as_absent(tmp_path, capsys, content
 
 def test_a_choice_map_is_reused_only_with_its_fingerprint(tmp_path, monkeypatch):
     runs = []
-    real = choice_test.run_grid
+    real = grid.run_grid
 
     def counting(*a, **k):
         runs.append(a)
         return real(*a, **k)
 
-    monkeypatch.setattr(choice_test, "run_grid", counting)
+    monkeypatch.setattr(grid, "run_grid", counting)
     rho = exposure.rho_for("rho0")
-    first = choice_test.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=5.0, workers=1)
-    again = choice_test.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=5.0, workers=1)
+    first = grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=5.0, workers=1)
+    again = grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=5.0, workers=1)
     assert len(runs) == 1 and again["reused"] and again["fingerprint"] == first["fingerprint"]
-    other = choice_test.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=6.0, workers=1)
+    other = grid.choice_grid(tmp_path, "rho0", rho, step=0.5, time_limit=6.0, workers=1)
     assert len(runs) == 2 and not other.get("reused") and other["fingerprint"] != first["fingerprint"]
 
 

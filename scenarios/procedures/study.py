@@ -29,7 +29,7 @@ from ..store.files import write_text
 from ..store.fingerprint import digest
 from ..store.results import read_manifest
 from . import calibration as calibration_protocol
-from .choice import choice_grid
+from .choice_grid import choice_grid
 from .exposure import rho_for
 from .study_plan import variant_parameters
 from .study_summary import summarise_folder
