@@ -76,7 +76,8 @@ display(Image(filename=str(figure)))
 # %%
 from scenarios.analysis.scorecard import scorecard
 from scenarios.analysis.scorecard_render import summary_table
-from scenarios.procedures.sweep import make_plan, run_sweep
+from scenarios.procedures.sweep import run_sweep
+from scenarios.procedures.sweep_plan import make_plan
 from scenarios.store.results import read_folder
 
 plan = make_plan(["1E1Ep", "4E1Ep", "1E4Ep"], seeds=[1000, 1001], duration=SECONDS)

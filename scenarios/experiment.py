@@ -28,7 +28,8 @@ the choice maps after exposure to each condition (``OUT/choice/``). With ``--sel
 every selector runs on the same environments (``--models`` chooses NA, A or both) and the
 report is the comparison (`scenarios.analysis.compare`: compare.md, compare.csv, compare_survival.png).
 
-The folder holds one experiment (see `scenarios.procedures.sweep`): its settings are written once
+The folder holds one experiment (see `scenarios.procedures.sweep_folder` and
+`scenarios.procedures.sweep`): its settings are written once
 to ``OUT/manifest.json``; a trial is reused only when its fingerprint matches exactly;
 a rerun with other settings is refused with one line naming them (``--fresh`` moves the
 old files aside into ``OUT/old-<time>/`` and starts again); a second sweep on the same
@@ -54,7 +55,8 @@ from .flags import check_selector_flags
 from .options import add_body, add_duration, add_environments, add_out, add_seed_list, add_workers
 from .procedures.choice_grid import choice_grid
 from .procedures.exposure import rho_for
-from .procedures.sweep import make_plan, run_sweep
+from .procedures.sweep import run_sweep
+from .procedures.sweep_plan import make_plan
 from .store.results import MODELS, JsonlAppender
 
 

@@ -19,7 +19,7 @@ from .cli import ArgumentParser, UsageError, check_conditions, check_parameters,
 from .flags import check_selector_flags
 from .options import add_duration, add_seed_count
 from .procedures.exposure import DEFAULT_SEEDS, SHIPPED, compute, exposure_path, finished, write_exposure
-from .procedures.sweep import own_settings
+from .procedures.sweep_plan import own_settings
 
 
 def main(argv: Sequence[str] | None = None) -> int:

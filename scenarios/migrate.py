@@ -28,7 +28,8 @@ from .core.seeding import streams
 from .core.version import __version__
 from .cycle.settings import resolve
 from .options import add_duration, add_environments
-from .procedures.sweep import Plan, condition_path, make_plan, write_manifest
+from .procedures.sweep_folder import write_manifest
+from .procedures.sweep_plan import Plan, condition_path, make_plan
 from .store.files import write_text
 from .store.fingerprint import describe_diff, diff
 from .store.results import MANIFEST, RESULTS, read_file_bytes, read_manifest

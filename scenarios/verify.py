@@ -26,7 +26,8 @@ from .core.portable import environment
 from .core.seeding import MAX_SEED
 from .core.version import __version__
 from .options import add_integer, add_workers
-from .procedures.sweep import TrialKey, run_one
+from .procedures.sweep import run_one
+from .procedures.sweep_plan import TrialKey
 from .store.parallel import imap_unordered
 from .store.results import MODELS, read_folder, read_manifest, without_wall_fields
 from .store.trace import first_difference

@@ -90,7 +90,7 @@ def test_a_tiny_comparison_has_every_column(tmp_path, capsys):
 
 
 def test_one_selector_and_both_models_keep_the_old_settings():
-    from scenarios.procedures.sweep import make_plan
+    from scenarios.procedures.sweep_plan import make_plan
 
     plan = make_plan(["1E1Ep"], [0, 1])
     assert "selectors" not in plan.settings and plan.settings["selector"] == "cbg"

@@ -13,7 +13,7 @@ import pytest
 
 from robot.scenario_files import load_scenario
 from scenarios.core.errors import InputError
-from scenarios.procedures.sweep import make_plan
+from scenarios.procedures.sweep_plan import make_plan
 from tests.helpers import refused
 
 REPO = Path(__file__).resolve().parents[1]

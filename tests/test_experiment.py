@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from scenarios.procedures import sweep as sweep_module
-from scenarios.procedures.sweep import TrialKey, plan, sweep
+from scenarios.procedures.sweep import sweep
+from scenarios.procedures.sweep_plan import TrialKey, plan
 from scenarios.store.results import read_records, without_wall_fields
 
 

@@ -367,7 +367,8 @@ def test_the_v02_preset_still_gives_the_committed_table1_v02_settings_and_layout
     once the fit issue settles the default). What holds across that change: the preset resolves to
     the parameters those records hold (every one they name; options added since are additions), and
     the seed to the same layout."""
-    from scenarios.procedures.sweep import TrialKey, run_one
+    from scenarios.procedures.sweep import run_one
+    from scenarios.procedures.sweep_plan import TrialKey
     from scenarios.store.results import read_records
 
     stored = next(

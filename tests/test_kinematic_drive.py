@@ -335,7 +335,8 @@ def test_the_acceleration_defaults_are_the_wheeled_bodys_response(body_factory):
 def test_an_imposed_drive_reaches_every_trial_map_and_exposure():
     from scenarios.analysis.choice_maps import choice_key
     from scenarios.procedures import choice, choice_grid, exposure
-    from scenarios.procedures.sweep import TrialKey, make_plan, run_one
+    from scenarios.procedures.sweep import run_one
+    from scenarios.procedures.sweep_plan import TrialKey, make_plan
 
     plain_plan = make_plan(["1E1Ep"], [3], duration=2.0)
     plan = make_plan(["1E1Ep"], [3], duration=2.0, drive="kinematic")

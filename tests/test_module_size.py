@@ -13,7 +13,6 @@ PACKAGES = ("robot", "selection", "behaviours", "scenarios")
 LIMIT = 300
 #: Modules still over the limit (path: lines when listed). Remove a module once it is split.
 STILL_OVER = {
-    "scenarios/procedures/sweep.py": 449,
     "scenarios/store/results.py": 403,
 }
 

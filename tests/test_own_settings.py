@@ -10,7 +10,7 @@ import pytest
 
 from robot.scenario_files import load_scenario
 from scenarios.core.errors import InputError
-from scenarios.procedures.sweep import make_plan, run_settings
+from scenarios.procedures.sweep_plan import make_plan, run_settings
 from tests.helpers import refused
 
 REPO = Path(__file__).resolve().parents[1]

@@ -12,7 +12,8 @@ from robot.scenario_files import load_scenario
 from scenarios import LAYOUTS
 from scenarios.cycle.settings import DEFAULT, resolve
 from scenarios.cycle.trial import TrialConfig, build, run_trial
-from scenarios.procedures.sweep import claim, make_plan
+from scenarios.procedures.sweep_folder import claim
+from scenarios.procedures.sweep_plan import make_plan
 from scenarios.store.fingerprint import trial_fingerprint
 from scenarios.store.results import read_manifest
 from selection import ParameterError

@@ -17,10 +17,11 @@ from scenarios.cli import run
 from scenarios.core.errors import SettingsMismatch
 from scenarios.cycle import settings as settings_module
 from scenarios.experiment import main as experiment_main
-from scenarios.procedures import calibration, exposure
+from scenarios.procedures import calibration, exposure, sweep_plan
 from scenarios.procedures import choice_grid as grid
 from scenarios.procedures import sweep as sweep_module
-from scenarios.procedures.sweep import make_plan, sweep
+from scenarios.procedures.sweep import sweep
+from scenarios.procedures.sweep_plan import make_plan
 from scenarios.store.cache import read_cached
 from scenarios.store.lock import FolderBusy, FolderLock
 from scenarios.store.results import JsonlAppender, read_records, record_problem
@@ -52,7 +53,8 @@ def layouts(tmp_path, monkeypatch):
     folder.mkdir()
     for name in ("1E1Ep", "choice"):
         (folder / f"{name}.yaml").write_text((REPO / "scenarios" / "layouts" / f"{name}.yaml").read_text())
-    monkeypatch.setattr(sweep_module, "condition_path", lambda c: folder / f"{c}.yaml")
+    monkeypatch.setattr(sweep_plan, "condition_path", lambda c: folder / f"{c}.yaml")  # planned
+    monkeypatch.setattr(sweep_module, "condition_path", lambda c: folder / f"{c}.yaml")  # run
     monkeypatch.setattr(exposure, "condition_path", lambda c: folder / f"{c}.yaml")
     return folder
 

@@ -40,7 +40,7 @@ def planned_records(out: Path, warn=None) -> tuple[dict, list[dict]]:
 def merged_conditions(settings: dict) -> list[tuple[str, str]]:
     """Pairs (first, later) of the manifest's conditions with the same settings: their trials
     have the same fingerprints, so the report counts them once, in one row. Plans made now
-    refuse such conditions (`scenarios.procedures.sweep.check_distinct`); a folder made before may hold them."""
+    refuse such conditions (`scenarios.procedures.sweep_plan.check_distinct`); a folder made before may hold them."""
     first_of: dict[str, str] = {}
     pairs = []
     for condition, cond_settings in settings.get("conditions", {}).items():

@@ -33,7 +33,7 @@ from ..store.files import atomic_path
 from ..store.fingerprint import digest
 from .conditions import motivation_of, run_condition
 from .runs import discard
-from .sweep import condition_path, own_settings
+from .sweep_plan import condition_path, own_settings
 
 SEED_OFFSET = 100_000  # calibration seeds never coincide with the experiments' 0..N-1
 REFERENCE = "1E1Ep"

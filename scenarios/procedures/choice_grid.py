@@ -31,7 +31,7 @@ from ..store.fingerprint import digest
 from ..store.results import ChoiceResult
 from .choice import ANSWERS, ARENA, CellSetting, ChoiceCell, arena_rho, run_choice
 from .runs import discard, run_kept
-from .sweep import run_settings
+from .sweep_plan import run_settings
 
 
 def _run(job: tuple[CellSetting, bool]) -> ChoiceResult:
@@ -152,7 +152,7 @@ def choice_grid(
     """Run the grid for ``rho`` (by channel name, `arena_rho`) and write its map (PNG), data
     (CSV) and summary (JSON) into ``out`` as ``choice_<label>.*``; return the summary (shares
     of each choice, files). ``selector`` and ``time_limit``: None for the arena's own
-    ``selector:`` (else cbg) and ``duration_s:`` (`scenarios.procedures.sweep.run_settings`).
+    ``selector:`` (else cbg) and ``duration_s:`` (`scenarios.procedures.sweep_plan.run_settings`).
     ``experiment``: the key of the experiment the map is made for (`scenarios.analysis.choice_maps.choice_key`),
     stored in the summary so that its report uses the map and no other.
 

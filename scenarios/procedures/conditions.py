@@ -12,7 +12,8 @@ from selection.parameters import resolve_parameter_set
 
 from ..store.results import TrialRecord, TrialResult, record_problem
 from .runs import run_kept
-from .sweep import make_plan, run_one
+from .sweep import run_one
+from .sweep_plan import make_plan
 
 
 def run_condition(
@@ -28,7 +29,7 @@ def run_condition(
 ) -> list[TrialResult]:
     """The results of model ``model`` ("NA" or "A") in ``condition`` for each environment
     seed (in seed order), under the parameter set ``parameters``; ``selector`` and
-    ``duration``: None for the scenario's own (`scenarios.procedures.sweep.own_settings`). With ``keep``
+    ``duration``: None for the scenario's own (`scenarios.procedures.sweep_plan.own_settings`). With ``keep``
     (a progress file, `scenarios.procedures.runs`), each finished trial is appended there as its
     sweep record, keyed by its trial fingerprint, and the trials already there are not run again.
     ``drive``: a drive model imposed on the condition's scenario (None: its own)."""

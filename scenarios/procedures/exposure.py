@@ -50,7 +50,7 @@ from ..store.cache import cache_dir, read_cached, write_cached
 from ..store.fingerprint import digest
 from .conditions import motivation_of, run_condition
 from .runs import discard
-from .sweep import condition_path, own_settings
+from .sweep_plan import condition_path, own_settings
 
 SHIPPED = Path(__file__).resolve().parents[1] / "rho"
 SEED_BASE = 200_000

@@ -26,7 +26,8 @@ from ..store.files import write_text
 from ..store.fingerprint import digest
 from ..store.results import read_folder
 from .fit_plan import FitPlan, parameter_set_text
-from .sweep import make_plan, run_sweep
+from .sweep import run_sweep
+from .sweep_plan import make_plan
 
 #: The plan's criterion (results/fit/PLAN.md): mean T within, Sleep share within, C_Ep within.
 T_WITHIN, SLEEP_WITHIN, C_EP_WITHIN = 150.0, 0.05, 0.0003

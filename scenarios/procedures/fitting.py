@@ -32,7 +32,8 @@ import numpy as np
 from ..store.files import atomic_path, write_text
 from ..store.results import read_folder
 from .fit_plan import FitPlan, evaluation_files, parameter_set_text
-from .sweep import make_plan, run_sweep
+from .sweep import run_sweep
+from .sweep_plan import make_plan
 
 
 def loss(plan: FitPlan, by_condition: Mapping[str, Sequence[Mapping]]) -> tuple[float, dict[str, float]]:

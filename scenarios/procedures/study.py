@@ -33,7 +33,8 @@ from .choice_grid import choice_grid
 from .exposure import rho_for
 from .study_plan import variant_parameters
 from .study_summary import summarise_folder
-from .sweep import condition_path, make_plan, run_sweep
+from .sweep import run_sweep
+from .sweep_plan import condition_path, make_plan
 
 #: In each variant's folder: its row of the summary, and the fingerprint of what made it.
 ROW = "row.json"

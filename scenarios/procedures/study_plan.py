@@ -23,7 +23,7 @@ from .. import CONDITIONS, MAX_SEEDS
 from ..core.checks import check_conditions, check_duration, check_integer, shorten
 from ..core.errors import ConditionsError, InputError
 from ..core.seeding import parse_seeds
-from .sweep import condition_path, run_settings
+from .sweep_plan import condition_path, run_settings
 
 PLAN_KEYS = ("base", "conditions", "seeds", "duration_s", "calibrate_seeds", "choice", "variants", "note")
 
