@@ -78,7 +78,7 @@ from scenarios.analysis.scorecard import scorecard
 from scenarios.analysis.scorecard_render import summary_table
 from scenarios.procedures.sweep import run_sweep
 from scenarios.procedures.sweep_plan import make_plan
-from scenarios.store.results import read_folder
+from scenarios.store.result_files import read_folder
 
 plan = make_plan(["1E1Ep", "4E1Ep", "1E4Ep"], seeds=[1000, 1001], duration=SECONDS)
 run_sweep(WORK / "sweep", plan, workers=1, progress=False)

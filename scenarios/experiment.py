@@ -57,7 +57,8 @@ from .procedures.choice_grid import choice_grid
 from .procedures.exposure import rho_for
 from .procedures.sweep import run_sweep
 from .procedures.sweep_plan import make_plan
-from .store.results import MODELS, JsonlAppender
+from .store.result_files import JsonlAppender
+from .store.results import MODELS
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -32,7 +32,7 @@ from .procedures.sweep_folder import write_manifest
 from .procedures.sweep_plan import Plan, condition_path, make_plan
 from .store.files import write_text
 from .store.fingerprint import describe_diff, diff
-from .store.results import MANIFEST, RESULTS, read_file_bytes, read_manifest
+from .store.result_files import MANIFEST, RESULTS, read_file_bytes, read_manifest
 
 #: Recorded parameters that version 0.2.0 moved without changing any value: the stored key,
 #: and where its value lives now (both must agree for the record to be adopted).

@@ -9,7 +9,7 @@ from pathlib import Path
 from .analysis import report
 from .analysis.records import ReportError
 from .cli import ArgumentParser, UsageError, check_output, run
-from .store.results import RESULTS
+from .store.result_files import RESULTS
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -51,7 +51,7 @@ from .procedures.study import check_variant_folder, run_variant
 from .procedures.study_plan import check_plan, variant_parameters
 from .procedures.study_summary import records_version, render_summary, with_versions
 from .store.files import repository_name, write_text
-from .store.results import JsonlAppender, read_json_object, read_log
+from .store.result_files import JsonlAppender, read_json_object, read_log
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -51,7 +51,7 @@ from .procedures.study import check_variant_folder, reused_row, run_variant, var
 from .procedures.study_plan import read_plan
 from .procedures.study_summary import render_summary, with_versions
 from .store.files import write_text
-from .store.results import read_json_object
+from .store.result_files import read_json_object
 
 
 def main(argv: Sequence[str] | None = None) -> int:

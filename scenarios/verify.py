@@ -29,7 +29,8 @@ from .options import add_integer, add_workers
 from .procedures.sweep import run_one
 from .procedures.sweep_plan import TrialKey
 from .store.parallel import imap_unordered
-from .store.results import MODELS, read_folder, read_manifest, without_wall_fields
+from .store.result_files import read_folder, read_manifest
+from .store.results import MODELS, without_wall_fields
 from .store.trace import first_difference
 
 #: Most trials one verification reruns.

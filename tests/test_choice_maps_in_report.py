@@ -17,7 +17,7 @@ from scenarios.analysis import choice_maps, report
 from scenarios.procedures import choice_grid as grid
 from scenarios.procedures import exposure
 from scenarios.procedures.sweep import sweep
-from scenarios.store.results import read_manifest
+from scenarios.store.result_files import read_manifest
 
 MAPS = ("1E1Ep", "4E1Ep", "1E4Ep")
 TINY_GRID = {"step": 0.5, "seed": 0, "time_limit_s": 2.0}

@@ -17,7 +17,7 @@ from scenarios.cli import run
 from scenarios.core.errors import ResultsFileError
 from scenarios.procedures.sweep_folder import write_manifest
 from scenarios.procedures.sweep_plan import make_plan
-from scenarios.store.results import JsonlAppender, read_log, read_manifest
+from scenarios.store.result_files import JsonlAppender, read_log, read_manifest
 
 #: What a damaged JSON file can hold instead of its content (None: a folder in its place).
 DAMAGE = {

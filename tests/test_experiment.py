@@ -10,7 +10,8 @@ import pytest
 from scenarios.procedures import sweep as sweep_module
 from scenarios.procedures.sweep import sweep
 from scenarios.procedures.sweep_plan import TrialKey, plan
-from scenarios.store.results import read_records, without_wall_fields
+from scenarios.store.result_files import read_records
+from scenarios.store.results import without_wall_fields
 
 
 def read_results(path):

@@ -369,7 +369,7 @@ def test_the_v02_preset_still_gives_the_committed_table1_v02_settings_and_layout
     the seed to the same layout."""
     from scenarios.procedures.sweep import run_one
     from scenarios.procedures.sweep_plan import TrialKey
-    from scenarios.store.results import read_records
+    from scenarios.store.result_files import read_records
 
     stored = next(
         r

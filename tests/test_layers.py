@@ -113,7 +113,7 @@ def test_the_imports_form_no_circle():
 def test_the_analysis_modules_load_no_simulator():
     code = (
         "import sys\n"
-        "import scenarios.analysis.report, scenarios.analysis.figures, scenarios.analysis.claims, scenarios.store.results, scenarios.store.recorder\n"
+        "import scenarios.analysis.report, scenarios.analysis.figures, scenarios.analysis.claims, scenarios.store.results, scenarios.store.result_files, scenarios.store.recorder\n"
         "import scenarios.analysis.video, scenarios.analysis.video_frames\n"
         "import scenarios.analysis.scorecard, scenarios.analysis.scorecard_render\n"
         "import scenarios.analysis.records, scenarios.analysis.table1, scenarios.analysis.choice_maps\n"

@@ -12,9 +12,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("robot", "selection", "behaviours", "scenarios")
 LIMIT = 300
 #: Modules still over the limit (path: lines when listed). Remove a module once it is split.
-STILL_OVER = {
-    "scenarios/store/results.py": 403,
-}
+STILL_OVER = {}
 
 
 def _lengths() -> dict[str, int]:

@@ -72,7 +72,7 @@ def test_conditions_that_disagree_are_refused_unless_a_flag_decides(tmp_path, ca
 
 def test_experiment_runs_a_scenario_with_its_own_selector_and_duration(tmp_path, capsys):
     from scenarios.experiment import main
-    from scenarios.store.results import read_records
+    from scenarios.store.result_files import read_records
 
     mine = str(own(tmp_path, duration=3.0))
     out = tmp_path / "X"

@@ -18,7 +18,7 @@ from scenarios.core.errors import SettingsMismatch
 from scenarios.cycle.trial import TrialConfig, execute, run_trial
 from scenarios.experiment import main as experiment_main
 from scenarios.procedures.sweep_plan import make_plan
-from scenarios.store.results import read_records
+from scenarios.store.result_files import read_records
 from selection.plugins import SelectorError, plugin_identity
 
 ROOT = Path(__file__).resolve().parents[1]

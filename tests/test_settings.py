@@ -15,7 +15,7 @@ from scenarios.cycle.trial import TrialConfig, build, run_trial
 from scenarios.procedures.sweep_folder import claim
 from scenarios.procedures.sweep_plan import make_plan
 from scenarios.store.fingerprint import trial_fingerprint
-from scenarios.store.results import read_manifest
+from scenarios.store.result_files import read_manifest
 from selection import ParameterError
 
 

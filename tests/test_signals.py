@@ -15,7 +15,7 @@ import psutil
 import pytest
 
 from scenarios.store.lock import FolderLock
-from scenarios.store.results import read_records
+from scenarios.store.result_files import read_records
 from tests.helpers import alive, default_signals
 
 REPO = Path(__file__).resolve().parents[1]

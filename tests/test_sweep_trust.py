@@ -24,7 +24,8 @@ from scenarios.procedures.sweep import sweep
 from scenarios.procedures.sweep_plan import make_plan
 from scenarios.store.cache import read_cached
 from scenarios.store.lock import FolderBusy, FolderLock
-from scenarios.store.results import JsonlAppender, read_records, record_problem
+from scenarios.store.result_files import JsonlAppender, read_records
+from scenarios.store.results import record_problem
 
 REPO = Path(__file__).resolve().parents[1]
 TINY = dict(conditions=["1E1Ep"], environments=2, duration=10.0)

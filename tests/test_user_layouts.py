@@ -12,7 +12,7 @@ import pytest
 
 from scenarios.experiment import main as experiment_main
 from scenarios.procedures import calibration
-from scenarios.store.results import read_records
+from scenarios.store.result_files import read_records
 
 ROOT = Path(__file__).resolve().parents[1]
 ARENA = """name: pillars

@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..store.fingerprint import digest
-from ..store.results import MANIFEST, read_folder, read_manifest
+from ..store.result_files import MANIFEST, read_folder, read_manifest
 
 
 class ReportError(ValueError):

@@ -29,7 +29,7 @@ import sys
 from pathlib import Path
 
 from ..store.files import write_text
-from ..store.results import MANIFEST, RESULTS
+from ..store.result_files import MANIFEST, RESULTS
 from . import compare, scorecard, scorecard_render
 from .choice_maps import choice_summaries
 from .figures import table1_figures

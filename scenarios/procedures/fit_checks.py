@@ -24,7 +24,7 @@ from ..analysis.scorecard import seed_set
 from ..core.errors import InputError
 from ..store.files import write_text
 from ..store.fingerprint import digest
-from ..store.results import read_folder
+from ..store.result_files import read_folder
 from .fit_plan import FitPlan, parameter_set_text
 from .sweep import run_sweep
 from .sweep_plan import make_plan

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from ..store.files import atomic_path, write_text
-from ..store.results import read_folder
+from ..store.result_files import read_folder
 from .fit_plan import FitPlan, evaluation_files, parameter_set_text
 from .sweep import run_sweep
 from .sweep_plan import make_plan

@@ -2,7 +2,7 @@
 
 A long procedure (a choice grid, a calibration, an exposure) is many independent runs. As
 the sweep does with its trials, each finished run is appended at once, as one JSON line
-``{"run": KEY, "result": ...}``, to a progress file (`scenarios.store.results.JsonlAppender`:
+``{"run": KEY, "result": ...}``, to a progress file (`scenarios.store.result_files.JsonlAppender`:
 whole lines, each flushed to disk), KEY being a fingerprint of everything that decides that
 run. Running the procedure again with the same settings reads the file, keeps every run
 whose key is planned and whose line checks out, and runs only the others: an interruption
@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from ..store.parallel import imap_unordered
-from ..store.results import JsonlAppender
+from ..store.result_files import JsonlAppender
 
 T = TypeVar("T")
 R = TypeVar("R")

@@ -27,7 +27,7 @@ from ..cycle.settings import resolve
 from ..store.cache import read_cached
 from ..store.files import write_text
 from ..store.fingerprint import digest
-from ..store.results import read_manifest
+from ..store.result_files import read_manifest
 from . import calibration as calibration_protocol
 from .choice_grid import choice_grid
 from .exposure import rho_for

@@ -12,7 +12,7 @@ from typing import Any
 
 from ..analysis import claim_stats
 from ..analysis.records import planned_records
-from ..store.results import read_json_object
+from ..store.result_files import read_json_object
 
 
 def summarise_folder(folder: Path, name: str, changes: Mapping, calibration=None, counts=None) -> dict:

@@ -5,7 +5,7 @@
 local processes or on a Dask cluster:
 
 - ``results.jsonl`` gets one line per finished trial, appended as it finishes
-  (`scenarios.store.results.JsonlAppender`). A trial is reused only when a valid record with its
+  (`scenarios.store.result_files.JsonlAppender`). A trial is reused only when a valid record with its
   exact fingerprint is there; unusable lines are skipped and named in one warning.
 - ``errors.jsonl`` gets the trials that raised; the others go on. If every trial crashed and
   the folder holds none of the plan's, the sweep ends with `SweepFailed` (one line naming
@@ -36,7 +36,8 @@ from ..core.version import __version__
 from ..cycle.trial import TrialConfig, run_trial
 from ..store.lock import FolderLock
 from ..store.parallel import default_workers, imap_unordered
-from ..store.results import ERRORS, MODELS, RESULTS, JsonlAppender, TrialRecord, read_folder
+from ..store.result_files import ERRORS, RESULTS, JsonlAppender, read_folder
+from ..store.results import MODELS, TrialRecord
 from .sweep_folder import claim
 from .sweep_plan import Plan, TrialKey, condition_path, make_plan
 

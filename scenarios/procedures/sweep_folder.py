@@ -21,7 +21,7 @@ from ..core.errors import SettingsMismatch
 from ..core.portable import environment
 from ..store.files import write_text
 from ..store.fingerprint import describe_diff, diff
-from ..store.results import ERRORS, MANIFEST, RESULTS, read_manifest
+from ..store.result_files import ERRORS, MANIFEST, RESULTS, read_manifest
 from .sweep_plan import Plan
 
 #: Files and folders of an experiment, moved aside together by a fresh start.
