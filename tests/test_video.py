@@ -357,6 +357,9 @@ def test_a_video_that_fails_or_is_interrupted_midway_leaves_nothing(recording, t
     assert files(tmp_path) == []
     left = [p for p in psutil.Process().children() if p not in before]
     assert alive(left) == [], [(p.status(), p.ppid(), p.cmdline()[-3:]) for p in left]
+    # not even a zombie: the encoder was waited for before its temporary file went, so it cannot
+    # create the file again after it is removed (a race seen once under load in CI)
+    assert left == [], [(p.status(), p.ppid()) for p in left]
 
 
 def test_the_longest_video_speed_is_the_longest_trial():
@@ -364,3 +367,37 @@ def test_the_longest_video_speed_is_the_longest_trial():
     from scenarios import MAX_SPEED
 
     assert MAX_SPEED == MAX_DURATION_S
+
+
+@pytest.mark.skipif(not video.ffmpeg_available(), reason="needs imageio's ffmpeg")
+def test_an_interrupt_inside_the_encoder_pipe_waits_for_the_killed_encoder(recording, tmp_path, monkeypatch):
+    """Ctrl-C while a frame is written to ffmpeg's pipe: imageio-ffmpeg kills the encoder without
+    waiting; write_video waits for it before the temporary file goes (no zombie is left)."""
+    import psutil
+
+    class Pipe:
+        def __init__(self, pipe):
+            self.pipe, self.n = pipe, 0
+
+        def write(self, data):
+            self.n += 1
+            if self.n == 5:
+                raise KeyboardInterrupt
+            return self.pipe.write(data)
+
+        def __getattr__(self, name):
+            return getattr(self.pipe, name)
+
+    class Encoder(subprocess.Popen):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            self.stdin = Pipe(self.stdin)
+
+    before = psutil.Process().children()
+    monkeypatch.setattr(subprocess, "Popen", Encoder)
+    with pytest.raises(KeyboardInterrupt):
+        video.write_video(load_recording(recording), tmp_path / "v.mp4", speed=1, fps=10, progress=False)
+    monkeypatch.undo()
+    assert files(tmp_path) == []
+    left = [p for p in psutil.Process().children() if p not in before]
+    assert left == [], [(p.status(), p.ppid()) for p in left]

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import subprocess
 import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -89,6 +90,30 @@ def check_video_request(path: str | Path | None, speed: float, fps: int) -> None
     check_video_options(speed, fps)
 
 
+def _encoder_of(writer) -> subprocess.Popen | None:
+    """The ffmpeg process behind an imageio FFMPEG writer, or None (a GIF writer, or none started).
+
+    imageio-ffmpeg (0.8, pinned) keeps it as the local ``p`` of the writer's frame generator, read
+    while the generator runs. An interrupt that lands inside the generator makes it kill ffmpeg
+    without waiting; an encoder still creating its output could then recreate the temporary file
+    after it is removed, so `write_video` waits for it first."""
+    generator = getattr(writer, "_write_gen", None)
+    frame = getattr(generator, "gi_frame", None)
+    process = frame.f_locals.get("p") if frame is not None else None
+    return process if isinstance(process, subprocess.Popen) else None
+
+
+def _wait_for(encoder: subprocess.Popen | None) -> None:
+    """Wait (at most 10 s) for a stopped encoder to end, and kill it if it does not."""
+    if encoder is None:
+        return
+    try:
+        encoder.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        encoder.kill()
+        encoder.wait()
+
+
 def write_video(
     rec: Mapping,
     path: str | Path,
@@ -137,6 +162,7 @@ def write_video(
                 )
             else:
                 writer = imageio.get_writer(tmp, format="GIF", mode="I", duration=1000.0 / fps, loop=0)
+            encoder = None
             try:
                 with tqdm(
                     total=n, desc=f"video {path.name}", unit="frame", disable=not progress, file=sys.stderr
@@ -145,6 +171,7 @@ def write_video(
                         row = renderer.row_at(k * step)
                         image = renderer.frame(row)
                         writer.append_data(image if camera is None else with_camera_strip(image, camera(row)))
+                        encoder = encoder or _encoder_of(writer)  # started by the first frame
                         bar.update()
             except BaseException:
                 # imageio's own ``with writer`` does not close it on an error: ffmpeg would go on
@@ -152,6 +179,7 @@ def write_video(
                 # until the writer is collected. Close it now, without hiding the first error.
                 with contextlib.suppress(Exception):
                     writer.close()
+                _wait_for(encoder)
                 raise
             writer.close()
     finally:
