@@ -49,7 +49,8 @@ def time_env(scenario, seed: int, seconds: float, mode: str) -> float:
     start = time.perf_counter()
     while not done:
         if mode == "saliences":
-            action, _ = env.parts.agent.saliences(env._percept)  # what the robot's own Eq. 1 gives
+            s, _ = env.parts.agent.saliences(env._percept)  # what the robot's own Eq. 1 gives
+            action = 2.0 * s - 1.0  # the action box is [-1, 1]
         elif mode == "discrete":
             action = int(rng.integers(env.action_space.n))
         else:

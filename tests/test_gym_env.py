@@ -61,7 +61,8 @@ def test_spaces_follow_the_channel_table():
     assert SurvivalEnv(duration_s=1.0).action_space.n == 8
     obs, _ = env.reset(seed=0)
     assert env.observation_space.contains(obs)
-    assert obs["ranges"].shape == (16,) and obs["camera"].shape == (16, 80, 3)
+    assert obs["ranges"].shape == (16,) and obs["camera"].shape == (3, 16, 80)  # channel first
+    assert np.array_equal(obs["camera"].transpose(1, 2, 0), env.parts.body.image)
     assert obs["E"][0] == np.float32(env.parts.body.metabolism.E)
     env.close()
 
@@ -116,7 +117,7 @@ def test_agent_mode_reproduces_run_trial_exactly():
     assert mine.keys() == theirs.keys()
     for key in theirs:
         assert np.array_equal(mine[key], theirs[key]), key
-    assert info["gpi"] is not None and info["gpi"].shape == (8,)
+    assert info["gpi"].shape == (8,) and info["gpi"].min() >= 0.0
     with pytest.raises(RuntimeError, match="reset"):
         env.step(0)
     env.close()
@@ -137,7 +138,7 @@ def test_discrete_action_takes_effect_alone():
         _, _, _, _, info = env.step(k)
         decision = env.parts.agent.last_decision
         assert decision.active.tolist() == [i == k for i in range(8)]
-        assert info["gpi"] is None
+        assert np.array_equal(info["gpi"], np.full(8, -1.0))  # no selector ran
         # a movement or Sleep takes effect as the lone active channel; a reload needs its resource under the robot
         if not name.startswith("Reload"):
             assert info["action"] == name
@@ -147,12 +148,13 @@ def test_discrete_action_takes_effect_alone():
 def test_saliences_mode_goes_through_the_selector():
     env = SurvivalEnv(action_mode="saliences", duration_s=2.0)
     env.reset(seed=0)
-    s = np.zeros(8, np.float32)
+    s = np.full(8, -1.0, np.float32)  # saliences 0 ...
     sleep = env.channels.index("Sleep")
-    s[sleep] = 1.0  # Sleep alone salient: the CBG selects it
+    s[sleep] = 1.0  # ... but Sleep's, 1: the CBG selects it
     for _ in range(5):
         _, _, _, _, info = env.step(s)
-    assert info["gpi"] is not None and int(np.argmin(info["gpi"])) == sleep
+    assert int(np.argmin(info["gpi"])) == sleep and info["gpi"].min() >= 0.0
+    assert np.array_equal(env.parts.agent.last_saliences, (s.astype(np.float64) + 1.0) / 2.0)
     assert info["action"] == "Sleep"
     with pytest.raises(ValueError, match="saliences must be 8 finite"):
         env.step(np.full(8, np.nan))
@@ -221,9 +223,19 @@ def test_the_human_mode_opens_pybullets_window_under_xvfb(tmp_path):
     "kwargs, message",
     [
         ({"E": 2}, "E must be a number in [0, 1] or None (the scenario's start state), got 2"),
-        ({"E": "x"}, "E must be a number in [0, 1] or None (the scenario's start state), got 'x'"),
+        (
+            {"E": "x"},
+            "E: must be None (the scenario's), a number in [0, 1] or a (low, high) pair with 0 <= low <= high",
+        ),
+        ({"E": "01"}, "E: must be None (the scenario's), a number in [0, 1] or a (low, high) pair"),
+        ({"Ep": (0.6, 0.2)}, "Ep: must be None (the scenario's), a number in [0, 1] or a (low, high) pair"),
+        ({"Ep": (0.0, 1.5)}, "Ep: must be None (the scenario's), a number in [0, 1] or a (low, high) pair"),
+        ({"E": (True, 0.5)}, "E: must be None (the scenario's), a number in [0, 1] or a (low, high) pair"),
+        ({"flatten": "yes"}, "flatten: must be True or False"),
+        ({"time_left": None}, "time_left: must be True or False"),
+        ({"flatten": True, "camera_image": True}, "flatten: the flat observation holds no camera image"),
         ({"Ep": float("nan")}, "Ep must be a number in [0, 1] or None"),
-        ({"E": True}, "E must be a number in [0, 1] or None"),
+        ({"E": True}, "E: must be None (the scenario's), a number in [0, 1] or a (low, high) pair"),
         ({"parameters": "bogus"}, "parameters 'bogus': neither a preset"),
         ({"parameters": 5}, "parameters: must be None, a preset name or a YAML file, got 5"),
         ({"adaptive": "no"}, "adaptive: must be True or False (True: model A, rho adapts; False: model NA), got 'no'"),
@@ -287,12 +299,12 @@ def test_reset_options_set_the_start_state_of_that_episode_only():
 
 @pytest.mark.parametrize(
     "action",
-    [np.zeros((2, 4)), np.full(8, -5.0), np.full(8, 1e6), np.zeros(9), np.array(["a"] * 8), [0.5] * 7, None, 3],
+    [np.zeros((2, 4)), np.full(8, -1.01), np.full(8, 1e6), np.zeros(9), np.array(["a"] * 8), [0.5] * 7, None, 3],
 )
 def test_a_saliences_action_outside_its_box_is_refused(action):
     env = SurvivalEnv(action_mode="saliences", duration_s=1.0)
     env.reset(seed=0)
-    with pytest.raises(ValueError, match=r"^action: saliences must be 8 finite numbers in \[0, 1\]"):
+    with pytest.raises(ValueError, match=r"^action: saliences must be 8 finite numbers in \[-1, 1\]"):
         env.step(action)
     assert env.trial.cycle == 0  # nothing of the episode changed
     env.step(np.full(8, 0.5))

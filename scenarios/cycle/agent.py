@@ -189,7 +189,7 @@ class Agent:
 
     def take(self, decision: Decision, percept: Percept, saliences: np.ndarray) -> Outcome:
         """What takes effect of a decision made outside the selector (e.g. by a Gymnasium agent,
-        `scenarios.cycle.gym_env`), through the same arbitration as `act`; kept in ``last_*``."""
+        `scenarios.cycle.gym_survival`), through the same arbitration as `act`; kept in ``last_*``."""
         self.last_saliences, self.last_decision = saliences, decision
         return self._arbiter(decision, percept, saliences)
 

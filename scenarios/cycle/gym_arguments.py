@@ -5,6 +5,7 @@ naming it and the allowed values.
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Mapping
 from dataclasses import replace
 from pathlib import Path
@@ -25,6 +26,10 @@ from .trial import TrialConfig
 RENDER_MODES = ("rgb_array", "human")
 #: The keys of `SurvivalEnv.reset`'s ``options``: the episode's start state.
 RESET_OPTIONS = ("E", "Ep")
+#: The environment seeds a reset draws when it is given none (from the environment's generator,
+#: itself seeded by the last seed given): never below 2**20, so that the seeds the project's
+#: experiments report (0-49) and explore on (1000-3219) stay held out from any training.
+DRAWN_SEEDS = (2**20, 2**31 - 1)
 
 
 def render_modes() -> list[str]:
@@ -89,3 +94,28 @@ def start_state(options: Mapping | None, config: TrialConfig) -> dict:
     except ValueError as err:
         raise ValueError(f"options: {err}") from None
     return start
+
+
+def start_range(name: str, value) -> tuple[float, float] | None:
+    """The constructor's ``E`` or ``Ep`` when it is a range: a (low, high) pair in [0, 1] with
+    low <= high, drawn uniformly at each reset from the episode's seed; None when it is a
+    number or None (`TrialConfig` checks those)."""
+    if value is None or isinstance(value, numbers.Real) and not isinstance(value, bool):
+        return None
+    allowed = "None (the scenario's), a number in [0, 1] or a (low, high) pair with 0 <= low <= high <= 1"
+    try:
+        if isinstance(value, (str, bytes)) or any(isinstance(x, bool) for x in value):
+            raise TypeError
+        low, high = (float(x) for x in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: must be {allowed}, got {quote(value, 40)}") from None
+    if not 0.0 <= low <= high <= 1.0:
+        raise ValueError(f"{name}: must be {allowed}, got {quote(value, 40)}")
+    return low, high
+
+
+def draw_start(ranges: Mapping[str, tuple[float, float]], seed: int) -> dict[str, float]:
+    """The start state drawn for the episode of environment seed ``seed``: each ranged key
+    uniformly in its range, from a generator of the seed alone (same seed, same start)."""
+    rng = np.random.default_rng([seed, 0x57A27])  # a stream of its own: the layout's is the seed's
+    return {key: float(rng.uniform(low, high)) for key, (low, high) in ranges.items()}

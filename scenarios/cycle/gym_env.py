@@ -1,295 +1,36 @@
-"""The survival task as a Gymnasium environment (``pip install ".[gym]"``).
+"""The survival environment's Gymnasium ids, registered on import (``pip install ".[gym]"``):
 
-    import gymnasium, scenarios.cycle.gym_env                      # registers the id below
+    import gymnasium, scenarios.cycle.gym_env
     env = gymnasium.make("AdaptiveMotivation/Survival-v0", scenario="4E1Ep", action_mode="discrete")
+    task = gymnasium.make("AdaptiveMotivation/SurvivalShort-v0", flatten=True)
 
-or ``SurvivalEnv(scenario="my_arena.yaml", ...)`` directly. The environment is the trial's own
-loop (`scenarios.cycle.loop.Trial`), not a copy of it: one `step` is one 100 ms decision cycle,
-``Trial.sense`` (the body's percept) then, with the action, ``Trial.live`` (the body drives and
-lives the cycle, the recorder records it, the motivation observes it). The body, the mind and
-the recorder are the ones `scenarios.cycle.trial.execute` builds (`scenarios.cycle.trial.build`) from the
-same `TrialConfig`; ``reset(seed=s)`` builds them for environment seed ``s`` (layout and
-behaviour noise as ``run_trial`` with ``seed=s``), so that the same seed gives the same trajectory.
-
-Action modes (``action_mode``: "discrete", one channel; "saliences", the selector's input; "agent",
-the robot's own mind) and the observation (a ``Dict`` of the percept) are described in
-`scenarios.cycle.gym_spaces`, which makes the spaces and checks every action.
-
-`step` returns ``(obs, reward, terminated, truncated, info)``: terminated when E reaches 0,
-truncated at the scenario's duration (or ``duration_s``). The reward is the survival time of the
-step, ``info["lived_s"]``: the cycle's ``decision_dt`` (0.1 s), except on the step in which the
-robot dies, where it is the time from the step's start to the exact death time
-(`robot.metabolism.Metabolism.death_time`), so that the rewards of an episode add up to its
-survival time. A callable ``reward(info) -> float`` replaces it, of the step's ``info``: ``E``,
-``Ep`` (after the cycle), ``time_s`` (at its start), ``lived_s``, ``effect`` (the index of the
-channel that took effect, -1 for none), ``action`` (its name, or None), ``gpi`` (the selector's
-GPi per channel, a copy, or None), ``alive``.
-
-Other keywords: ``selector`` (a registered name or a plug-in), ``adaptive`` (True: model A,
-False: NA), ``parameters`` (a parameter set: a preset name or a YAML file), ``duration_s`` and the
-start state ``E``, ``Ep`` in [0, 1] (default: the scenario's), as in `scenarios.cycle.trial.TrialConfig`;
-``camera_image`` (True or False). Every argument is checked by the constructor: a bad one is a
-ValueError naming it and the allowed values.
-
-``reset(seed=s, options={"E": 0.3, "Ep": 0.8})``: ``options`` sets the start state of this
-episode only (either key, each in [0, 1]); any other key is a ValueError.
-
-A failed `reset` frees the PyBullet client it opened. An environment owns its client, which a
-copy would share: `copy.copy`, `copy.deepcopy` and `pickle` work before the first `reset` and
-after `close`, and raise TypeError mid-episode.
-
-``render_mode="rgb_array"``: `render` returns the overhead view (`robot.frames.overhead_image`,
-with the robot's trail) above the camera strip (enlarged to the same width). ``"human"``:
-PyBullet's own window, listed in ``metadata["render_modes"]`` and accepted only where it can
-open (a display, `robot.display`); elsewhere the constructor raises ValueError (PyBullet itself
-would end the interpreter).
+- ``AdaptiveMotivation/Survival-v0`` (`ENV_ID`): `scenarios.cycle.gym_survival.SurvivalEnv`, any
+  scenario and duration. Its spec has no ``max_episode_steps``: its length is the scenario's or
+  ``duration_s`` (``env.unwrapped.max_steps``), and a registered limit would truncate a longer
+  ``duration_s`` without a word (gymnasium's TimeLimit, which the environment cannot see).
+- the benchmark tasks of `scenarios.cycle.gym_benchmarks`, whose scenario, duration and start
+  state are fixed: their specs carry ``max_episode_steps``.
 """
 
 from __future__ import annotations
 
-import os
-from collections.abc import Callable, Mapping
-from dataclasses import replace
-from pathlib import Path
-from typing import Any
+import gymnasium
 
-import cv2
-import numpy as np
-import pybullet as pb
+from .gym_benchmarks import BENCHMARKS
+from .gym_survival import SurvivalEnv
 
-try:
-    import gymnasium
-except ImportError as err:  # pragma: no cover - depends on the installation
-    raise ImportError('scenarios.cycle.gym_env needs gymnasium: pip install ".[gym]"') from err
+__all__ = ["ENV_ID", "SurvivalEnv"]
 
-from robot.errors import quote
-from robot.frames import enlarge, overhead_image
-from robot.scenario import Scenario
-from selection.decision import trusted_decision
-
-from .arbitration import NONE
-from .gym_arguments import check_modes, flag, render_modes, resolve_scenario, start_state
-from .gym_spaces import action_space, channel_action, observation, observation_space, saliences_action
-from .loop import Trial
-from .trial import TrialConfig, build
-
-#: The registered id (`gymnasium.make`); keyword arguments are `SurvivalEnv`'s.
+#: The free-form id: keyword arguments are `SurvivalEnv`'s.
 ENV_ID = "AdaptiveMotivation/Survival-v0"
 
-
-class SurvivalEnv(gymnasium.Env):
-    """The survival task of Coninx, Guillot & Girard as a Gymnasium environment (module docstring)."""
-
-    metadata = {"render_modes": render_modes(), "render_fps": 10}
-
-    def __init__(
-        self,
-        scenario: str | Path | Scenario = "4E1Ep",
-        selector: str = "cbg",
-        adaptive: bool = False,
-        action_mode: str = "discrete",
-        render_mode: str | None = None,
-        camera_image: bool = False,
-        reward: Callable[[dict], float] | None = None,
-        duration_s: float | None = None,
-        parameters: str | None = None,
-        E: float | None = None,
-        Ep: float | None = None,
-    ):
-        check_modes(action_mode, render_mode)
-        if reward is not None and not callable(reward):
-            raise ValueError(f"reward: must be a callable reward(info) -> float, got {type(reward).__name__}")
-        adaptive = flag("adaptive", adaptive, "True: model A, rho adapts; False: model NA")
-        camera_image = flag("camera_image", camera_image, "whether the observation holds the camera image")
-        if parameters is not None and not isinstance(parameters, (str, os.PathLike)):
-            raise ValueError(f"parameters: must be None, a preset name or a YAML file, got {quote(parameters, 40)}")
-        self.scenario = resolve_scenario(scenario)
-        self.action_mode, self.render_mode, self.camera_image, self._reward = (
-            action_mode,
-            render_mode,
-            camera_image,
-            reward,
-        )
-        # The config of every episode but its seed (checks the selector, the duration, E and Ep,
-        # the scenario's tables); the parameter set is loaded once here, so that a bad one is
-        # refused now rather than by every reset.
-        self._config = TrialConfig(
-            self.scenario,
-            seed=0,
-            adaptive=adaptive,
-            selector=selector,
-            parameters=None if parameters is None else str(parameters),
-            duration_s=duration_s,
-            E=E,
-            Ep=Ep,
-        )
-        settings = self._config.settings
-        table = settings.channels
-        self.channels: tuple[str, ...] = tuple(table.names)
-        self.resources: tuple[str, ...] = tuple(table.resources)
-        n, r = len(self.channels), len(self.resources)
-        body = settings.body
-        self.dt = body.clocks.decision_dt
-        self.action_space = action_space(action_mode, n)
-        self.observation_space = observation_space(body, r, self.camera_image)
-        self._lone = [(np.eye(n)[i], np.eye(n, dtype=bool)[i]) for i in range(n)]
-        self.parts = None  # the episode's scenarios.cycle.trial.TrialParts
-        self.trial: Trial | None = None
-        self._percept = None
-        self._done = True
-        self._trail: list[tuple[float, float]] = []
-        self.seed_used: int | None = None
-
-    # -- episodes -------------------------------------------------------------------------
-
-    def reset(self, *, seed: int | None = None, options: Mapping | None = None):
-        """A new episode: environment seed ``seed`` (as ``run_trial``'s), else one drawn from the
-        environment's generator (itself seeded by the last ``seed`` given); ``options``: this
-        episode's start state (``E``, ``Ep``, module docstring). Bad options are a ValueError
-        before anything changes; a failure while building the episode frees its client."""
-        start = self._start_state(options)
-        super().reset(seed=seed)
-        trial_seed = seed if seed is not None else int(self.np_random.integers(0, 2**31 - 1))
-        self._close_episode()
-        cfg = replace(self._config, seed=trial_seed, gui=self.render_mode == "human", **start)
-        self.parts = parts = build(cfg)
-        try:
-            self.trial = Trial(parts.body, parts.agent, parts.recorder, parts.stops)
-            self.seed_used = trial_seed
-            self._trail = []
-            self._percept = self.trial.sense()
-            self._trail.append(parts.body.pose[:2])
-        except BaseException:
-            self._close_episode()
-            raise
-        self._done = False
-        info = {
-            "E": parts.body.metabolism.E,
-            "Ep": parts.body.metabolism.Ep,
-            "time_s": self._percept.time_s,
-            "seed": trial_seed,
-        }
-        return self._observation(), info
-
-    def _start_state(self, options: Mapping | None) -> dict:
-        return start_state(options, self._config)
-
-    def _channel(self, action) -> int:
-        return channel_action(action, self.action_space.n, self.action_mode)
-
-    def _saliences(self, action) -> np.ndarray:
-        return saliences_action(action, self.channels)
-
-    def step(self, action):
-        if self.trial is None or self._done:
-            raise RuntimeError("step() called before reset() or after the episode ended; call reset()")
-        trial, agent, percept = self.trial, self.parts.agent, self._percept
-        mode = self.action_mode
-        if mode == "agent":
-            self._channel(action)
-            outcome = agent.act(percept)
-        elif mode == "discrete":
-            channel = self._channel(action)
-            full, _ = agent.saliences(percept)
-            e, active = self._lone[channel]
-            outcome = agent.take(trusted_decision(None, e.copy(), active.copy()), percept, full)
-        else:
-            s = self._saliences(action)
-            agent.saliences(percept)  # rho for the recorder, as in act
-            outcome = agent.take(agent.select(s, s.copy(), percept), percept, s)
-        time_s = percept.time_s
-        body = self.parts.body
-        started = body.metabolism.time_s
-        going = trial.live(percept, outcome)
-        terminated = not body.alive
-        # the survival time of the step: all of it, or up to the exact death time within it
-        lived = self.dt if not terminated else min(self.dt, max(0.0, body.metabolism.death_time - started))
-        truncated = False
-        if going and not terminated:
-            if trial.cycle >= trial.max_cycles:
-                truncated = True
-            else:
-                self._percept = trial.sense()
-                if self._percept is None:  # a stop before the cycle (none in the survival task)
-                    truncated = True
-        self._done = terminated or truncated
-        if not self._done:
-            self._trail.append(body.pose[:2])
-        decision = agent.last_decision
-        effect = int(outcome.effect)
-        info = {
-            "E": body.metabolism.E,
-            "Ep": body.metabolism.Ep,
-            "time_s": time_s,
-            "lived_s": lived,
-            "effect": effect,  # NONE (-1) when nothing took effect
-            "action": None if effect == NONE else self.channels[effect],
-            "gpi": None if decision.gpi is None else np.array(decision.gpi),
-            "alive": body.alive,
-        }
-        reward = lived if self._reward is None else float(self._reward(info))
-        return self._observation(), reward, terminated, truncated, info
-
-    def _observation(self) -> dict[str, Any]:
-        image = self.parts.body.image if self.camera_image else None
-        return observation(self._percept, self.resources, image)
-
-    # -- rendering and closing ------------------------------------------------------------
-
-    def render(self):
-        """The overhead view above the camera strip (RGB uint8), or None without ``render_mode``;
-        in ``human`` mode PyBullet's window is drawn by PyBullet itself and `render` points its
-        camera at the robot (and returns None)."""
-        if self.render_mode is None or self.parts is None:
-            return None
-        if self.render_mode == "human":
-            x, y, _ = self.parts.body.pose or (0.0, 0.0, 0.0)
-            pb.resetDebugVisualizerCamera(
-                cameraDistance=6.0,
-                cameraYaw=0.0,
-                cameraPitch=-60.0,
-                cameraTargetPosition=[x, y, 0.0],
-                physicsClientId=self.parts.body.world.client,
-            )
-            return None
-        body = self.parts.body
-        pose = body.pose
-        top = overhead_image(
-            self.scenario,
-            self.parts.layout,
-            pose,
-            self._trail,
-            hfov_deg=self._config.settings.body.senses.camera.hfov_deg,
-        )
-        cam = enlarge(body.image, 8)
-        width = top.shape[1]
-        height = max(1, int(round(cam.shape[0] * width / cam.shape[1])))
-        strip = cv2.resize(cam, (width, height), interpolation=cv2.INTER_NEAREST)
-        return np.ascontiguousarray(np.vstack([top, strip]))
-
-    def _close_episode(self) -> None:
-        if self.parts is not None:
-            self.parts.body.close()
-            self.parts = self.trial = self._percept = None
-
-    def close(self) -> None:
-        self._close_episode()
-        self._done = True
-
-    # -- copies ---------------------------------------------------------------------------
-
-    def __getstate__(self) -> dict:
-        """What `copy`, `copy.deepcopy` and `pickle` take: everything, outside an episode. Mid-episode
-        the environment holds a PyBullet client, which a copy would share (stepping the copy
-        would move this one, closing it would break it): TypeError."""
-        if self.parts is not None:
-            raise TypeError(
-                f"{type(self).__name__} cannot be copied or pickled mid-episode: its world is a "
-                "PyBullet client, which the copy would share; copy it before reset() or after "
-                "close(), or make another environment with the same arguments"
-            )
-        return self.__dict__.copy()
-
-
 if ENV_ID not in gymnasium.registry:
-    gymnasium.register(id=ENV_ID, entry_point="scenarios.cycle.gym_env:SurvivalEnv")
+    gymnasium.register(id=ENV_ID, entry_point="scenarios.cycle.gym_survival:SurvivalEnv")
+for _task in BENCHMARKS.values():
+    if _task.id not in gymnasium.registry:
+        gymnasium.register(
+            id=_task.id,
+            entry_point="scenarios.cycle.gym_benchmarks:make_benchmark",
+            kwargs={"benchmark": _task.id},
+            max_episode_steps=_task.max_episode_steps,
+        )

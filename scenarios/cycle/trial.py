@@ -87,7 +87,7 @@ class TrialRun:
 @dataclass
 class TrialParts:
     """What `execute` builds from a `TrialConfig` before the loop (also the Gymnasium
-    environment's, `scenarios.cycle.gym_env`): the body is open; close it (``with parts.body``)."""
+    environment's, `scenarios.cycle.gym_survival`): the body is open; close it (``with parts.body``)."""
 
     params: Any  # selection.SelectionParameters
     selector: str
