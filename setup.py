@@ -70,6 +70,10 @@ setup(
         "distributed": ["dask[distributed]>=2024.1"],
         "sensitivity": ["SALib>=1.4"],  # python -m scenarios.sensitivity (Morris screening)
         "gym": ["gymnasium>=0.29"],  # scenarios.cycle.gym_env: the survival task as a Gymnasium environment
+        # python -m scenarios.rl: Stable-Baselines3 on PyTorch (docs/guides/gym.md: the CPU build)
+        # and episode videos through imageio (gymnasium's RecordVideo needs moviepy, which needs
+        # pillow < 12, against the pinned 13)
+        "rl": ["gymnasium>=0.29", "stable-baselines3>=2.3", "torch>=2.3", "imageio>=2.30", "imageio-ffmpeg>=0.4"],
         "video": ["imageio>=2.30", "imageio-ffmpeg>=0.4"],  # --video (MP4; GIF needs only imageio)
         "fit": ["optuna>=4.0"],  # python -m scenarios.fit (Optuna's TPE, SQLite storage)
         "docs": [

@@ -7,9 +7,13 @@ a duration and a start state, so that a score means the same thing in every pape
 - ``AdaptiveMotivation/SurvivalPaper-v0``: the paper's minimal survival task, 30 min in its
   reference world (1 E, 1 Ep) from E = 1, Ep = 0 (Coninx et al. §2.2, Table 1's first row).
 - ``AdaptiveMotivation/SurvivalShort-v0``: 5 min in the same world from a random start state
-  (E in [0.1, 0.5], Ep in [0, 1], drawn from the episode's seed). Sleeping is no answer here:
-  it halves E's fall, so always-Sleep lives E / 0.0035 s, at most 143 s of the 300, where in
-  the 30-min task from E = 1 it lives 286 s of any episode shorter than that.
+  (E in [0.3, 0.7], Ep in [0, 1], drawn from the episode's seed). Sleeping is no answer here: it
+  halves E's fall, so always-Sleep lives E / 0.0035 s, 143 s of the 300 on average and at most
+  200, where in 5-min episodes from E = 1 it lives 286 s and is nearly optimal (issue 22).
+  The range was chosen on the exploration seeds 1000-1019, among [0.1, 0.5], [0.3, 0.7] and
+  [0.5, 0.8], as the one where always-Sleep's mean score is at most half the duration and the
+  CBG robot (NA) survives at least 3 episodes in 4: it survived 8, 16 and 18 of 20 (mean
+  143, 261 and 279 s), always-Sleep 86, 143 and 186 s.
 
 The score of an episode is its survival time in seconds: the sum of ``info["lived_s"]`` (the
 default reward; a custom ``reward`` does not change the score). The task's keywords (scenario,
@@ -64,9 +68,9 @@ BENCHMARKS = {
             "AdaptiveMotivation/SurvivalShort-v0",
             "1E1Ep",
             300.0,
-            (0.1, 0.5),
+            (0.3, 0.7),
             (0.0, 1.0),
-            "5 min in the reference world from E in [0.1, 0.5], Ep in [0, 1]: always-Sleep lives at most 143 s",
+            "5 min in the reference world from E in [0.3, 0.7], Ep in [0, 1]: always-Sleep lives at most 200 s",
         ),
     )
 }

@@ -1,0 +1,102 @@
+"""The benchmark's report (`scenarios.cycle.gym_benchmarks`): the table of every policy's scores
+on held-out seeds, and the learning curves of the trained ones against the reference scores.
+
+A row (`summarise`): task, policy, episodes, the mean score (survival time, s) with its 95 %
+interval (Student's t over episodes), the episodes survived to the end and the mean share of
+steps in which Sleep took effect. A learning curve (`learning_curve`): every training episode's
+score against the environment steps done when it ended, from Stable-Baselines3's Monitor logs
+(``monitor/*.monitor.csv``: one file per environment; merged by wall time).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from .figures import plt, save
+
+
+def summarise(records: Iterable[Mapping]) -> list[dict]:
+    """One row per (task, policy), in the order they first appear."""
+    groups: dict[tuple[str, str], list[Mapping]] = {}
+    for r in records:
+        groups.setdefault((r["task"], r["policy"]), []).append(r)
+    rows = []
+    for (task, policy), rs in groups.items():
+        scores = np.array([r["score_s"] for r in rs], float)
+        n = len(scores)
+        half = float(stats.t.ppf(0.975, n - 1) * scores.std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
+        rows.append(
+            {
+                "task": task,
+                "policy": policy,
+                "episodes": n,
+                "mean_s": float(scores.mean()),
+                "half_width_s": half,
+                "survived": sum(bool(r["survived"]) for r in rs),
+                "sleep_share": float(np.mean([r["sleep_share"] for r in rs])),
+                "seeds": f"{min(r['seed'] for r in rs)}-{max(r['seed'] for r in rs)}",
+            }
+        )
+    return rows
+
+
+def table_markdown(rows: Sequence[Mapping]) -> str:
+    """The rows as a Markdown table."""
+    lines = [
+        "| task | policy | episodes (seeds) | mean score (s), 95 % interval | survived | Sleep share |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        task = r["task"].split("/")[-1]
+        interval = (
+            f"{r['mean_s']:.1f} ± {r['half_width_s']:.1f}"
+            if not math.isnan(r["half_width_s"])
+            else f"{r['mean_s']:.1f}"
+        )
+        lines.append(
+            f"| {task} | {r['policy']} | {r['episodes']} ({r['seeds']}) | {interval} | "
+            f"{r['survived']}/{r['episodes']} | {100 * r['sleep_share']:.1f} % |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def learning_curve(folder: Path) -> tuple[np.ndarray, np.ndarray]:
+    """(environment steps at each training episode's end, its score) of a training folder."""
+    episodes = []
+    for path in sorted((Path(folder) / "monitor").glob("*.monitor.csv")):
+        with open(path, newline="") as fh:
+            rows = csv.DictReader(line for line in fh if not line.startswith("#"))
+            episodes += [(float(r["t"]), float(r["r"]), int(r["l"])) for r in rows]
+    episodes.sort()
+    if not episodes:
+        return np.zeros(0), np.zeros(0)
+    steps = np.cumsum([length for _, _, length in episodes])
+    return steps, np.array([score for _, score, _ in episodes])
+
+
+def plot_learning(
+    curves: Mapping[str, tuple[np.ndarray, np.ndarray]], references: Mapping[str, float], path: Path, title: str
+) -> Path:
+    """Each curve (label -> steps, scores) as the moving mean of 50 episodes, the reference
+    policies' mean scores on held-out seeds as horizontal lines."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    for label, (steps, scores) in curves.items():
+        if len(scores) == 0:
+            continue
+        k = min(50, len(scores))
+        mean = np.convolve(scores, np.ones(k) / k, mode="valid")
+        ax.plot(steps[k - 1 :], mean, label=f"{label} (training, mean of {k} episodes)")
+    for (name, value), style in zip(references.items(), ("--", ":", "-.", (0, (5, 1)), (0, (1, 3))), strict=False):
+        ax.axhline(value, color="grey", linestyle=style, linewidth=1.2, label=f"{name} (held-out mean)")
+    ax.set_xlabel("environment steps (100 ms each)")
+    ax.set_ylabel("episode score: survival time (s)")
+    ax.set_title(title)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(alpha=0.3)
+    return save(fig, path)
