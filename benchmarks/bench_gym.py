@@ -1,6 +1,15 @@
-"""What stepping the Gymnasium environment costs against a trial's decision cycle.
+"""What stepping the Gymnasium environment costs against a trial's decision cycle, and what a
+vector of environments in subprocesses gains over one (``--vector``).
 
     python benchmarks/bench_gym.py [--seconds 60] [--repeat 3] [--scenario 4E1Ep] [--seed 0]
+    python benchmarks/bench_gym.py --vector [--steps 4000] [--repeat 3]
+
+``--vector`` (needs the ``.[rl]`` extra): steps per second, all environments together, of the
+benchmark task SurvivalShort-v0 under a random channel per step (resets included, each episode
+a new world), for one environment stepped in this process, Stable-Baselines3's ``DummyVecEnv``
+of 2 and its ``SubprocVecEnv`` of 2 (start method fork, and forkserver: SB3's default), with
+the Dict observation and the flat one; the processes' start-up (imports, numba's cache) is timed
+apart. Target (issue 22): a SubprocVecEnv of 2 on two cores at least 1.5 x one environment.
 
 Trial: `scenarios.cycle.trial.build` then `Trial.run` (the loop of `run_trial`, CBG, model NA), its
 loop timed alone (building the world is outside). Environment (`scenarios.cycle.gym_env.SurvivalEnv`,
@@ -25,8 +34,9 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
+import scenarios.cycle.gym_env  # noqa: E402, F401 (registers the benchmark ids)
 from scenarios.cycle.gym_arguments import resolve_scenario  # noqa: E402
-from scenarios.cycle.gym_env import SurvivalEnv  # noqa: E402
+from scenarios.cycle.gym_survival import SurvivalEnv  # noqa: E402
 from scenarios.cycle.loop import Trial  # noqa: E402
 from scenarios.cycle.trial import TrialConfig, build  # noqa: E402
 
@@ -62,13 +72,85 @@ def time_env(scenario, seed: int, seconds: float, mode: str) -> float:
     return wall / n
 
 
+SHORT = "AdaptiveMotivation/SurvivalShort-v0"
+
+
+def single_rate(kwargs: dict, steps: int) -> float:
+    """Steps per second of one environment, random channels, resets included."""
+    import gymnasium  # noqa: PLC0415 (the vector benchmark's own imports)
+
+    env = gymnasium.make(SHORT, **kwargs)
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    start = time.perf_counter()
+    for _ in range(steps):
+        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        if terminated or truncated:
+            env.reset()
+    wall = time.perf_counter() - start
+    env.close()
+    return steps / wall
+
+
+def vector_rate(kwargs: dict, steps: int, n: int, kind: str, start_method: str | None) -> tuple[float, float]:
+    """(steps per second of all ``n`` environments together, start-up seconds) of a vector env."""
+    from functools import partial  # noqa: PLC0415
+
+    from stable_baselines3.common.env_util import make_vec_env  # noqa: PLC0415
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv  # noqa: PLC0415
+
+    from scenarios.procedures.rl_learned import make_task  # noqa: PLC0415
+
+    started = time.perf_counter()
+    cls = SubprocVecEnv if kind == "subproc" else DummyVecEnv
+    extra = {"start_method": start_method} if kind == "subproc" else {}
+    venv = make_vec_env(
+        partial(make_task, SHORT), n_envs=n, seed=0, env_kwargs=kwargs, vec_env_cls=cls, vec_env_kwargs=extra
+    )
+    venv.reset()
+    startup = time.perf_counter() - started
+    rng = np.random.default_rng(0)
+    start = time.perf_counter()
+    for _ in range(steps // n):
+        venv.step(rng.integers(8, size=n))
+    wall = time.perf_counter() - start
+    venv.close()
+    return (steps // n) * n / wall, startup
+
+
+def vector_main(steps: int, repeat: int) -> None:
+    cases = {}
+    for obs, kwargs in (("dict", {}), ("flat", {"flatten": True})):
+        cases[f"1 env, {obs}"] = lambda kwargs=kwargs: (single_rate(kwargs, steps), 0.0)
+        cases[f"Dummy x2, {obs}"] = lambda kwargs=kwargs: vector_rate(kwargs, steps, 2, "dummy", None)
+        for method in ("fork", "forkserver"):
+            cases[f"Subproc x2 {method}, {obs}"] = lambda kwargs=kwargs, m=method: vector_rate(
+                kwargs, steps, 2, "subproc", m
+            )
+    results = {name: [] for name in cases}
+    for _ in range(repeat):
+        for name, run in cases.items():
+            results[name].append(run())
+    print(f"SurvivalShort-v0, random channels, {steps} steps per case, median of {repeat}")
+    print(f"{'case':<28}{'steps/s':>10}{'x 1 env':>9}{'start-up (s)':>14}")
+    for name, runs in results.items():
+        rate = statistics.median(r[0] for r in runs)
+        base = statistics.median(r[0] for r in results[f"1 env, {name.split(', ')[1]}"])
+        print(f"{name:<28}{rate:>10.0f}{rate / base:>9.2f}{statistics.median(r[1] for r in runs):>14.2f}")
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--vector", action="store_true", help="the vector-env benchmark instead (needs .[rl])")
+    ap.add_argument("--steps", type=int, default=4000, help="steps per vector case (default 4000)")
     ap.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per run (default 60)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--scenario", default="4E1Ep")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
+    if args.vector:
+        vector_main(args.steps, args.repeat)
+        return
     scenario = resolve_scenario(args.scenario)
     cases = {"trial": lambda: time_trial(scenario, args.seed, args.seconds)}
     for mode in ("agent", "saliences", "discrete"):

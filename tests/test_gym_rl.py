@@ -173,3 +173,24 @@ def test_drawn_seeds_keep_the_reported_and_exploration_seeds_out():
     seeds = [env.reset()[1]["seed"] for _ in range(20)]
     assert all(DRAWN_SEEDS[0] <= s < DRAWN_SEEDS[1] for s in seeds) and DRAWN_SEEDS[0] > 3219
     env.close()
+
+
+def test_episode_videos_are_written_whole_for_every_kth_episode(tmp_path):
+    pytest.importorskip("imageio_ffmpeg")
+    import imageio.v3 as iio
+
+    from scenarios.cycle.gym_video import EpisodeVideo
+
+    env = EpisodeVideo(SurvivalEnv(duration_s=0.5, render_mode="rgb_array"), tmp_path / "v", every=2)
+    for seed in range(3):
+        env.reset(seed=seed)
+        done = False
+        while not done:
+            done = any(env.step(0)[2:4])
+    env.close()
+    assert [p.name for p in env.written] == ["episode-0.mp4", "episode-2.mp4"]
+    assert sorted(p.name for p in (tmp_path / "v").iterdir()) == ["episode-0.mp4", "episode-2.mp4"]  # no temporary left
+    frames = iio.imread(tmp_path / "v" / "episode-0.mp4")
+    assert frames.shape[0] == 6  # the reset's frame and one per step
+    with pytest.raises(ValueError, match="render_mode: EpisodeVideo needs 'rgb_array', got None"):
+        EpisodeVideo(SurvivalEnv(duration_s=0.5), tmp_path / "w")

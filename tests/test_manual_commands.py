@@ -32,6 +32,8 @@ LONG = {
     "python -m scenarios.fit ": "the fit of issue 20: hours",
     "python -m scenarios.fit_check": "hundreds of 30-min trials after the fit",
     "python -m scenarios.calibrate": "ten 30-min trials, and --write edits the example's file",
+    "python -m scenarios.rl": "the RL benchmark: 250 episodes, and training for tens of minutes; "
+    "tests/test_rl.py and tests/test_sb3.py run every subcommand shorter",
     "python -m scenarios.verify results/table1 --sample": "twelve 30-min trials",
     "python -m scenarios.choice_test --grid": "162 choice runs (the map and its mirror)",
     # a single 30-min trial takes 15-25 s here; these are run shorter by the tests named
