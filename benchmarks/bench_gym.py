@@ -7,9 +7,10 @@ vector of environments in subprocesses gains over one (``--vector``).
 ``--vector`` (needs the ``.[rl]`` extra): steps per second, all environments together, of the
 benchmark task SurvivalShort-v0 under a random channel per step (resets included, each episode
 a new world), for one environment stepped in this process, Stable-Baselines3's ``DummyVecEnv``
-of 2 and its ``SubprocVecEnv`` of 2 (start method fork, and forkserver: SB3's default), with
+of 2, its ``SubprocVecEnv`` of 2 (start method fork, and forkserver: SB3's default) and
+`scenarios.cycle.gym_vector.LocalFirstVecEnv` of 2 (one in this process, one in a subprocess), with
 the Dict observation and the flat one; the processes' start-up (imports, numba's cache) is timed
-apart. Target (issue 22): a SubprocVecEnv of 2 on two cores at least 1.5 x one environment.
+apart. Target (issue 22): two environments, stepped in parallel on two cores, at least 1.5 x one.
 
 Trial: `scenarios.cycle.trial.build` then `Trial.run` (the loop of `run_trial`, CBG, model NA), its
 loop timed alone (building the world is outside). Environment (`scenarios.cycle.gym_env.SurvivalEnv`,
@@ -99,11 +100,12 @@ def vector_rate(kwargs: dict, steps: int, n: int, kind: str, start_method: str |
     from stable_baselines3.common.env_util import make_vec_env  # noqa: PLC0415
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv  # noqa: PLC0415
 
+    from scenarios.cycle.gym_vector import LocalFirstVecEnv  # noqa: PLC0415
     from scenarios.procedures.rl_learned import make_task  # noqa: PLC0415
 
     started = time.perf_counter()
-    cls = SubprocVecEnv if kind == "subproc" else DummyVecEnv
-    extra = {"start_method": start_method} if kind == "subproc" else {}
+    cls = {"subproc": SubprocVecEnv, "local-first": LocalFirstVecEnv, "dummy": DummyVecEnv}[kind]
+    extra = {"start_method": start_method} if kind != "dummy" else {}
     venv = make_vec_env(
         partial(make_task, SHORT), n_envs=n, seed=0, env_kwargs=kwargs, vec_env_cls=cls, vec_env_kwargs=extra
     )
@@ -127,16 +129,19 @@ def vector_main(steps: int, repeat: int) -> None:
             cases[f"Subproc x2 {method}, {obs}"] = lambda kwargs=kwargs, m=method: vector_rate(
                 kwargs, steps, 2, "subproc", m
             )
+        cases[f"LocalFirst x2, {obs}"] = lambda kwargs=kwargs: vector_rate(
+            kwargs, steps, 2, "local-first", "forkserver"
+        )
     results = {name: [] for name in cases}
     for _ in range(repeat):
         for name, run in cases.items():
             results[name].append(run())
     print(f"SurvivalShort-v0, random channels, {steps} steps per case, median of {repeat}")
-    print(f"{'case':<28}{'steps/s':>10}{'x 1 env':>9}{'start-up (s)':>14}")
+    print(f"{'case':<30}{'steps/s':>10}{'x 1 env':>9}{'start-up (s)':>14}")
     for name, runs in results.items():
         rate = statistics.median(r[0] for r in runs)
         base = statistics.median(r[0] for r in results[f"1 env, {name.split(', ')[1]}"])
-        print(f"{name:<28}{rate:>10.0f}{rate / base:>9.2f}{statistics.median(r[1] for r in runs):>14.2f}")
+        print(f"{name:<30}{rate:>10.0f}{rate / base:>9.2f}{statistics.median(r[1] for r in runs):>14.2f}")
 
 
 def main(argv=None) -> None:

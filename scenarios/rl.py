@@ -2,7 +2,7 @@
 (Stable-Baselines3: the ``.[rl]`` extra) and the report that puts them side by side.
 
     python -m scenarios.rl reference [--task T ...] [--policies P ...] [--seeds 0-49] --out results/rl/reference
-    python -m scenarios.rl train --task T --algorithm ppo|dqn --steps N [--seed 0] [--envs 2] [--vector subproc|dummy] --out DIR
+    python -m scenarios.rl train --task T --algorithm ppo|dqn --steps N [--seed 0] [--envs 2] [--vector local-first|subproc|dummy] --out DIR
     python -m scenarios.rl evaluate DIR [--seeds 0-49] [--workers N]
     python -m scenarios.rl report --reference results/rl/reference [--learned DIR ...] --out results/rl
 
@@ -28,10 +28,19 @@ from .cli import ArgumentParser, UsageError, run
 from .cycle.gym_benchmarks import BENCHMARKS
 from .cycle.gym_policies import REFERENCE_POLICIES
 from .options import add_out, add_seed, add_seed_list, add_workers, integer
-from .procedures import rl_learned  # its Stable-Baselines3 (the .[rl] extra): only train and evaluate need it
 from .procedures.rl_episodes import EPISODES, Episode, play_all
 from .store.files import write_text
 from .store.result_files import read_log
+
+try:  # Stable-Baselines3, the .[rl] extra: only train and evaluate need it
+    from .procedures import rl_learned
+except ImportError as err:  # pragma: no cover - depends on the installation
+    rl_learned, MISSING = None, f"training and evaluating need Stable-Baselines3: pip install '.[rl]' ({err})"
+else:
+    MISSING = None
+
+#: What train offers, known without the extra (its --help and errors say them)
+ALGORITHMS, VECTORS = ("ppo", "dqn"), ("local-first", "subproc", "dummy")
 
 
 def task_id(text: str) -> str:
@@ -43,8 +52,8 @@ def task_id(text: str) -> str:
 
 
 def _need_rl() -> None:
-    if rl_learned.MISSING:
-        raise UsageError(rl_learned.MISSING)
+    if MISSING:
+        raise UsageError(MISSING)
 
 
 def _progress(record: dict) -> None:
@@ -64,11 +73,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_out(ref, "output folder (episodes.jsonl)", required=True)
     tr = sub.add_parser("train", help="train a learned baseline (Stable-Baselines3)")
     tr.add_argument("--task", required=True, help="the benchmark task")
-    tr.add_argument("--algorithm", choices=rl_learned.ALGORITHMS, required=True)
+    tr.add_argument("--algorithm", choices=ALGORITHMS, required=True)
     tr.add_argument("--steps", type=integer(1, 100_000_000), required=True, metavar="N", help="environment steps")
     add_seed(tr, "the training's seed (default 0)")
     tr.add_argument("--envs", type=integer(1, 64), default=2, metavar="N", help="environments (default 2)")
-    tr.add_argument("--vector", choices=rl_learned.VECTORS, default="subproc", help="vector env (default subproc)")
+    tr.add_argument("--vector", choices=VECTORS, default="local-first", help="vector env (default local-first)")
     add_out(tr, "output folder (model.zip, manifest.json, monitor/, checkpoints/)", required=True)
     ev = sub.add_parser("evaluate", help="a trained model's greedy policy on held-out seeds")
     ev.add_argument("folder", help="a training's output folder")

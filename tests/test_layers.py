@@ -1,5 +1,6 @@
 """scenarios/ is layered: each module imports only from its own layer or those below it, the
-imports form no circle, none is hidden inside a function, the analysis modules load no
+imports form no circle, none is hidden inside a function (a module-level ``try`` that catches
+ImportError, an optional dependency's idiom, counts as module level), the analysis modules load no
 simulator, and only command-line code knows `UsageError` (docs/architecture.md, "Layers of scenarios/")."""
 
 from __future__ import annotations
@@ -44,6 +45,11 @@ def _imports(name: str) -> list[tuple[str, int, bool]]:
     path = MODULES[name]
     tree = ast.parse(path.read_text())
     top = {id(node) for node in tree.body}
+    # an optional dependency's idiom is module level too: "try: from .x import y" at the top,
+    # its handler catching ImportError (the command line that needs the .[rl] extra)
+    for node in tree.body:
+        if isinstance(node, ast.Try) and all(_catches_import_error(h) for h in node.handlers):
+            top |= {id(child) for child in node.body}
     package = name.split(".")[:-1]
     out = []
     for node in ast.walk(tree):
@@ -67,6 +73,11 @@ def _imports(name: str) -> list[tuple[str, int, bool]]:
         else:
             out.append((target or "__init__", node.lineno, id(node) in top))
     return [(m if m in MODULES else f"{m}.__init__", line, at_top) for m, line, at_top in out]
+
+
+def _catches_import_error(handler: ast.ExceptHandler) -> bool:
+    names = handler.type.elts if isinstance(handler.type, ast.Tuple) else [handler.type]
+    return any(isinstance(n, ast.Name) and n.id in ("ImportError", "ModuleNotFoundError") for n in names)
 
 
 def test_the_layers_are_the_folders():

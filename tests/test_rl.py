@@ -26,6 +26,7 @@ def test_a_reference_episode_is_a_complete_record_and_the_same_every_time():
     # always-Sleep lives E / 0.0035 s from its drawn start: the score is that survival time
     assert a["score_s"] == pytest.approx(a["start"]["E"] / 0.0035, abs=0.11)
     assert 0.3 <= a["start"]["E"] <= 0.7 and a["env"] == {"action_mode": "discrete"}
+    assert a["task_settings"] == {"scenario": "1E1Ep", "duration_s": 300.0, "E": (0.3, 0.7), "Ep": (0.0, 1.0)}
     assert a["steps"] == math.ceil(a["score_s"] / 0.1 - 1e-9) and "environment" in a and "version" in a
 
 

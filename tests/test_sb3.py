@@ -25,6 +25,8 @@ from scenarios.procedures.rl_episodes import EPISODES  # noqa: E402
 from scenarios.store.result_files import read_log  # noqa: E402
 
 SHORT = "AdaptiveMotivation/SurvivalShort-v0"
+#: gymnasium's "module:id": a subprocess imports the module (which registers the id) first
+IMPORTED = f"scenarios.cycle.gym_env:{SHORT}"
 SMALL = {"n_steps": 64, "batch_size": 32, "n_epochs": 1, "device": "cpu", "seed": 0}
 
 
@@ -68,3 +70,53 @@ def test_train_then_evaluate_from_the_command_line(tmp_path, capsys):
     records = read_log(out / EPISODES)
     assert [r["seed"] for r in records] == [0, 1] and records[0]["policy"] == "ppo (256 steps, seed 0)"
     assert "| SurvivalShort-v0 | ppo (256 steps, seed 0) | 2 (0-1) |" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("observation", [{"flatten": True}, {}], ids=["flat", "dict"])
+def test_local_first_gives_the_same_trajectories_as_a_dummy_vector(observation):
+    """Environment 0 in this process, 1 in a subprocess: seeded, the same observations, rewards,
+    dones and terminal observations as DummyVecEnv (and float32 rewards as it has)."""
+    import numpy as np
+
+    from scenarios.cycle.gym_vector import LocalFirstVecEnv
+
+    def roll(cls):
+        venv = make_vec_env(IMPORTED, n_envs=2, seed=3, env_kwargs=observation, vec_env_cls=cls)
+        rng = np.random.default_rng(0)
+        out = [venv.reset()]
+        for _ in range(1000):  # random channels: episodes end (E < 0.7: 100 s at most unreloaded) and auto-reset
+            obs, rewards, dones, infos = venv.step(rng.integers(8, size=2))
+            out.append((obs, rewards, dones, [i.get("terminal_observation") for i in infos]))
+        names = venv.get_attr("channels")
+        venv.close()
+        return out, names
+
+    def same(a, b):
+        if isinstance(a, dict):
+            return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+        if isinstance(a, (tuple, list)):
+            return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+        if a is None or b is None:
+            return a is b
+        return np.asarray(a).dtype == np.asarray(b).dtype and np.array_equal(a, b)
+
+    (dummy, names), (local, names2) = roll(DummyVecEnv), roll(LocalFirstVecEnv)
+    assert same(dummy, local) and names == names2 and len(names) == 2
+    assert any(d for _, _, dones, _ in dummy[1:] for d in dones)  # an episode did end
+
+
+def test_local_first_reaches_each_environment_by_index():
+    from scenarios.cycle.gym_vector import LocalFirstVecEnv
+
+    venv = LocalFirstVecEnv([lambda: gymnasium.make(IMPORTED, flatten=True)] * 3)
+    venv.set_attr("marker", "x", indices=[0, 2])
+    assert venv.get_attr("marker", indices=[0, 2]) == ["x", "x"]
+    assert venv.env_method("get_wrapper_attr", "max_steps") == [3000, 3000, 3000]
+    assert venv.env_is_wrapped(gymnasium.wrappers.TimeLimit) == [True, True, True]
+    venv.close()
+
+
+def test_the_command_lines_choices_are_the_learners():
+    from scenarios.procedures import rl_learned
+
+    assert rl.ALGORITHMS == rl_learned.ALGORITHMS and rl.VECTORS == rl_learned.VECTORS and rl.MISSING is None

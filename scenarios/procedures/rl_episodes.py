@@ -3,7 +3,8 @@ kept in a resumable folder: ``OUT/episodes.jsonl``, one JSON object per line, wr
 episode ends, so an interrupted run loses no finished episode and a rerun plays only the rest.
 
 A record: ``task``, ``policy``, ``seed`` (the environment seed: the layout, the behaviour noise
-and a drawn start state), ``env`` (the environment's keywords), ``score_s`` (the survival time,
+and a drawn start state), ``env`` (the environment's keywords), ``task_settings`` (what the task
+fixes: scenario, duration, start state or its ranges), ``score_s`` (the survival time,
 the sum of ``info["lived_s"]``), ``steps``, ``survived`` (not terminated), ``start`` (E and Ep
 at the reset), ``sleep_share`` (the share of steps in which Sleep took effect), ``wall_s``,
 ``version`` and ``environment`` (the package's version and the numeric libraries'). Reference
@@ -79,6 +80,7 @@ def play(episode: Episode, choose: Callable | None = None) -> dict:
         "policy": episode.policy,
         "seed": episode.seed,
         "env": kwargs,
+        "task_settings": BENCHMARKS[episode.task].task(),
         "score_s": score,
         "steps": steps,
         "survived": not terminated,

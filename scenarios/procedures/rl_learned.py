@@ -1,4 +1,5 @@
-"""Learned policies on a benchmark task, with Stable-Baselines3 (the ``.[rl]`` extra): `train` one
+"""Learned policies on a benchmark task, with Stable-Baselines3 (the ``.[rl]`` extra, which importing
+this module needs): `train` one
 (PPO or DQN, fixed seeds, episode logs for the learning curve, checkpoints to resume from) and
 `play_learned`, the episode player of a trained one (`scenarios.procedures.rl_episodes`).
 
@@ -22,28 +23,23 @@ from functools import lru_cache, partial
 from pathlib import Path
 
 import gymnasium
-
-try:  # the .[rl] extra; without it, `MISSING` says what to install and nothing here runs
-    import stable_baselines3
-    import torch
-    from stable_baselines3.common.callbacks import CheckpointCallback
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
-except ImportError as err:  # pragma: no cover - depends on the installation
-    MISSING: str | None = f"training and evaluating need Stable-Baselines3: pip install '.[rl]' ({err})"
-else:
-    MISSING = None
+import stable_baselines3
+import torch
+from stable_baselines3.common.callbacks import CheckpointCallback
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 from ..core.portable import environment
 from ..core.version import __version__
 from ..cycle import gym_env  # noqa: F401 (registers the benchmark ids)
+from ..cycle.gym_vector import LocalFirstVecEnv
 from ..store.files import write_text
 from .rl_episodes import Episode, play
 
 ALGORITHMS = ("ppo", "dqn")  # Stable-Baselines3's PPO and DQN
 LEARNED_ENV = {"action_mode": "discrete", "flatten": True, "time_left": True}
 HYPERPARAMETERS = {"ppo": {"gamma": 0.999}, "dqn": {"gamma": 0.999}}
-VECTORS = ("subproc", "dummy")
+VECTORS = ("local-first", "subproc", "dummy")  # LocalFirstVecEnv, SB3's SubprocVecEnv and DummyVecEnv
 
 
 def algorithm_class(name: str):
@@ -71,25 +67,23 @@ def _latest_checkpoint(out: Path) -> tuple[Path, int] | None:
 
 
 def train(
-    task: str, algorithm: str, steps: int, seed: int, n_envs: int, out: Path, vector: str = "subproc", command=()
+    task: str, algorithm: str, steps: int, seed: int, n_envs: int, out: Path, vector: str = "local-first", command=()
 ) -> dict:
     """Train ``algorithm`` ("ppo" or "dqn") for ``steps`` environment steps on ``task`` with
-    ``n_envs`` environments (``vector``: "subproc" or "dummy"), seeded by ``seed``; everything
+    ``n_envs`` environments (``vector``: one of `VECTORS`), seeded by ``seed``; everything
     goes to ``out``: the model, its manifest, the episode logs (``monitor/``) and checkpoints
     every 50,000 steps, from the latest of which an interrupted training resumes. Returns the
     manifest."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(1)
-    if MISSING:
-        raise RuntimeError(MISSING)
     cls = algorithm_class(algorithm)
     env = make_vec_env(
         partial(make_task, task),
         n_envs=n_envs,
         seed=seed,
         env_kwargs=dict(LEARNED_ENV),
-        vec_env_cls=SubprocVecEnv if vector == "subproc" else DummyVecEnv,
+        vec_env_cls={"local-first": LocalFirstVecEnv, "subproc": SubprocVecEnv, "dummy": DummyVecEnv}[vector],
         monitor_dir=str(out / MONITOR),
     )
     started = time.perf_counter()

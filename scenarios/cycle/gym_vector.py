@@ -1,0 +1,121 @@
+"""A vector of environments for Stable-Baselines3 (the ``.[rl]`` extra) that steps the first one
+in the learner's own process while the others step in subprocesses: `LocalFirstVecEnv`.
+
+Why: SB3's ``SubprocVecEnv`` sends every step to a subprocess and waits for the answer. On this
+2-core machine a message there and back costs about 0.09 ms and a lock-step of two subprocesses
+about 0.4 ms beside a step of about 0.75 ms, so two subprocess environments ran at 0.9 x one
+environment's steps per second (``python benchmarks/bench_gym.py --vector``): the learner's
+process sleeps while they work, and waking each sleeping process costs more than the step's
+transport. Here the learner sends the others their actions, steps its own environment
+meanwhile, and then collects answers that are usually waiting: one process fewer to wake per
+step, and the learner's core is not idle.
+
+    from scenarios.cycle.gym_vector import LocalFirstVecEnv
+    venv = LocalFirstVecEnv([lambda: gymnasium.make("AdaptiveMotivation/SurvivalShort-v0")] * 2)
+
+It is a ``VecEnv`` like the others (`make_vec_env(..., vec_env_cls=LocalFirstVecEnv)` works):
+environments 1.. are a ``SubprocVecEnv`` (``start_method`` as its own), environment 0 is stepped
+as ``DummyVecEnv`` steps one (auto-reset, ``terminal_observation``, ``TimeLimit.truncated``,
+seeds and options used once), without its deep copy of every step's info (0.13 ms of the
+learner's time per step here), so a seeded vector gives the same trajectories as a
+``DummyVecEnv`` of the same environments (tests/test_sb3.py).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import gymnasium
+import numpy as np
+from stable_baselines3.common.env_util import is_wrapped
+from stable_baselines3.common.vec_env import SubprocVecEnv
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
+
+
+def _stack(local, remote, space: gymnasium.Space):
+    """The local observation (one) before the remote ones (stacked), as one batch."""
+    if isinstance(space, gymnasium.spaces.Dict):
+        return {
+            k: np.concatenate([np.asarray(local[k])[None], remote[k]])
+            if remote is not None
+            else np.asarray(local[k])[None]
+            for k in space.spaces
+        }
+    one = np.asarray(local)[None]
+    return one if remote is None else np.concatenate([one, remote])
+
+
+class LocalFirstVecEnv(VecEnv):
+    """Environment 0 in this process, the rest in subprocesses (module docstring)."""
+
+    def __init__(self, env_fns: Sequence[Callable[[], gymnasium.Env]], start_method: str | None = None):
+        self.env = env_fns[0]()
+        self.remote = SubprocVecEnv(list(env_fns[1:]), start_method) if len(env_fns) > 1 else None
+        super().__init__(len(env_fns), self.env.observation_space, self.env.action_space)
+        self._action = None
+
+    def reset(self):
+        if self.remote is not None:
+            self.remote._seeds, self.remote._options = self._seeds[1:], self._options[1:]
+            remote = self.remote.reset()
+        options = {"options": self._options[0]} if self._options[0] else {}
+        obs, info = self.env.reset(seed=self._seeds[0], **options)
+        self.reset_infos = [info, *(self.remote.reset_infos if self.remote is not None else ())]
+        self._reset_seeds()
+        self._reset_options()
+        return _stack(obs, remote if self.remote is not None else None, self.observation_space)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        if self.remote is not None:
+            self.remote.step_async(actions[1:])  # the others start at once ...
+        self._action = actions[0]
+
+    def step_wait(self):
+        obs, reward, terminated, truncated, info = self.env.step(self._action)  # ... while this one steps here
+        done = terminated or truncated
+        info["TimeLimit.truncated"] = truncated and not terminated
+        local_reset = self.reset_infos[0] if self.reset_infos else {}
+        if done:
+            info["terminal_observation"] = obs
+            obs, local_reset = self.env.reset()
+        if self.remote is None:
+            self.reset_infos = [local_reset]
+            return _stack(obs, None, self.observation_space), np.array([reward], np.float32), np.array([done]), [info]
+        r_obs, r_rews, r_dones, r_infos = self.remote.step_wait()
+        self.reset_infos = [local_reset, *self.remote.reset_infos]
+        rewards = np.concatenate([np.array([reward], np.float32), r_rews]).astype(np.float32)  # DummyVecEnv's
+        return _stack(obs, r_obs, self.observation_space), rewards, np.concatenate([[done], r_dones]), [info, *r_infos]
+
+    def close(self) -> None:
+        self.env.close()
+        if self.remote is not None:
+            self.remote.close()
+
+    def _split(self, indices: VecEnvIndices) -> tuple[bool, list[int]]:
+        chosen = self._get_indices(indices)
+        return 0 in chosen, [i - 1 for i in chosen if i > 0]
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        local, remote = self._split(indices)
+        out = [self.env.get_wrapper_attr(attr_name)] if local else []
+        return out + (self.remote.get_attr(attr_name, remote) if remote else [])
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        local, remote = self._split(indices)
+        if local:
+            setattr(self.env, attr_name, value)
+        if remote:
+            self.remote.set_attr(attr_name, value, remote)
+
+    def env_method(self, method_name: str, *method_args, indices: VecEnvIndices = None, **method_kwargs) -> list[Any]:
+        local, remote = self._split(indices)
+        out = [self.env.get_wrapper_attr(method_name)(*method_args, **method_kwargs)] if local else []
+        if remote:
+            out += self.remote.env_method(method_name, *method_args, indices=remote, **method_kwargs)
+        return out
+
+    def env_is_wrapped(self, wrapper_class, indices: VecEnvIndices = None) -> list[bool]:
+        local, remote = self._split(indices)
+        out = [is_wrapped(self.env, wrapper_class)] if local else []
+        return out + (self.remote.env_is_wrapped(wrapper_class, remote) if remote else [])
