@@ -4,7 +4,7 @@
     python -m scenarios.rl reference [--task T ...] [--policies P ...] [--seeds 0-49] --out results/rl/reference
     python -m scenarios.rl train --task T --algorithm ppo|dqn --steps N [--seed 0] [--envs 2] [--vector local-first|subproc|dummy] --out DIR
     python -m scenarios.rl evaluate DIR [--seeds 0-49] [--workers N]
-    python -m scenarios.rl report --reference results/rl/reference [--learned DIR ...] --out results/rl
+    python -m scenarios.rl report --reference DIR ... [--learned DIR ...] --out results/rl
 
 ``T``: a benchmark task of `scenarios.cycle.gym_benchmarks` (``SurvivalShort-v0``,
 ``SurvivalPaper-v0``, with or without ``AdaptiveMotivation/``). ``reference`` plays the
@@ -13,7 +13,7 @@ policy, on held-out seeds (never trained on: a training reset draws from 2**20 u
 per episode in ``OUT/episodes.jsonl`` (`scenarios.procedures.rl_episodes`), so a stopped run
 resumes. ``train`` writes the model, its manifest, the episode logs and checkpoints
 (`scenarios.procedures.rl_learned`). ``report`` writes ``OUT/benchmark.md`` (the table) and one
-learning-curve figure per task (``OUT/learning-<task>.png``).
+learning-curve figure per task trained on (``OUT/learning-<task>.png``).
 """
 
 from __future__ import annotations
@@ -84,7 +84,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_seed_list(ev, default=["0-49"])
     add_workers(ev)
     rep = sub.add_parser("report", help="the benchmark table and the learning curves")
-    rep.add_argument("--reference", required=True, help="the reference run's folder")
+    rep.add_argument("--reference", nargs="+", required=True, help="the reference runs' folders")
     rep.add_argument("--learned", nargs="*", default=[], help="evaluated training folders")
     add_out(rep, "output folder (benchmark.md, learning-<task>.png)", required=True)
     args = parser.parse_args(argv)
@@ -114,18 +114,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         play_all(episodes, folder, args.workers, player=rl_learned.play_learned, progress=_progress)
         print(table_markdown(summarise(read_log(folder / EPISODES))), end="")
     else:
-        report(Path(args.reference), [Path(f) for f in args.learned], Path(args.out))
+        report([Path(f) for f in args.reference], [Path(f) for f in args.learned], Path(args.out))
     return 0
 
 
-def report(reference: Path, learned: Sequence[Path], out: Path) -> None:
+def report(references: Sequence[Path], learned: Sequence[Path], out: Path) -> None:
     """``out/benchmark.md`` and the learning-curve figures (module docstring)."""
-    records = read_log(reference / EPISODES)
+    records = [r for folder in references for r in read_log(folder / EPISODES)]
+    if not records:
+        raise UsageError(f"{references[0] / EPISODES}: no episode recorded; run python -m scenarios.rl reference first")
     for folder in learned:
         records += read_log(folder / EPISODES)
-    if not records:
-        raise UsageError(f"{reference / EPISODES}: no episode recorded; run python -m scenarios.rl reference first")
-    rows = summarise(records)
+    rows = sorted(summarise(records), key=lambda row: row["task"])  # stable: a task's policies as they came
     out.mkdir(parents=True, exist_ok=True)
     write_text(out / "benchmark.md", table_markdown(rows))
     for task in dict.fromkeys(r["task"] for r in rows):
@@ -134,6 +134,8 @@ def report(reference: Path, learned: Sequence[Path], out: Path) -> None:
             manifest = json.loads((folder / "manifest.json").read_text())
             if manifest["task"] == task:
                 curves[f"{manifest['algorithm']} seed {manifest['seed']}"] = learning_curve(folder)
+        if not curves:
+            continue  # no training on this task: the table says it all
         references = {r["policy"]: r["mean_s"] for r in rows if r["task"] == task and r["policy"] in REFERENCE_POLICIES}
         name = task.split("/")[-1]
         plot_learning(curves, references, out / f"learning-{name}.png", name)

@@ -90,6 +90,19 @@ def test_the_command_line_plays_the_reference_and_reports(tmp_path, capsys):
         run(rl.main, ["report", "--reference", str(out), "--out", str(tmp_path / "report")])
     assert exc.value.code == 0
     assert (tmp_path / "report" / "benchmark.md").read_text().count("always-sleep") == 1
+    assert not (tmp_path / "report" / "learning-SurvivalShort-v0.png").exists()  # nothing trained
+    learned = tmp_path / "ppo"  # what train and evaluate leave, made by hand
+    (learned / "monitor").mkdir(parents=True)
+    (learned / "monitor" / "0.monitor.csv").write_text("#{}\nr,l,t\n50.0,500,1.0\n70.0,700,2.0\n")
+    (learned / "manifest.json").write_text(json.dumps({"task": SHORT, "algorithm": "ppo", "seed": 0}))
+    record = {**read_log(out / EPISODES)[0], "policy": "ppo (1200 steps, seed 0)", "score_s": 99.0}
+    (learned / EPISODES).write_text(json.dumps(record) + "\n")
+    with pytest.raises(SystemExit) as exc:
+        run(rl.main, ["report", "--reference", str(out), "--learned", str(learned), "--out", str(tmp_path / "report")])
+    table = (tmp_path / "report" / "benchmark.md").read_text()
+    assert exc.value.code == 0 and table.index("always-sleep") < table.index(
+        "| ppo (1200 steps, seed 0) | 1 (0-0) | 99.0 |"
+    )
     assert (tmp_path / "report" / "learning-SurvivalShort-v0.png").stat().st_size > 0
 
 
