@@ -86,17 +86,20 @@ def plot_learning(
     """Each curve (label -> steps, scores) as the moving mean of 50 episodes, the reference
     policies' mean scores on held-out seeds as horizontal lines."""
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
-    for label, (steps, scores) in curves.items():
+    for (label, (steps, scores)), colour in zip(
+        curves.items(), ("tab:blue", "tab:cyan", "navy", "tab:olive") * 4, strict=False
+    ):
         if len(scores) == 0:
             continue
         k = min(50, len(scores))
         mean = np.convolve(scores, np.ones(k) / k, mode="valid")
-        ax.plot(steps[k - 1 :], mean, label=f"{label} (training, mean of {k} episodes)")
-    for (name, value), style in zip(references.items(), ("--", ":", "-.", (0, (5, 1)), (0, (1, 3))), strict=False):
-        ax.axhline(value, color="grey", linestyle=style, linewidth=1.2, label=f"{name} (held-out mean)")
+        ax.plot(steps[k - 1 :], mean, color=colour, label=f"{label} (training episodes, moving mean of {k})")
+    colours = ("tab:grey", "tab:purple", "tab:green", "tab:red", "tab:orange", "tab:brown")
+    for (name, value), colour in zip(references.items(), colours * 3, strict=False):
+        ax.axhline(value, color=colour, linestyle="--", linewidth=1.2, label=f"{name} (held-out mean, {value:.0f} s)")
     ax.set_xlabel("environment steps (100 ms each)")
     ax.set_ylabel("episode score: survival time (s)")
     ax.set_title(title)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     ax.grid(alpha=0.3)
     return save(fig, path)
