@@ -5,6 +5,7 @@ setup.py fails here)."""
 
 from __future__ import annotations
 
+import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -22,9 +23,17 @@ def _modules() -> list[str]:
     return out
 
 
+#: Modules that need the .[rl] extra (Stable-Baselines3, PyTorch), which the README's test
+#: install leaves out: imported here where it is installed (.ci/run's third line runs this file).
+NEEDS_RL = ("scenarios.cycle.gym_extractor", "scenarios.cycle.gym_vector", "scenarios.procedures.rl_learned")
+
+
 def test_every_module_imports_from_outside_the_checkout(tmp_path):
+    has_rl = importlib.util.find_spec("stable_baselines3") is not None and importlib.util.find_spec("torch") is not None
+    modules = [m for m in _modules() if has_rl or m not in NEEDS_RL]
+    assert has_rl or len(modules) == len(_modules()) - len(NEEDS_RL)  # every name in NEEDS_RL is a module
     code = "import importlib, sys\nfor m in sys.argv[1:]:\n    importlib.import_module(m)\n"
-    run = subprocess.run([sys.executable, "-c", code, *_modules()], capture_output=True, text=True, cwd=tmp_path)
+    run = subprocess.run([sys.executable, "-c", code, *modules], capture_output=True, text=True, cwd=tmp_path)
     assert run.returncode == 0, run.stderr[-2000:]
 
 
