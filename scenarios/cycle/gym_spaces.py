@@ -47,6 +47,7 @@ import math
 import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -102,6 +103,12 @@ class ObservationLayout:
             time_left=time_left,
             flat=flatten,
         )
+
+    @cached_property
+    def _scales(self) -> dict[str, float]:
+        """What the flat observation divides each key by: its bound (the others are in [0, 1])."""
+        h, far = self.half_fov, self.far
+        return {"bearing": h, "width": 2.0 * h, "count": float(self.max_count), "sfl": far, "sfr": far, "ranges": far}
 
     def _bounds(self) -> dict[str, tuple[float, float, int]]:
         """Every vector key's (low, high, size), in the observation's order."""
@@ -164,12 +171,9 @@ class ObservationLayout:
         if self.time_left:
             values["time_left"] = [time_left]
         if self.flat:
-            h, far = self.half_fov, self.far
-            scale = {"bearing": h, "width": 2.0 * h, "count": float(self.max_count), "sfl": far, "sfr": far}
-            scale["ranges"] = far
             flat = []
             for key, row in values.items():
-                s = scale.get(key)
+                s = self._scales.get(key)
                 flat += row if s is None else [x / s for x in row]
             return np.array(flat, np.float32)
         obs = {key: np.array(row, np.float32) for key, row in values.items()}

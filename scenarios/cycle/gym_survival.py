@@ -188,7 +188,7 @@ class SurvivalEnv(gymnasium.Env):
             self._close_episode()
             raise
         self._done = False
-        return self._observation(), self._info(self._percept.time_s, 0.0, NONE, self._no_gpi)
+        return self._observation(), self._info(self._percept.time_s, 0.0, NONE, self._no_gpi.copy())
 
     def step(self, action):
         if self.trial is None or self._done:
@@ -226,7 +226,7 @@ class SurvivalEnv(gymnasium.Env):
         else:
             self._trail.append(body.pose[:2])
         decision = agent.last_decision
-        gpi = self._no_gpi if decision.gpi is None else np.array(decision.gpi, np.float64)
+        gpi = self._no_gpi.copy() if decision.gpi is None else np.array(decision.gpi, np.float64)
         info = self._info(percept.time_s, lived, int(outcome.effect), gpi)
         reward = lived if self._reward is None else float(self._reward(info))
         return self._observation(), reward, terminated, truncated, info
@@ -241,7 +241,7 @@ class SurvivalEnv(gymnasium.Env):
             "lived_s": lived,
             "effect": effect,  # NONE (-1) when nothing took effect
             "action": None if effect == NONE else self.channels[effect],
-            "gpi": gpi.copy(),  # -1 where no selector ran (a reset, the discrete mode)
+            "gpi": gpi,  # a fresh array; -1 where no selector ran (a reset, the discrete mode)
             "alive": m.alive,
             "seed": self.seed_used,
         }
