@@ -8,9 +8,12 @@ vector of environments in subprocesses gains over one (``--vector``).
 benchmark task SurvivalShort-v0 under a random channel per step (resets included, each episode
 a new world), for one environment stepped in this process, Stable-Baselines3's ``DummyVecEnv``
 of 2, its ``SubprocVecEnv`` of 2 (start method fork, and forkserver: SB3's default) and
-`scenarios.cycle.gym_vector.LocalFirstVecEnv` of 2 (one in this process, one in a subprocess), with
-the Dict observation and the flat one; the processes' start-up (imports, numba's cache) is timed
-apart. Target (issue 22): two environments, stepped in parallel on two cores, at least 1.5 x one.
+`scenarios.cycle.gym_vector.LocalFirstVecEnv` of 2 (one in this process, one in a subprocess,
+through a pipe and through shared memory), with the Dict observation and the flat one; the
+processes' start-up (imports, numba's cache) is timed apart. Ratios are taken within a round
+(`vector_main`). Last, the lock-step ceiling: what two environments stepped together could reach
+with free transport, since each vector step waits for the slower of the two. Target (issue 22):
+two environments, stepped in parallel on two cores, at least 1.5 x one.
 
 Trial: `scenarios.cycle.trial.build` then `Trial.run` (the loop of `run_trial`, CBG, model NA), its
 loop timed alone (building the world is outside). Environment (`scenarios.cycle.gym_env.SurvivalEnv`,
@@ -76,24 +79,30 @@ def time_env(scenario, seed: int, seconds: float, mode: str) -> float:
 SHORT = "AdaptiveMotivation/SurvivalShort-v0"
 
 
-def single_rate(kwargs: dict, steps: int) -> float:
-    """Steps per second of one environment, random channels, resets included."""
+def single_rate(kwargs: dict, steps: int) -> tuple[float, float]:
+    """(steps per second of one environment, random channels, resets included; the lock-step
+    ceiling of two such environments, from the spread of this run's step times: the mean of
+    two steps over the mean of the longer of two steps drawn at random from them)."""
     import gymnasium  # noqa: PLC0415 (the vector benchmark's own imports)
 
     env = gymnasium.make(SHORT, **kwargs)
     env.reset(seed=0)
     env.action_space.seed(0)
+    times = np.empty(steps)
     start = time.perf_counter()
-    for _ in range(steps):
+    for i in range(steps):
+        began = time.perf_counter()
         _, _, terminated, truncated, _ = env.step(env.action_space.sample())
         if terminated or truncated:
             env.reset()
+        times[i] = time.perf_counter() - began
     wall = time.perf_counter() - start
     env.close()
-    return steps / wall
+    pairs = np.random.default_rng(0).choice(times, (20000, 2))
+    return steps / wall, 2 * times.mean() / pairs.max(axis=1).mean()
 
 
-def vector_rate(kwargs: dict, steps: int, n: int, kind: str, start_method: str | None) -> tuple[float, float]:
+def vector_rate(kwargs: dict, steps: int, n: int, kind: str, **extra) -> tuple[float, float]:
     """(steps per second of all ``n`` environments together, start-up seconds) of a vector env."""
     from functools import partial  # noqa: PLC0415
 
@@ -105,7 +114,6 @@ def vector_rate(kwargs: dict, steps: int, n: int, kind: str, start_method: str |
 
     started = time.perf_counter()
     cls = {"subproc": SubprocVecEnv, "local-first": LocalFirstVecEnv, "dummy": DummyVecEnv}[kind]
-    extra = {"start_method": start_method} if kind != "dummy" else {}
     venv = make_vec_env(
         partial(make_task, SHORT), n_envs=n, seed=0, env_kwargs=kwargs, vec_env_cls=cls, vec_env_kwargs=extra
     )
@@ -121,27 +129,36 @@ def vector_rate(kwargs: dict, steps: int, n: int, kind: str, start_method: str |
 
 
 def vector_main(steps: int, repeat: int) -> None:
+    """Each round runs every case once, one environment first; a case's ratio is taken against
+    the one environment of its own round (the machine's speed drifts between rounds), and the
+    median over rounds is printed."""
     cases = {}
     for obs, kwargs in (("dict", {}), ("flat", {"flatten": True})):
-        cases[f"1 env, {obs}"] = lambda kwargs=kwargs: (single_rate(kwargs, steps), 0.0)
-        cases[f"Dummy x2, {obs}"] = lambda kwargs=kwargs: vector_rate(kwargs, steps, 2, "dummy", None)
+        cases[f"1 env, {obs}"] = lambda kwargs=kwargs: single_rate(kwargs, steps)
+        cases[f"Dummy x2, {obs}"] = lambda kwargs=kwargs: vector_rate(kwargs, steps, 2, "dummy")
         for method in ("fork", "forkserver"):
             cases[f"Subproc x2 {method}, {obs}"] = lambda kwargs=kwargs, m=method: vector_rate(
-                kwargs, steps, 2, "subproc", m
+                kwargs, steps, 2, "subproc", start_method=m
             )
-        cases[f"LocalFirst x2, {obs}"] = lambda kwargs=kwargs: vector_rate(
-            kwargs, steps, 2, "local-first", "forkserver"
-        )
+        for transport in ("pipe", "shared"):
+            cases[f"LocalFirst x2 {transport}, {obs}"] = lambda kwargs=kwargs, t=transport: vector_rate(
+                kwargs, steps, 2, "local-first", start_method="forkserver", transport=t
+            )
     results = {name: [] for name in cases}
     for _ in range(repeat):
         for name, run in cases.items():
             results[name].append(run())
-    print(f"SurvivalShort-v0, random channels, {steps} steps per case, median of {repeat}")
-    print(f"{'case':<30}{'steps/s':>10}{'x 1 env':>9}{'start-up (s)':>14}")
+    print(f"SurvivalShort-v0, random channels, {steps} steps per case, median of {repeat} rounds")
+    print(f"{'case':<32}{'steps/s':>10}{'x 1 env':>9}{'start-up (s)':>14}")
     for name, runs in results.items():
+        base = results[f"1 env, {name.split(', ')[1]}"]
         rate = statistics.median(r[0] for r in runs)
-        base = statistics.median(r[0] for r in results[f"1 env, {name.split(', ')[1]}"])
-        print(f"{name:<30}{rate:>10.0f}{rate / base:>9.2f}{statistics.median(r[1] for r in runs):>14.2f}")
+        ratio = statistics.median(r[0] / b[0] for r, b in zip(runs, base))
+        extra = "" if name.startswith("1 env") else f"{statistics.median(r[1] for r in runs):>14.2f}"
+        print(f"{name:<32}{rate:>10.0f}{ratio:>9.2f}{extra}")
+    for obs in ("dict", "flat"):
+        ceiling = statistics.median(r[1] for r in results[f"1 env, {obs}"])
+        print(f"lock-step ceiling of 2, {obs}: {ceiling:.2f} x (from the spread of one env's step times, no transport)")
 
 
 def main(argv=None) -> None:

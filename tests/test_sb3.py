@@ -15,7 +15,7 @@ sb3 = pytest.importorskip("stable_baselines3", reason="needs the .[rl] extra: pi
 from stable_baselines3 import DQN, PPO  # noqa: E402
 from stable_baselines3.common.env_checker import check_env  # noqa: E402
 from stable_baselines3.common.env_util import make_vec_env  # noqa: E402
-from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize  # noqa: E402
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize  # noqa: E402
 
 from scenarios import rl  # noqa: E402
 from scenarios.cli import run  # noqa: E402
@@ -72,16 +72,19 @@ def test_train_then_evaluate_from_the_command_line(tmp_path, capsys):
     assert "| SurvivalShort-v0 | ppo (256 steps, seed 0) | 2 (0-1) |" in capsys.readouterr().out
 
 
+@pytest.mark.parametrize("transport", ["shared", "pipe"])
 @pytest.mark.parametrize("observation", [{"flatten": True}, {}], ids=["flat", "dict"])
-def test_local_first_gives_the_same_trajectories_as_a_dummy_vector(observation):
-    """Environment 0 in this process, 1 in a subprocess: seeded, the same observations, rewards,
-    dones and terminal observations as DummyVecEnv (and float32 rewards as it has)."""
+def test_local_first_gives_the_same_trajectories_as_a_dummy_vector(observation, transport):
+    """Environment 0 in this process, 1 in a subprocess (through shared memory or a pipe): seeded,
+    the same observations, rewards, dones and terminal observations as DummyVecEnv (and float32
+    rewards as it has)."""
     import numpy as np
 
     from scenarios.cycle.gym_vector import LocalFirstVecEnv
 
     def roll(cls):
-        venv = make_vec_env(IMPORTED, n_envs=2, seed=3, env_kwargs=observation, vec_env_cls=cls)
+        kwargs = {"transport": transport} if cls is LocalFirstVecEnv else {}
+        venv = make_vec_env(IMPORTED, n_envs=2, seed=3, env_kwargs=observation, vec_env_cls=cls, vec_env_kwargs=kwargs)
         rng = np.random.default_rng(0)
         out = [venv.reset()]
         for _ in range(1000):  # random channels: episodes end (E < 0.7: 100 s at most unreloaded) and auto-reset
@@ -105,15 +108,43 @@ def test_local_first_gives_the_same_trajectories_as_a_dummy_vector(observation):
     assert any(d for _, _, dones, _ in dummy[1:] for d in dones)  # an episode did end
 
 
-def test_local_first_reaches_each_environment_by_index():
+@pytest.mark.parametrize("transport", ["shared", "pipe"])
+def test_local_first_reaches_each_environment_by_index(transport):
     from scenarios.cycle.gym_vector import LocalFirstVecEnv
 
-    venv = LocalFirstVecEnv([lambda: gymnasium.make(IMPORTED, flatten=True)] * 3)
+    venv = LocalFirstVecEnv([lambda: gymnasium.make(IMPORTED, flatten=True)] * 3, transport=transport)
+    assert venv.transport == transport
     venv.set_attr("marker", "x", indices=[0, 2])
     assert venv.get_attr("marker", indices=[0, 2]) == ["x", "x"]
     assert venv.env_method("get_wrapper_attr", "max_steps") == [3000, 3000, 3000]
     assert venv.env_is_wrapped(gymnasium.wrappers.TimeLimit) == [True, True, True]
     venv.close()
+
+
+def test_the_transport_follows_the_cores_and_a_wrong_one_is_refused(monkeypatch):
+    """Shared memory where every process has a core to spin on (the learner and the workers),
+    pipes where they would take turns; a RenderCollector-sized message (an rgb_array frame)
+    crosses the shared channel whole through its side pipe."""
+    import numpy as np
+
+    from scenarios.cycle import gym_vector
+
+    make = [lambda: gymnasium.make(IMPORTED, flatten=True, render_mode="rgb_array")] * 2
+    monkeypatch.setattr(gym_vector, "cores", lambda: 1)
+    turns = gym_vector.LocalFirstVecEnv(make)
+    assert turns.transport == "pipe" and isinstance(turns.remote, SubprocVecEnv)
+    turns.close()
+    monkeypatch.setattr(gym_vector, "cores", lambda: 2)
+    venv = gym_vector.LocalFirstVecEnv(make)
+    assert venv.transport == ("shared" if gym_vector.spin_safe() else "pipe")
+    assert isinstance(venv.remote, gym_vector.SharedMemoryVecEnv) == gym_vector.spin_safe()
+    venv.reset()
+    local, remote = venv.env_method("render")
+    assert remote.nbytes > 1 << 20  # more than the 1 MiB mailbox: it came through the side pipe
+    assert remote.shape == local.shape and remote.dtype == local.dtype == np.uint8
+    venv.close()
+    with pytest.raises(ValueError, match="transport: 'udp' is not one of auto, shared, pipe"):
+        gym_vector.LocalFirstVecEnv(make, transport="udp")
 
 
 def test_the_command_lines_choices_are_the_learners():

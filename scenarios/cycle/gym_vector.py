@@ -2,13 +2,13 @@
 in the learner's own process while the others step in subprocesses: `LocalFirstVecEnv`.
 
 Why: SB3's ``SubprocVecEnv`` sends every step to a subprocess and waits for the answer. On this
-2-core machine a message there and back costs about 0.09 ms and a lock-step of two subprocesses
-about 0.4 ms beside a step of about 0.75 ms, so two subprocess environments ran at 0.9 x one
-environment's steps per second (``python benchmarks/bench_gym.py --vector``): the learner's
-process sleeps while they work, and waking each sleeping process costs more than the step's
-transport. Here the learner sends the others their actions, steps its own environment
-meanwhile, and then collects answers that are usually waiting: one process fewer to wake per
-step, and the learner's core is not idle.
+2-core machine (a nested virtual machine) a message there and back through a pipe costs about
+0.09 ms, but a lock-step of two subprocesses adds 0.3-0.4 ms to a step of about 0.6 ms, so two
+subprocess environments ran at 0.75-0.9 x one environment's steps per second (``python
+benchmarks/bench_gym.py --vector``): the learner's process sleeps while they work, and waking a
+sleeping process costs more than the step's transport. Here the learner sends the others their
+actions, steps its own environment meanwhile, and then collects answers that are usually
+waiting: one process fewer to wake per step, and the learner's core is not idle.
 
     from scenarios.cycle.gym_vector import LocalFirstVecEnv
     venv = LocalFirstVecEnv([lambda: gymnasium.make("AdaptiveMotivation/SurvivalShort-v0")] * 2)
@@ -19,10 +19,31 @@ as ``DummyVecEnv`` steps one (auto-reset, ``terminal_observation``, ``TimeLimit.
 seeds and options used once), without its deep copy of every step's info (0.13 ms of the
 learner's time per step here), so a seeded vector gives the same trajectories as a
 ``DummyVecEnv`` of the same environments (tests/test_sb3.py).
+
+``transport``: how the subprocesses are reached.
+
+- ``"shared"``: `SharedMemoryVecEnv`, SB3's workers over `scenarios.cycle.spin_channel`
+  (shared memory, read by spinning: no system call and no sleeping process per step). It wants a
+  core for every process that waits (the learner and each worker) and x86-64's store order.
+- ``"pipe"``: SB3's ``SubprocVecEnv`` as it is.
+- ``"auto"`` (the default): shared where the machine is x86-64 and the environments are no more
+  than the cores this process may use (`cores`), pipes elsewhere (more environments than cores:
+  spinning processes would take turns on a core, 0.2 x measured).
+
+Measured in one run of the benchmark (4000 steps, median of 3 rounds, ratios within a round),
+two environments against one: LocalFirst through shared memory 1.21 x (Dict observation) and
+1.33 x (flat), through pipes 0.79 x and 1.03 x, SB3's SubprocVecEnv 0.75-0.89 x. What stops
+short of 1.5 x is the lock-step itself: each vector step waits for the slower of two steps
+whose times spread from 0.4 to 0.9 ms (the camera is rendered only when a resource may be in
+view), which caps two lock-stepped environments at 1.68-1.69 x before any transport (the
+benchmark's last lines), and two busy cores slow each other's steps (two independent
+processes: 1.8-1.9 x).
 """
 
 from __future__ import annotations
 
+import multiprocessing as mp
+import os
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -30,7 +51,47 @@ import gymnasium
 import numpy as np
 from stable_baselines3.common.env_util import is_wrapped
 from stable_baselines3.common.vec_env import SubprocVecEnv
-from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
+from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper, VecEnv, VecEnvIndices
+from stable_baselines3.common.vec_env.subproc_vec_env import _worker
+
+from .spin_channel import channel_pair, spin_safe
+
+TRANSPORTS = ("auto", "shared", "pipe")
+
+
+def cores() -> int:
+    """The cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+class SharedMemoryVecEnv(SubprocVecEnv):
+    """SB3's ``SubprocVecEnv``, its workers and every method as they are, with the pipes replaced
+    by `scenarios.cycle.spin_channel` channels: no system call per step, and the learner spins
+    instead of sleeping while it waits. Meant for no more environments than cores (each waiting
+    end holds its core while it spins) on x86-64 (`spin_safe`); ``LocalFirstVecEnv`` chooses it
+    only there."""
+
+    def __init__(self, env_fns: list[Callable[[], gymnasium.Env]], start_method: str | None = None):
+        if not spin_safe():
+            raise ValueError("SharedMemoryVecEnv needs an x86-64 machine; use SubprocVecEnv here")
+        self.waiting = False
+        self.closed = False
+        if start_method is None:
+            start_method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
+        ctx = mp.get_context(start_method)
+        self.remotes, self.work_remotes = zip(*[channel_pair(ctx) for _ in env_fns], strict=True)
+        self.processes = []
+        for work_remote, remote, env_fn in zip(self.work_remotes, self.remotes, env_fns, strict=True):
+            process = ctx.Process(target=_worker, args=(work_remote, remote, CloudpickleWrapper(env_fn)), daemon=True)
+            process.start()
+            remote.peer = process
+            self.processes.append(process)
+        self.remotes[0].send(("get_spaces", None))
+        observation_space, action_space = self.remotes[0].recv()
+        VecEnv.__init__(self, len(env_fns), observation_space, action_space)
 
 
 def _stack(local, remote, space: gymnasium.Space):
@@ -49,9 +110,20 @@ def _stack(local, remote, space: gymnasium.Space):
 class LocalFirstVecEnv(VecEnv):
     """Environment 0 in this process, the rest in subprocesses (module docstring)."""
 
-    def __init__(self, env_fns: Sequence[Callable[[], gymnasium.Env]], start_method: str | None = None):
+    def __init__(
+        self,
+        env_fns: Sequence[Callable[[], gymnasium.Env]],
+        start_method: str | None = None,
+        transport: str = "auto",
+    ):
+        if transport not in TRANSPORTS:
+            raise ValueError(f"transport: {transport!r} is not one of {', '.join(TRANSPORTS)}")
+        if transport == "auto":
+            transport = "shared" if spin_safe() and len(env_fns) <= cores() else "pipe"
+        self.transport = transport
         self.env = env_fns[0]()
-        self.remote = SubprocVecEnv(list(env_fns[1:]), start_method) if len(env_fns) > 1 else None
+        remote_cls = SharedMemoryVecEnv if transport == "shared" else SubprocVecEnv
+        self.remote = remote_cls(list(env_fns[1:]), start_method) if len(env_fns) > 1 else None
         super().__init__(len(env_fns), self.env.observation_space, self.env.action_space)
         self._action = None
 
