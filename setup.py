@@ -52,6 +52,7 @@ setup(
     extras_require={
         "test": [
             "pytest>=7.4",
+            "pytest-xdist>=3.5",
             "hypothesis>=6.80",
             "dask[distributed]>=2024.1",
             "SALib>=1.4",

@@ -41,6 +41,6 @@ def test_the_readme_is_a_short_front_page_whose_links_exist():
     assert local and [link for link in local if not (ROOT / link).exists()] == []
     for command in (
         "pip install -c constraints.txt . && python -m scenarios.choice_test",
-        'pip install -c constraints.txt ".[test]" && python -m pytest -q tests',
+        'pip install -c constraints.txt ".[test]" && python -m pytest -q -n 2 --dist loadfile tests',
     ):
         assert command in text
