@@ -28,6 +28,7 @@ from .cli import ArgumentParser, UsageError, run
 from .cycle.gym_benchmarks import BENCHMARKS
 from .cycle.gym_policies import REFERENCE_POLICIES
 from .options import add_out, add_seed, add_seed_list, add_workers, integer
+from .procedures.rl_choices import ALGORITHMS, VECTORS
 from .procedures.rl_episodes import EPISODES, Episode, play_all
 from .store.files import write_text
 from .store.result_files import read_log
@@ -38,9 +39,6 @@ except ImportError as err:  # pragma: no cover - depends on the installation
     rl_learned, MISSING = None, f"training and evaluating need Stable-Baselines3: pip install '.[rl]' ({err})"
 else:
     MISSING = None
-
-#: What train offers, known without the extra (its --help and errors say them)
-ALGORITHMS, VECTORS = ("ppo", "dqn"), ("local-first", "subproc", "dummy")
 
 
 def task_id(text: str) -> str:

@@ -148,6 +148,9 @@ def test_the_transport_follows_the_cores_and_a_wrong_one_is_refused(monkeypatch)
 
 
 def test_the_command_lines_choices_are_the_learners():
+    from scenarios.cycle.gym_vector import LocalFirstVecEnv
     from scenarios.procedures import rl_learned
 
-    assert rl.ALGORITHMS == rl_learned.ALGORITHMS and rl.VECTORS == rl_learned.VECTORS and rl.MISSING is None
+    assert rl.MISSING is None and list(rl_learned.VECTOR_CLASSES) == list(rl.VECTORS)
+    assert [rl_learned.algorithm_class(name).__name__ for name in rl.ALGORITHMS] == ["PPO", "DQN"]
+    assert rl_learned.VECTOR_CLASSES["local-first"] is LocalFirstVecEnv

@@ -34,12 +34,10 @@ from ..core.version import __version__
 from ..cycle import gym_env  # noqa: F401 (registers the benchmark ids)
 from ..cycle.gym_vector import LocalFirstVecEnv
 from ..store.files import write_text
+from .rl_choices import ALGORITHMS, HYPERPARAMETERS, LEARNED_ENV, VECTORS  # noqa: F401 (re-exported)
 from .rl_episodes import Episode, play
 
-ALGORITHMS = ("ppo", "dqn")  # Stable-Baselines3's PPO and DQN
-LEARNED_ENV = {"action_mode": "discrete", "flatten": True, "time_left": True}
-HYPERPARAMETERS = {"ppo": {"gamma": 0.999}, "dqn": {"gamma": 0.999}}
-VECTORS = ("local-first", "subproc", "dummy")  # LocalFirstVecEnv, SB3's SubprocVecEnv and DummyVecEnv
+VECTOR_CLASSES = dict(zip(VECTORS, (LocalFirstVecEnv, SubprocVecEnv, DummyVecEnv), strict=True))
 
 
 def algorithm_class(name: str):
@@ -83,7 +81,7 @@ def train(
         n_envs=n_envs,
         seed=seed,
         env_kwargs=dict(LEARNED_ENV),
-        vec_env_cls={"local-first": LocalFirstVecEnv, "subproc": SubprocVecEnv, "dummy": DummyVecEnv}[vector],
+        vec_env_cls=VECTOR_CLASSES[vector],
         monitor_dir=str(out / MONITOR),
     )
     started = time.perf_counter()
