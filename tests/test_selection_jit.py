@@ -75,7 +75,9 @@ def test_a_100_step_cycle_of_8_channels_costs_at_most_50_microseconds(model):
     bg = model(8)
     s = np.random.default_rng(0).uniform(0, 1, 8)
     bg.step(s, 100)
-    best = min(timeit.repeat(lambda: bg.step(s, 100), number=500, repeat=7)) / 500
+    # the best of 25 short runs over about half a second: a neighbour's burst on a shared
+    # machine (or the other xdist worker) slows some runs, not the best one
+    best = min(timeit.repeat(lambda: bg.step(s, 100), number=200, repeat=25)) / 200
     assert best <= 50e-6, f"{model.__name__}: {best * 1e6:.1f} µs per cycle"
 
 
