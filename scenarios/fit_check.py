@@ -1,7 +1,7 @@
 """What a fit's answer is worth (issue 20): validation, knife edges, and the ten best settings' A columns.
 
     python -m scenarios.fit_check results/fit/PLAN.yaml --out results/fit \\
-        [--stage validate|robustness|ten-best|all] [--workers N]
+        [--stage validate|robustness|ten-best|reach|figures|all|preset] [--workers N]
 
 Run after ``python -m scenarios.fit`` (from its study in ``OUT/fit.sqlite3``), by the rules its
 PLAN.md fixed before the fit:
@@ -21,6 +21,9 @@ PLAN.md fixed before the fit:
 - ``reach``: per target, the closest any evaluation came (the smallest |z|), which one, and what
   that evaluation gave up on the other targets; a target no evaluation brings within |z| <= 2
   is named unreached -> ``OUT/reach.md`` (from the study alone: nothing runs).
+- ``preset`` (only when named, after ``validate``): the best setting as the shipped preset
+  ``selection/presets/coninx2011-fit.yaml`` (``--preset``), its header naming the study, the
+  evaluation, the validation's verdict and this command: `scenarios.procedures.fit_checks.write_preset`.
 - ``figures``: the fit's trajectory (``OUT/fit-trajectory.png``, from ``fit.csv``) and the targets
   against the validated values with 95 % intervals (``OUT/fit-targets.png``, from
   ``validation.json``): `scenarios.analysis.fit_figures`.
@@ -41,18 +44,20 @@ from pathlib import Path
 from .analysis import fit_figures, scorecard
 from .cli import ArgumentParser, UsageError, run
 from .options import SeedList, add_out, add_workers
-from .procedures.fit_checks import validate
+from .procedures.fit_checks import validate, write_preset
 from .procedures.fit_dependence import reach, robustness, ten_best
 from .procedures.fit_plan import PlanError, read_plan
 
-STAGES = ("validate", "robustness", "ten-best", "reach", "figures")
+STAGES = ("validate", "robustness", "ten-best", "reach", "figures")  # "all"; "preset" only when named
+PRESET = Path(__file__).resolve().parents[1] / "selection" / "presets" / "coninx2011-fit.yaml"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.fit_check", description=__doc__.splitlines()[0])
     parser.add_argument("plan", help="the fit's plan (YAML)")
     add_out(parser, "the fit's output folder (python -m scenarios.fit --out)", required=True)
-    parser.add_argument("--stage", choices=(*STAGES, "all"), default="all", help="which check (default: all)")
+    parser.add_argument("--stage", choices=(*STAGES, "all", "preset"), default="all", help="which check (default: all)")
+    parser.add_argument("--preset", default=str(PRESET), help="where --stage preset writes (default: the shipped one)")
     parser.add_argument(
         "--validation-seeds",
         nargs="+",
@@ -116,6 +121,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             fit_figures.trajectory(out / "fit.csv", out / "fit-trajectory.png", plan.startup),
             fit_figures.targets(out / "validation.json", out / "fit-targets.png", plan.paper_n),
         ]
+    if args.stage == "preset":
+        written += write_preset(plan, out, Path(args.preset), command)
     for path in written:
         print(path)
     return 0

@@ -4,17 +4,20 @@ tolerance, and a tiny fit checked end to end through every stage (issue 20)."""
 import json
 import subprocess
 import sys
+from dataclasses import replace
 
 import pytest
+import yaml
 
 pytest.importorskip("optuna")
 
 from robot.scenario_files import load_scenario  # noqa: E402
 from scenarios import LAYOUTS  # noqa: E402
 from scenarios.analysis.intervals import mean_half_width, wilson  # noqa: E402
+from scenarios.core.errors import InputError  # noqa: E402
 from scenarios.cycle.settings import resolve  # noqa: E402
 from scenarios.fit_check import main  # noqa: E402
-from scenarios.procedures.fit_checks import judge, survivor_interval  # noqa: E402
+from scenarios.procedures.fit_checks import completed, judge, study_of, survivor_interval, write_preset  # noqa: E402
 from scenarios.procedures.fit_dependence import moves  # noqa: E402
 from scenarios.procedures.fit_plan import evaluation_files, parameter_set, read_plan  # noqa: E402
 from scenarios.procedures.fitting import fit  # noqa: E402
@@ -164,6 +167,23 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
         and "Unreached by every evaluation" in reach
     )
     assert (out / "fit-trajectory.png").stat().st_size > 1000 and (out / "fit-targets.png").stat().st_size > 1000
+
+    # the preset: the best setting as written, under a header that says where it comes from
+    preset = tmp_path / "presets" / "fitted.yaml"
+    assert main([plan.source, "--out", str(out), "--stage", "preset", "--preset", str(preset)]) == 0
+    best = completed(study_of(plan, out))[0]
+    text = preset.read_text()
+    assert yaml.safe_load(text) == parameter_set(plan, best.params)
+    header = [line for line in text.splitlines() if line.startswith("#")]
+    assert f"evaluation {best.number}, loss {best.value:.2f}" in " ".join(header)
+    assert "seeds 3100..3102" in " ".join(header) and "--stage preset" in header[-1]
+    # refused: before the budget is spent, and with the validation of another evaluation
+    with pytest.raises(InputError, match="1 of the plan's 4 evaluations|3 of the plan's 4 evaluations"):
+        write_preset(replace(plan, evaluations=4), out, preset, ["x"])
+    validation["evaluation"] = best.number + 1
+    (out / "validation.json").write_text(json.dumps(validation))
+    with pytest.raises(InputError, match=f"but the best is evaluation {best.number}; run --stage validate again"):
+        write_preset(plan, out, preset, ["x"])
 
 
 @pytest.mark.parametrize(

@@ -21,6 +21,7 @@ from scipy.stats import binom
 
 from ..analysis.intervals import Z95, wilson
 from ..analysis.scorecard import seed_set
+from ..analysis.table1 import seed_text
 from ..core.errors import InputError
 from ..store.files import write_text
 from ..store.fingerprint import digest
@@ -219,3 +220,45 @@ def validate(plan: FitPlan, out: Path, seeds: Sequence[int], workers: int | None
         write_text(out / "validation.md", "\n".join(md)),
         write_text(out / "validation.json", json.dumps(data, indent=1, sort_keys=True) + "\n"),
     ]
+
+
+def write_preset(plan: FitPlan, out: Path, path: Path, command: Sequence[str]) -> list[Path]:
+    """The fit's answer as the shipped preset ``path`` (PLAN.md: ``coninx2011-fit``, whatever the
+    verdict): the study's best setting, as `parameter_set_text`, under a header naming the
+    study, the evaluation, its loss, the validation's verdict and the command that wrote it, so
+    that the file is made by the committed code, not by hand. InputError before the plan's
+    budget is spent, or without ``OUT/validation.json`` of this same evaluation."""
+    done = completed(study_of(plan, out))
+    if len(done) < plan.evaluations:
+        raise InputError(
+            f"{Path(out) / 'fit.sqlite3'}: {len(done)} of the plan's {plan.evaluations} evaluations are "
+            "complete; the preset is the answer of the whole fit"
+        )
+    best = done[0]
+    checked = Path(out) / "validation.json"
+    if not checked.is_file():
+        raise InputError(f"{checked}: missing; --stage validate checks the best setting first")
+    validation = json.loads(checked.read_text())
+    if validation.get("evaluation") != best.number:
+        raise InputError(
+            f"{checked}: validates evaluation {validation.get('evaluation')}, but the best is "
+            f"evaluation {best.number}; run --stage validate again"
+        )
+    seeds = validation["seeds"]
+    missed = sorted(  # the blocking targets (C_Ep is reported, not blocking: `judge`)
+        {f"{r['condition']} {r['target']}" for r in validation["rows"] if not r["passed"] and r["target"] != "C_Ep"}
+    )
+    verdict = (
+        "every target within the plan's bounds: the fitted setting is to become the default"
+        if validation["default"]
+        else f"misses {', '.join(missed)}: the defaults stay, and this preset is the fitted robot"
+    )
+    header = (
+        f"The robot fitted to the paper's non-adaptive column (issue 20, {plan.source}).\n"
+        f"The best of the {len(done)} evaluations of the fit {plan.study_name}: evaluation "
+        f"{best.number}, loss {best.value:.2f}, on exploration seeds {seed_text(plan.seeds)}.\n"
+        f"Validated as model NA on seeds {seed_text(seeds)} ({Path(out) / 'validation.md'}): {verdict}.\n"
+        f"Written by python -m {' '.join(command)}; not edited by hand (tests/test_fit_preset.py)."
+    )
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    return [write_text(Path(path), parameter_set_text(plan, best.params, header))]
