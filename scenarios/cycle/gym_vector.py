@@ -28,7 +28,8 @@ learner's time per step here), so a seeded vector gives the same trajectories as
 - ``"pipe"``: SB3's ``SubprocVecEnv`` as it is.
 - ``"auto"`` (the default): shared where the machine is x86-64 and the environments are no more
   than the cores this process may use (`cores`), pipes elsewhere (more environments than cores:
-  spinning processes would take turns on a core, 0.2 x measured).
+  spinning processes would take turns on a core, 0.2 x measured). A container's CPU quota is not
+  an affinity and is not seen: give ``transport="pipe"`` where the quota is below the cores.
 
 Measured in one run of the benchmark (4000 steps, median of 3 rounds, ratios within a round),
 two environments against one: LocalFirst through shared memory 1.21 x (Dict observation) and
@@ -70,9 +71,10 @@ def cores() -> int:
 class SharedMemoryVecEnv(SubprocVecEnv):
     """SB3's ``SubprocVecEnv``, its workers and every method as they are, with the pipes replaced
     by `scenarios.cycle.spin_channel` channels: no system call per step, and the learner spins
-    instead of sleeping while it waits. Meant for no more environments than cores (each waiting
-    end holds its core while it spins) on x86-64 (`spin_safe`); ``LocalFirstVecEnv`` chooses it
-    only there."""
+    instead of sleeping while it waits. Meant for fewer environments than cores, on x86-64
+    (`spin_safe`): the learner and every worker hold a core while they wait (alone, two of them
+    on this 2-core machine ran at 0.18 x one environment). ``LocalFirstVecEnv`` uses it for its
+    environments 1.., whose learner steps environment 0 instead of waiting."""
 
     def __init__(self, env_fns: list[Callable[[], gymnasium.Env]], start_method: str | None = None):
         if not spin_safe():

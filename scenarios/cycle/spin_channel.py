@@ -137,9 +137,9 @@ class SpinConnection:
 
 def channel_pair(ctx=None, capacity: int = 1 << 20, spin_s: float = 0.005):
     """(parent's end, worker's end) of a new channel, like ``ctx.Pipe()``. The parent's end spins
-    while it waits; the worker's end spins for ``spin_s`` and then naps. Set the parent's
-    ``peer`` to the worker process once it is started, and the worker's ``parent_pid`` before it
-    starts (`gym_vector` does both)."""
+    while it waits; the worker's end spins for ``spin_s`` and then naps. The worker's end knows
+    this process as its parent; set the parent's ``peer`` to the worker process once it is
+    started (`gym_vector.SharedMemoryVecEnv` does), so that a dead worker ends a wait."""
     ctx = ctx or mp.get_context()
     down, up = _Mailbox(ctx, capacity), _Mailbox(ctx, capacity)
     parent_pipe, worker_pipe = ctx.Pipe()
