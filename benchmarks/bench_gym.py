@@ -107,13 +107,11 @@ def vector_rate(kwargs: dict, steps: int, n: int, kind: str, **extra) -> tuple[f
     from functools import partial  # noqa: PLC0415
 
     from stable_baselines3.common.env_util import make_vec_env  # noqa: PLC0415
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv  # noqa: PLC0415
 
-    from scenarios.cycle.gym_vector import LocalFirstVecEnv  # noqa: PLC0415
-    from scenarios.procedures.rl_learned import make_task  # noqa: PLC0415
+    from scenarios.procedures.rl_learned import VECTOR_CLASSES, make_task  # noqa: PLC0415
 
     started = time.perf_counter()
-    cls = {"subproc": SubprocVecEnv, "local-first": LocalFirstVecEnv, "dummy": DummyVecEnv}[kind]
+    cls = VECTOR_CLASSES[kind]
     venv = make_vec_env(
         partial(make_task, SHORT), n_envs=n, seed=0, env_kwargs=kwargs, vec_env_cls=cls, vec_env_kwargs=extra
     )
