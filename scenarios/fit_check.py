@@ -1,7 +1,7 @@
 """What a fit's answer is worth (issue 20): validation, knife edges, and the ten best settings' A columns.
 
     python -m scenarios.fit_check results/fit/PLAN.yaml --out results/fit \\
-        [--stage validate|robustness|ten-best|reach|figures|all|preset] [--workers N]
+        [--stage validate|robustness|ten-best|reach|figures|all|preset|reported] [--workers N]
 
 Run after ``python -m scenarios.fit`` (from its study in ``OUT/fit.sqlite3``), by the rules its
 PLAN.md fixed before the fit:
@@ -24,6 +24,11 @@ PLAN.md fixed before the fit:
 - ``preset`` (only when named, after ``validate``): the best setting as the shipped preset
   ``selection/presets/coninx2011-fit.yaml`` (``--preset``), its header naming the study, the
   evaluation, the validation's verdict and this command: `scenarios.procedures.fit_checks.write_preset`.
+- ``reported`` (only when named, after the preset's Table 1 on seeds 0-49: ``python -m
+  scenarios.experiment --parameters coninx2011-fit ... --out results/table1-fit``): that NA
+  column judged by the same rule, C_Ep's bound included (the issue's test of the fit) ->
+  ``OUT/reported.md`` and ``.json``; ``--table`` names the folder. Only the trials of the preset
+  as it is now count, and the preset must be the study's best.
 - ``figures``: the fit's trajectory (``OUT/fit-trajectory.png``, from ``fit.csv``) and the targets
   against the validated values with 95 % intervals (``OUT/fit-targets.png``, from
   ``validation.json``): `scenarios.analysis.fit_figures`.
@@ -44,20 +49,32 @@ from pathlib import Path
 from .analysis import fit_figures, scorecard
 from .cli import ArgumentParser, UsageError, run
 from .options import SeedList, add_out, add_workers
-from .procedures.fit_checks import validate, write_preset
+from .procedures.fit_checks import reported, validate, write_preset
 from .procedures.fit_dependence import reach, robustness, ten_best
 from .procedures.fit_plan import PlanError, read_plan
 
 STAGES = ("validate", "robustness", "ten-best", "reach", "figures")  # "all"; "preset" only when named
 PRESET = Path(__file__).resolve().parents[1] / "selection" / "presets" / "coninx2011-fit.yaml"
+TABLE = Path("results") / "table1-fit"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.fit_check", description=__doc__.splitlines()[0])
     parser.add_argument("plan", help="the fit's plan (YAML)")
     add_out(parser, "the fit's output folder (python -m scenarios.fit --out)", required=True)
-    parser.add_argument("--stage", choices=(*STAGES, "all", "preset"), default="all", help="which check (default: all)")
-    parser.add_argument("--preset", default=str(PRESET), help="where --stage preset writes (default: the shipped one)")
+    parser.add_argument(
+        "--stage", choices=(*STAGES, "all", "preset", "reported"), default="all", help="which check (default: all)"
+    )
+    parser.add_argument(
+        "--preset",
+        default=str(PRESET),
+        help="where --stage preset writes, and reported reads (default: the shipped one)",
+    )
+    parser.add_argument(
+        "--table",
+        default=str(TABLE),
+        help=f"the preset's Table 1 on seeds 0-49, for --stage reported (default {TABLE})",
+    )
     parser.add_argument(
         "--validation-seeds",
         nargs="+",
@@ -123,6 +140,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         ]
     if args.stage == "preset":
         written += write_preset(plan, out, Path(args.preset), command)
+    if args.stage == "reported":
+        preset = Path(args.preset)
+        name = preset.stem if preset.resolve() == PRESET else str(preset)  # as --parameters takes it
+        written += reported(plan, out, Path(args.table), name, preset, command)
     for path in written:
         print(path)
     return 0

@@ -17,7 +17,15 @@ from scenarios.analysis.intervals import mean_half_width, wilson  # noqa: E402
 from scenarios.core.errors import InputError  # noqa: E402
 from scenarios.cycle.settings import resolve  # noqa: E402
 from scenarios.fit_check import main  # noqa: E402
-from scenarios.procedures.fit_checks import completed, judge, study_of, survivor_interval, write_preset  # noqa: E402
+from scenarios.procedures.fit_checks import (  # noqa: E402
+    completed,
+    judge,
+    reported,
+    study_of,
+    survivor_interval,
+    sweep,
+    write_preset,
+)
 from scenarios.procedures.fit_dependence import moves  # noqa: E402
 from scenarios.procedures.fit_plan import evaluation_files, parameter_set, read_plan  # noqa: E402
 from scenarios.procedures.fitting import fit  # noqa: E402
@@ -177,6 +185,23 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
     header = [line for line in text.splitlines() if line.startswith("#")]
     assert f"evaluation {best.number}, loss {best.value:.2f}" in " ".join(header)
     assert "seeds 3100..3102" in " ".join(header) and "--stage preset" in header[-1]
+    # the test on "reported" seeds (two here): the preset's NA trials, all of them, and A's are not judged
+    table = tmp_path / "table1-fit"
+    with pytest.raises(InputError, match="0 of the preset's 4 NA trials on seeds 0, 1; python -m scenarios.experiment"):
+        reported(plan, out, table, str(preset), preset, ["x"], seeds=[0, 1])
+    sweep(table, plan.conditions, [0, 1], plan.duration_s, str(preset), ("NA", "A"), 1, ["x"])
+    reported(plan, out, table, str(preset), preset, ["x"], seeds=[0, 1])
+    got = json.loads((out / "reported.json").read_text())
+    assert got["seeds"] == [0, 1] and all(c["n"] == 2 for c in got["columns"].values())
+    assert got["within"] is False and got["evaluation"] == best.number  # 4-s trials are nowhere near 926 s
+    assert {r["target"] for r in got["rows"]} == {"survivors", "T", "C_Ep", "sleep"}
+    md = (out / "reported.md").read_text()
+    assert "| 1E1Ep | T |" in md and "Not within the paper's sampling error on every target: misses" in md
+    other = tmp_path / "other.yaml"
+    other.write_text(yaml.safe_dump({**parameter_set(plan, best.params), "saliences": {"weights": {"Sleep": 0.99}}}))
+    with pytest.raises(InputError, match=f"not the study's best setting \\(evaluation {best.number}\\)"):
+        reported(plan, out, table, str(other), other, ["x"], seeds=[0, 1])
+
     # refused: before the budget is spent, and with the validation of another evaluation
     with pytest.raises(InputError, match="1 of the plan's 4 evaluations|3 of the plan's 4 evaluations"):
         write_preset(replace(plan, evaluations=4), out, preset, ["x"])

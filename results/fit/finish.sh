@@ -26,6 +26,8 @@ step python -m scenarios.fit_check "$PLAN" --out "$OUT" --stage preset
 # the test: Table 1 on the reported seeds 0-49, NA and A, with the choice maps
 step python -m scenarios.experiment --parameters coninx2011-fit --conditions 1E1Ep 4E1Ep 1E4Ep \
     --environments 50 --out results/table1-fit --choice --workers "$WORKERS" --quiet
+# its NA column judged by the plan's rule on those seeds (C_Ep's bound too: the issue's test)
+step python -m scenarios.fit_check "$PLAN" --out "$OUT" --stage reported --table results/table1-fit
 # how much the answer depends on the fit: knife edges, the ten best settings' A columns, figures
 step python -m scenarios.fit_check "$PLAN" --out "$OUT" --stage robustness --workers "$WORKERS"
 step python -m scenarios.fit_check "$PLAN" --out "$OUT" --stage ten-best --workers "$WORKERS"
