@@ -113,7 +113,9 @@ def fit(plan: FitPlan, out: Path, workers: int | None = None, progress: bool = T
         study.tell(trial, result["loss"])
         done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
         best = min(done, key=lambda t: t.value)
-        bar.set_postfix_str(f"last {result['loss']:.1f}, best {best.value:.1f} (evaluation {best.number})", refresh=False)
+        bar.set_postfix_str(
+            f"last {result['loss']:.1f}, best {best.value:.1f} (evaluation {best.number})", refresh=False
+        )
         bar.update(1)
     bar.close()
     write_summary(plan, out, study)
