@@ -23,7 +23,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .analysis.rl_report import learning_curve, plot_learning, summarise, table_markdown
+from .analysis.rl_report import across_seeds, learning_curve, plot_learning, seeds_markdown, summarise, table_markdown
 from .cli import ArgumentParser, UsageError, run
 from .cycle.gym_benchmarks import BENCHMARKS
 from .cycle.gym_policies import REFERENCE_POLICIES
@@ -121,15 +121,18 @@ def report(references: Sequence[Path], learned: Sequence[Path], out: Path) -> No
     records = [r for folder in references for r in read_log(folder / EPISODES)]
     if not records:
         raise UsageError(f"{references[0] / EPISODES}: no episode recorded; run python -m scenarios.rl reference first")
-    for folder in learned:
-        records += read_log(folder / EPISODES)
+    manifests = [json.loads((folder / "manifest.json").read_text()) for folder in learned]  # without SB3 too
+    runs = []
+    for folder, manifest in zip(learned, manifests, strict=True):
+        mine = read_log(folder / EPISODES)
+        records += mine
+        runs += [(manifest, row) for row in summarise(mine)]
     rows = sorted(summarise(records), key=lambda row: row["task"])  # stable: a task's policies as they came
     out.mkdir(parents=True, exist_ok=True)
-    write_text(out / "benchmark.md", table_markdown(rows))
+    write_text(out / "benchmark.md", table_markdown(rows) + seeds_markdown(across_seeds(runs)))
     for task in dict.fromkeys(r["task"] for r in rows):
         curves = {}
-        for folder in learned:
-            manifest = json.loads((folder / "manifest.json").read_text())
+        for folder, manifest in zip(learned, manifests, strict=True):
             if manifest["task"] == task:
                 curves[f"{manifest['algorithm']} seed {manifest['seed']}"] = learning_curve(folder)
         if not curves:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from scenarios import rl
-from scenarios.analysis.rl_report import learning_curve, summarise, table_markdown
+from scenarios.analysis.rl_report import across_seeds, learning_curve, seeds_markdown, summarise, table_markdown
 from scenarios.cli import run
 from scenarios.cycle.gym_benchmarks import BENCHMARKS
 from scenarios.procedures.rl_episodes import EPISODES, Episode, play, play_all
@@ -69,6 +69,39 @@ def test_summarise_gives_the_mean_its_t_interval_and_the_survivors():
     assert row["mean_s"] == 225.0 and row["half_width_s"] == pytest.approx(half)
     assert row["survived"] == 2 and row["seeds"] == "0-3"
     assert "| SurvivalShort-v0 | p | 4 (0-3) | 225.0 ± 152.3 | 2/4 | 50.0 % |" in table_markdown([row])
+
+
+def test_across_seeds_averages_the_training_seeds_means():
+    def run(seed, scores, algorithm="ppo", steps=1000):
+        manifest = {"task": SHORT, "algorithm": algorithm, "steps": steps, "seed": seed, "env": {"flatten": True}}
+        records = [
+            {
+                "task": SHORT,
+                "policy": f"{algorithm} s{seed}",
+                "seed": s,
+                "score_s": x,
+                "survived": x == 300.0,
+                "sleep_share": 0.0,
+            }
+            for s, x in enumerate(scores)
+        ]
+        (row,) = summarise(records)
+        return manifest, row
+
+    runs = [run(0, [100.0, 200.0]), run(1, [300.0, 300.0]), run(2, [200.0, 100.0]), run(0, [50.0, 50.0], "dqn")]
+    (row,) = across_seeds(runs)  # dqn has one seed: no row
+    means = np.array([150.0, 300.0, 150.0])
+    assert row["policy"] == "ppo (1000 steps)" and row["training_seeds"] == [0, 1, 2]
+    assert row["mean_s"] == pytest.approx(200.0)
+    assert row["half_width_s"] == pytest.approx(4.302652729911275 * means.std(ddof=1) / np.sqrt(3))  # t(0.975, 2)
+    assert (row["lowest_s"], row["highest_s"], row["survived"], row["episodes"]) == (150.0, 300.0, 2, 6)
+    text = seeds_markdown([row])
+    assert (
+        "## Across training seeds" in text
+        and "| SurvivalShort-v0 | ppo (1000 steps) | 0, 1, 2 | 200.0 ± 215.1 | 150.0–300.0 | 2/6 |" in text
+    )
+    assert seeds_markdown([]) == "" and across_seeds(runs[:1] + runs[3:]) == []
+    assert across_seeds([run(0, [1.0]), run(1, [2.0], steps=2000)]) == []  # another budget is another policy
 
 
 def test_the_learning_curve_merges_the_monitor_logs_by_time(tmp_path):

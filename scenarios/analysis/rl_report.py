@@ -66,6 +66,61 @@ def table_markdown(rows: Sequence[Mapping]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def across_seeds(runs: Iterable[tuple[Mapping, Mapping]]) -> list[dict]:
+    """The learned policies' rows over training seeds: ``runs`` holds (a training's manifest,
+    its `summarise` row on the held-out episodes); the trainings of one task, algorithm, budget
+    and environment with two seeds or more give one row each: the seeds, the mean of their mean
+    scores with its 95 % interval (Student's t over the seeds), the seeds' lowest and highest
+    mean, and the episodes survived of all."""
+    groups: dict[tuple, list[tuple[Mapping, Mapping]]] = {}
+    for manifest, row in runs:
+        key = (manifest["task"], manifest["algorithm"], manifest.get("steps"), repr(manifest.get("env")))
+        groups.setdefault(key, []).append((manifest, row))
+    out = []
+    for (task, algorithm, steps, _), members in groups.items():
+        if len(members) < 2:
+            continue
+        means = np.array([row["mean_s"] for _, row in members], float)
+        n = len(means)
+        out.append(
+            {
+                "task": task,
+                "policy": f"{algorithm} ({steps} steps)",
+                "training_seeds": sorted(int(m["seed"]) for m, _ in members),
+                "mean_s": float(means.mean()),
+                "half_width_s": float(stats.t.ppf(0.975, n - 1) * means.std(ddof=1) / math.sqrt(n)),
+                "lowest_s": float(means.min()),
+                "highest_s": float(means.max()),
+                "survived": sum(row["survived"] for _, row in members),
+                "episodes": sum(row["episodes"] for _, row in members),
+            }
+        )
+    return out
+
+
+def seeds_markdown(rows: Sequence[Mapping]) -> str:
+    """`across_seeds`' rows as a Markdown section (empty without any)."""
+    if not rows:
+        return ""
+    lines = [
+        "",
+        "## Across training seeds",
+        "",
+        "Each training seed's mean score on the held-out episodes; their mean, with its 95 % interval "
+        "(Student's t over the training seeds: what another training run would give), and their range.",
+        "",
+        "| task | policy | training seeds | mean score (s), 95 % interval | seeds' means | survived |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['task'].split('/')[-1]} | {r['policy']} | {', '.join(map(str, r['training_seeds']))} | "
+            f"{r['mean_s']:.1f} ± {r['half_width_s']:.1f} | {r['lowest_s']:.1f}–{r['highest_s']:.1f} | "
+            f"{r['survived']}/{r['episodes']} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 def learning_curve(folder: Path) -> tuple[np.ndarray, np.ndarray]:
     """(environment steps at each training episode's end, its score) of a training folder."""
     episodes = []
