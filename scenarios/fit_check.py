@@ -23,7 +23,7 @@ PLAN.md fixed before the fit:
   is named unreached -> ``OUT/reach.md`` (from the study alone: nothing runs).
 - ``preset`` (only when named, after ``validate``): the best setting as the shipped preset
   ``selection/presets/coninx2011-fit.yaml`` (``--preset``), its header naming the study, the
-  evaluation, the validation's verdict and this command: `scenarios.procedures.fit_checks.write_preset`.
+  evaluation, the validation's verdict and this command: `scenarios.procedures.fit_answer.write_preset`.
 - ``reported`` (only when named, after the preset's Table 1 on seeds 0-49: ``python -m
   scenarios.experiment --parameters coninx2011-fit ... --out results/table1-fit``): that NA
   column judged by the same rule, C_Ep's bound included (the issue's test of the fit) ->
@@ -33,8 +33,9 @@ PLAN.md fixed before the fit:
   against the validated values with 95 % intervals (``OUT/fit-targets.png``, from
   ``validation.json``): `scenarios.analysis.fit_figures`.
 
-The checks are `scenarios.procedures.fit_checks` (validation) and
-`scenarios.procedures.fit_dependence` (knife edges, the ten best, reach). Every sweep goes through
+The checks are `scenarios.procedures.fit_checks` (validation),
+`scenarios.procedures.fit_dependence` (knife edges, the ten best, reach) and
+`scenarios.procedures.fit_answer` (the preset, and its test on the reported seeds). Every sweep goes through
 the project's runner (resumable, fingerprinted); every table says the seeds and the command.
 Model A runs here only in ``ten-best``, never inside the fit.
 """
@@ -49,7 +50,8 @@ from pathlib import Path
 from .analysis import fit_figures, scorecard
 from .cli import ArgumentParser, UsageError, run
 from .options import SeedList, add_out, add_workers
-from .procedures.fit_checks import reported, validate, write_preset
+from .procedures.fit_answer import reported, write_preset
+from .procedures.fit_checks import validate
 from .procedures.fit_dependence import reach, robustness, ten_best
 from .procedures.fit_plan import PlanError, read_plan
 

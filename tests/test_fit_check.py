@@ -17,15 +17,8 @@ from scenarios.analysis.intervals import mean_half_width, wilson  # noqa: E402
 from scenarios.core.errors import InputError  # noqa: E402
 from scenarios.cycle.settings import resolve  # noqa: E402
 from scenarios.fit_check import main  # noqa: E402
-from scenarios.procedures.fit_checks import (  # noqa: E402
-    completed,
-    judge,
-    reported,
-    study_of,
-    survivor_interval,
-    sweep,
-    write_preset,
-)
+from scenarios.procedures.fit_answer import reported, write_preset  # noqa: E402
+from scenarios.procedures.fit_checks import completed, judge, study_of, survivor_interval, sweep  # noqa: E402
 from scenarios.procedures.fit_dependence import moves  # noqa: E402
 from scenarios.procedures.fit_plan import evaluation_files, parameter_set, read_plan  # noqa: E402
 from scenarios.procedures.fitting import fit  # noqa: E402
