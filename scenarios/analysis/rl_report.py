@@ -21,6 +21,14 @@ from scipy import stats
 from .figures import plt, save
 
 
+def t_half_width(values) -> float:
+    """The half-width of the 95 % interval of the mean of ``values`` (Student's t, n - 1 degrees
+    of freedom); NaN for fewer than two."""
+    v = np.asarray(values, float)
+    n = len(v)
+    return float(stats.t.ppf(0.975, n - 1) * v.std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
+
+
 def summarise(records: Iterable[Mapping]) -> list[dict]:
     """One row per (task, policy), in the order they first appear."""
     groups: dict[tuple[str, str], list[Mapping]] = {}
@@ -30,14 +38,13 @@ def summarise(records: Iterable[Mapping]) -> list[dict]:
     for (task, policy), rs in groups.items():
         scores = np.array([r["score_s"] for r in rs], float)
         n = len(scores)
-        half = float(stats.t.ppf(0.975, n - 1) * scores.std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
         rows.append(
             {
                 "task": task,
                 "policy": policy,
                 "episodes": n,
                 "mean_s": float(scores.mean()),
-                "half_width_s": half,
+                "half_width_s": t_half_width(scores),
                 "survived": sum(bool(r["survived"]) for r in rs),
                 "sleep_share": float(np.mean([r["sleep_share"] for r in rs])),
                 "seeds": f"{min(r['seed'] for r in rs)}-{max(r['seed'] for r in rs)}",
@@ -81,14 +88,13 @@ def across_seeds(runs: Iterable[tuple[Mapping, Mapping]]) -> list[dict]:
         if len(members) < 2:
             continue
         means = np.array([row["mean_s"] for _, row in members], float)
-        n = len(means)
         out.append(
             {
                 "task": task,
                 "policy": f"{algorithm} ({steps} steps)",
                 "training_seeds": sorted(int(m["seed"]) for m, _ in members),
                 "mean_s": float(means.mean()),
-                "half_width_s": float(stats.t.ppf(0.975, n - 1) * means.std(ddof=1) / math.sqrt(n)),
+                "half_width_s": t_half_width(means),
                 "lowest_s": float(means.min()),
                 "highest_s": float(means.max()),
                 "survived": sum(row["survived"] for _, row in members),

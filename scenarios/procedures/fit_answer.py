@@ -50,7 +50,7 @@ def write_preset(plan: FitPlan, out: Path, path: Path, command: Sequence[str]) -
         )
     seeds = validation["seeds"]
     missed = sorted(  # the blocking targets (C_Ep is reported, not blocking: `judge`)
-        {f"{r['condition']} {r['target']}" for r in validation["rows"] if not r["passed"] and r["target"] != "C_Ep"}
+        {f"{r['condition']} {r['target']}" for r in validation["rows"] if not r["passed"] and r["blocking"]}
     )
     verdict = (
         "every target within the plan's bounds: the fitted setting is to become the default"
@@ -100,8 +100,8 @@ def reported(
         )
     columns = {c: column([r for r in records if r["condition"] == c]) for c in plan.conditions}
     verdict = judge(plan, columns)
-    within = all(r["passed"] for r in verdict["rows"])
     missed = [f"{r['condition']} {r['target']}" for r in verdict["rows"] if not r["passed"]]
+    within = not missed
     data = {
         "evaluation": best.number,
         "parameters": parameters,
