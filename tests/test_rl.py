@@ -9,7 +9,14 @@ import numpy as np
 import pytest
 
 from scenarios import rl
-from scenarios.analysis.rl_report import across_seeds, learning_curve, seeds_markdown, summarise, table_markdown
+from scenarios.analysis.rl_report import (
+    across_seeds,
+    learning_curve,
+    monitor_folder,
+    seeds_markdown,
+    summarise,
+    table_markdown,
+)
 from scenarios.cli import run
 from scenarios.cycle.gym_benchmarks import BENCHMARKS
 from scenarios.procedures.rl_episodes import EPISODES, Episode, play, play_all
@@ -111,6 +118,20 @@ def test_the_learning_curve_merges_the_monitor_logs_by_time(tmp_path):
     (monitor / "1.monitor.csv").write_text('#{"t_start": 0}\nr,l,t\n20.0,200,2.0\n')
     steps, scores = learning_curve(tmp_path)
     assert steps.tolist() == [100, 300, 600] and scores.tolist() == [10.0, 20.0, 30.0]
+
+
+def test_a_resumed_training_keeps_the_episodes_before_its_checkpoint(tmp_path):
+    """Segment 0 ran to step 700, but the training resumed from its checkpoint at step 400 and
+    logged in monitor/from-400: the episode that ended at 700 was run again and is dropped; the
+    files of one segment merge by wall time (t_start + t), not by t alone."""
+    first, resumed = monitor_folder(tmp_path, 0), monitor_folder(tmp_path, 400)
+    assert first == tmp_path / "monitor" and resumed == tmp_path / "monitor" / "from-400"
+    resumed.mkdir(parents=True)
+    (first / "0.monitor.csv").write_text('#{"t_start": 0}\nr,l,t\n10.0,100,2.0\n30.0,200,20.0\n')
+    (first / "1.monitor.csv").write_text('#{"t_start": 10}\nr,l,t\n20.0,100,1.0\n99.0,300,30.0\n')
+    (resumed / "0.monitor.csv").write_text('#{"t_start": 5000}\nr,l,t\n40.0,200,1.0\n50.0,100,2.0\n')
+    steps, scores = learning_curve(tmp_path)
+    assert steps.tolist() == [100, 200, 400, 600, 700] and scores.tolist() == [10.0, 20.0, 30.0, 40.0, 50.0]
 
 
 def test_the_command_line_plays_the_reference_and_reports(tmp_path, capsys):

@@ -72,6 +72,27 @@ def test_train_then_evaluate_from_the_command_line(tmp_path, capsys):
     assert "| SurvivalShort-v0 | ppo (256 steps, seed 0) | 2 (0-1) |" in capsys.readouterr().out
 
 
+def test_a_resumed_training_logs_beside_its_earlier_episodes(tmp_path):
+    """Resumed from a checkpoint, a training keeps the Monitor log of the steps before it (which
+    Monitor would overwrite) and logs the rest in monitor/from-N; the learning curve joins them."""
+    import shutil
+
+    from scenarios.analysis.rl_report import learning_curve
+    from scenarios.procedures.rl_learned import train
+
+    out = tmp_path / "ppo"
+    train(SHORT, "ppo", 2048, 0, 1, out, vector="dummy")  # one rollout of SB3's default 2048 steps
+    before = (out / "monitor" / "0.monitor.csv").read_text()
+    (out / "checkpoints").mkdir(exist_ok=True)
+    shutil.copy(out / "model.zip", out / "checkpoints" / "model_2048_steps.zip")
+    manifest = train(SHORT, "ppo", 4096, 0, 1, out, vector="dummy")
+    assert manifest["resumed_from_step"] == 2048
+    assert (out / "monitor" / "0.monitor.csv").read_text() == before
+    assert (out / "monitor" / "from-2048" / "0.monitor.csv").is_file()
+    steps, _ = learning_curve(out)
+    assert (steps[1:] > steps[:-1]).all() and steps[0] <= 2048 < steps[-1] <= 4096
+
+
 @pytest.mark.parametrize("transport", ["shared", "pipe"])
 @pytest.mark.parametrize("observation", [{"flatten": True}, {}], ids=["flat", "dict"])
 def test_local_first_gives_the_same_trajectories_as_a_dummy_vector(observation, transport):

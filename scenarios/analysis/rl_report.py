@@ -5,12 +5,14 @@ A row (`summarise`): task, policy, episodes, the mean score (survival time, s) w
 interval (Student's t over episodes), the episodes survived to the end and the mean share of
 steps in which Sleep took effect. A learning curve (`learning_curve`): every training episode's
 score against the environment steps done when it ended, from Stable-Baselines3's Monitor logs
-(``monitor/*.monitor.csv``: one file per environment; merged by wall time).
+(``monitor/*.monitor.csv``: one file per environment, merged by wall time; a training resumed from
+its checkpoint at step N logs in ``monitor/from-N/``, `monitor_folder`).
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
@@ -127,18 +129,48 @@ def seeds_markdown(rows: Sequence[Mapping]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def learning_curve(folder: Path) -> tuple[np.ndarray, np.ndarray]:
-    """(environment steps at each training episode's end, its score) of a training folder."""
+def monitor_folder(out: Path, start: int) -> Path:
+    """Where the Monitor logs of a training segment that starts at environment step ``start``
+    go: ``OUT/monitor`` from step 0, ``OUT/monitor/from-N`` for a training resumed from its
+    checkpoint at step N (Monitor overwrites its files, and a resumed training re-runs the
+    episodes after the checkpoint)."""
+    return Path(out) / "monitor" if start == 0 else Path(out) / "monitor" / f"from-{start}"
+
+
+def _segments(folder: Path) -> list[tuple[int, Path]]:
+    root = Path(folder) / "monitor"
+    resumed = [(int(d.name[5:]), d) for d in root.glob("from-*") if d.is_dir() and d.name[5:].isdigit()]
+    return [(0, root), *sorted(resumed)]
+
+
+def _episodes(folder: Path) -> list[tuple[float, float, int]]:
+    """(wall time at the episode's end, score, length) of a segment's episodes, every
+    environment's file merged by the time (its header's ``t_start`` plus the row's ``t``)."""
     episodes = []
-    for path in sorted((Path(folder) / "monitor").glob("*.monitor.csv")):
+    for path in sorted(Path(folder).glob("*.monitor.csv")):
         with open(path, newline="") as fh:
-            rows = csv.DictReader(line for line in fh if not line.startswith("#"))
-            episodes += [(float(r["t"]), float(r["r"]), int(r["l"])) for r in rows]
-    episodes.sort()
-    if not episodes:
-        return np.zeros(0), np.zeros(0)
-    steps = np.cumsum([length for _, _, length in episodes])
-    return steps, np.array([score for _, score, _ in episodes])
+            lines = fh.read().splitlines()
+        header = json.loads(lines[0][1:] or "{}") if lines and lines[0].startswith("#") else {}
+        t0 = float(header.get("t_start", 0.0))
+        rows = csv.DictReader(line for line in lines if not line.startswith("#"))
+        episodes += [(t0 + float(r["t"]), float(r["r"]), int(r["l"])) for r in rows]
+    return sorted(episodes)
+
+
+def learning_curve(folder: Path) -> tuple[np.ndarray, np.ndarray]:
+    """(environment steps at each training episode's end, its score) of a training folder:
+    each segment's episodes from its first step on (`monitor_folder`), up to the checkpoint
+    the next one resumed from (the episodes after it were run again)."""
+    segments = _segments(folder)
+    steps, scores = [], []
+    for i, (start, path) in enumerate(segments):
+        end = segments[i + 1][0] if i + 1 < len(segments) else math.inf
+        episodes = _episodes(path)
+        at = start + np.cumsum([length for _, _, length in episodes], dtype=np.int64)
+        keep = at <= end
+        steps += at[keep].tolist()
+        scores += [score for (_, score, _), k in zip(episodes, keep, strict=True) if k]
+    return np.array(steps, dtype=np.int64), np.array(scores, dtype=float)
 
 
 def plot_learning(

@@ -29,6 +29,7 @@ from stable_baselines3.common.callbacks import CheckpointCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
+from ..analysis.rl_report import monitor_folder
 from ..core.portable import environment
 from ..core.version import __version__
 from ..cycle import gym_env  # noqa: F401 (registers the benchmark ids)
@@ -70,23 +71,25 @@ def train(
     """Train ``algorithm`` ("ppo" or "dqn") for ``steps`` environment steps on ``task`` with
     ``n_envs`` environments (``vector``: one of `VECTORS`), seeded by ``seed``; everything
     goes to ``out``: the model, its manifest, the episode logs (``monitor/``) and checkpoints
-    every 50,000 steps, from the latest of which an interrupted training resumes. Returns the
-    manifest."""
+    every 50,000 steps, from the latest of which an interrupted training resumes. A resumed
+    training logs its episodes beside the earlier ones, in ``monitor/from-N/`` (N the
+    checkpoint's step; `scenarios.analysis.rl_report.monitor_folder`), since Monitor overwrites
+    its files. Returns the manifest."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(1)
     cls = algorithm_class(algorithm)
+    resumed = _latest_checkpoint(out)
     env = make_vec_env(
         partial(make_task, task),
         n_envs=n_envs,
         seed=seed,
         env_kwargs=dict(LEARNED_ENV),
         vec_env_cls=VECTOR_CLASSES[vector],
-        monitor_dir=str(out / MONITOR),
+        monitor_dir=str(monitor_folder(out, 0 if resumed is None else resumed[1])),
     )
     started = time.perf_counter()
     try:
-        resumed = _latest_checkpoint(out)
         if resumed is None:
             model = cls("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **HYPERPARAMETERS[algorithm])
             done = 0
