@@ -149,8 +149,10 @@ def write_summary(plan: FitPlan, out: Path, study) -> list[Path]:
     }
     best_path = write_text(Path(out) / "best.json", json.dumps(summary, indent=1, sort_keys=True) + "\n")
     header = (
-        f"The best setting of the fit {plan.study_name} ({plan.source}): evaluation {best.number} of "
-        f"{len(trials)}, loss {best.value:.2f}.\nA parameter set: --parameters {Path(out) / 'best.yaml'}"
+        f"The best setting of the fit {plan.study_name} ({plan.source}): evaluation {best.number}, the best "
+        f"of {len(trials)} complete, loss {best.value:.2f}.\n(Evaluations are numbered as Optuna's trials: one cut "
+        "short by an interruption keeps its number, and its setting is evaluated again under the next.)\n"
+        f"A parameter set: --parameters {Path(out) / 'best.yaml'}"
     )
     set_path = write_text(Path(out) / "best.yaml", parameter_set_text(plan, best.params, header))
     return [path, best_path, set_path, write_trials(Path(out) / "evals", Path(out) / "trials.csv")]
