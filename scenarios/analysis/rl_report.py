@@ -129,18 +129,23 @@ def seeds_markdown(rows: Sequence[Mapping]) -> str:
     return "\n".join(lines) + "\n"
 
 
+RESUMED = "from-"  # the prefix of a resumed segment's folder, before its first step
+
+
 def monitor_folder(out: Path, start: int) -> Path:
     """Where the Monitor logs of a training segment that starts at environment step ``start``
     go: ``OUT/monitor`` from step 0, ``OUT/monitor/from-N`` for a training resumed from its
     checkpoint at step N (Monitor overwrites its files, and a resumed training re-runs the
     episodes after the checkpoint)."""
-    return Path(out) / "monitor" if start == 0 else Path(out) / "monitor" / f"from-{start}"
+    root = Path(out) / "monitor"
+    return root if start == 0 else root / f"{RESUMED}{start}"
 
 
 def _segments(folder: Path) -> list[tuple[int, Path]]:
-    root = Path(folder) / "monitor"
-    resumed = [(int(d.name[5:]), d) for d in root.glob("from-*") if d.is_dir() and d.name[5:].isdigit()]
-    return [(0, root), *sorted(resumed)]
+    """(first step, folder) of every segment of a training's logs, in order (`monitor_folder`)."""
+    root = monitor_folder(folder, 0)
+    names = [(d.name[len(RESUMED) :], d) for d in root.glob(f"{RESUMED}*") if d.is_dir()]
+    return [(0, root), *sorted((int(step), d) for step, d in names if step.isdigit())]
 
 
 def _episodes(folder: Path) -> list[tuple[float, float, int]]:

@@ -46,7 +46,7 @@ def algorithm_class(name: str):
     return getattr(stable_baselines3, name.upper())
 
 
-MODEL, MANIFEST, CHECKPOINTS, MONITOR = "model.zip", "manifest.json", "checkpoints", "monitor"
+MODEL, MANIFEST, CHECKPOINTS = "model.zip", "manifest.json", "checkpoints"
 
 
 def make_task(task: str, **kwargs) -> gymnasium.Env:
