@@ -33,12 +33,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except PlanError as err:
         raise UsageError(str(err)) from None
     try:
-        import optuna  # noqa: F401
+        import optuna
     except ImportError:
         raise UsageError("the fit needs Optuna: pip install '.[fit]'") from None
     study = fit(plan, Path(args.out), args.workers, progress=not args.quiet)
     best = study.best_trial
-    print(f"{len(study.trials)} evaluations; best {best.number}: loss {best.value:.2f}, {best.params}")
+    complete = sum(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials)
+    print(f"{complete} evaluations complete; best {best.number}: loss {best.value:.2f}, {best.params}")
     print(Path(args.out) / "best.json")
     return 0
 

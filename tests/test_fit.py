@@ -10,6 +10,7 @@ import pytest
 pytest.importorskip("optuna")
 
 from scenarios.core.parameter_sets import behaviour_of
+from scenarios.fit import main as fit_command  # noqa: E402
 from scenarios.procedures.fit_plan import PlanError, evaluation_files, read_plan  # noqa: E402
 from scenarios.procedures.fitting import fit, loss  # noqa: E402
 
@@ -126,7 +127,7 @@ def test_a_bad_plan_is_one_line(tmp_path, change, words):
     assert run.returncode == 2 and len(run.stderr.splitlines()) == 1 and not (tmp_path / "o").exists()
 
 
-def test_an_evaluation_cut_short_is_asked_again_with_its_values(tmp_path):
+def test_an_evaluation_cut_short_is_asked_again_with_its_values(tmp_path, capsys):
     import optuna
 
     plan = read_plan(plan_file(tmp_path, TINY.replace("evaluations: 2", "evaluations: 1")))
@@ -147,6 +148,9 @@ def test_an_evaluation_cut_short_is_asked_again_with_its_values(tmp_path):
     complete = [t for t in done.trials if t.state == optuna.trial.TrialState.COMPLETE]
     assert len(complete) == 1 and complete[0].params == params
     assert done.trials[cut.number].state == optuna.trial.TrialState.FAIL
+    # the command, run again, has nothing left to do and counts the complete evaluations only
+    assert fit_command([str(tmp_path / "plan.yaml"), "--out", str(out), "--quiet"]) == 0
+    assert capsys.readouterr().out.startswith("1 evaluations complete; best 1:")
 
 
 @pytest.mark.parametrize(
