@@ -1,7 +1,7 @@
 """What a fit's answer is worth (issue 20): validation, knife edges, and the ten best settings' A columns.
 
     python -m scenarios.fit_check results/fit/PLAN.yaml --out results/fit \\
-        [--stage validate|robustness|ten-best|reach|figures|all|preset|reported] [--workers N]
+        [--stage validate|robustness|ten-best|reach|figures|all|reference|preset|reported] [--workers N]
 
 Run after ``python -m scenarios.fit`` (from its study in ``OUT/fit.sqlite3``), by the rules its
 PLAN.md fixed before the fit:
@@ -21,7 +21,11 @@ PLAN.md fixed before the fit:
 - ``reach``: per target, the closest any evaluation came (the smallest |z|), which one, and what
   that evaluation gave up on the other targets; a target no evaluation brings within |z| <= 2
   is named unreached -> ``OUT/reach.md`` (from the study alone: nothing runs).
-- ``preset`` (only when named, after ``validate``): the best setting as the shipped preset
+- ``reference`` (only when named): the best setting's own reference availabilities a_ref_E,
+  a_ref_Ep, measured on it as ``scenarios.calibrate`` measures the default's (model NA in 1E1Ep,
+  20 environments of 30 min) -> ``OUT/reference.json``: model A compares against them
+  (`scenarios.procedures.fit_reference`; PLAN.md, amendment 1).
+- ``preset`` (only when named, after ``validate`` and ``reference``): the best setting, with its reference, as the shipped preset
   ``selection/presets/coninx2011-fit.yaml`` (``--preset``), its header naming the study, the
   evaluation, the validation's verdict and this command: `scenarios.procedures.fit_answer.write_preset`.
 - ``reported`` (only when named, after the preset's Table 1 on seeds 0-49: ``python -m
@@ -54,8 +58,10 @@ from .procedures.fit_answer import reported, write_preset
 from .procedures.fit_checks import validate
 from .procedures.fit_dependence import reach, robustness, ten_best
 from .procedures.fit_plan import PlanError, read_plan
+from .procedures.fit_reference import SEEDS, write_reference
 
-STAGES = ("validate", "robustness", "ten-best", "reach", "figures")  # "all"; "preset" only when named
+STAGES = ("validate", "robustness", "ten-best", "reach", "figures")  # "all"; the others only when named
+NAMED = ("reference", "preset", "reported")
 PRESET = Path(__file__).resolve().parents[1] / "selection" / "presets" / "coninx2011-fit.yaml"
 TABLE = Path("results") / "table1-fit"
 
@@ -64,9 +70,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = ArgumentParser(prog="python -m scenarios.fit_check", description=__doc__.splitlines()[0])
     parser.add_argument("plan", help="the fit's plan (YAML)")
     add_out(parser, "the fit's output folder (python -m scenarios.fit --out)", required=True)
-    parser.add_argument(
-        "--stage", choices=(*STAGES, "all", "preset", "reported"), default="all", help="which check (default: all)"
-    )
+    parser.add_argument("--stage", choices=(*STAGES, "all", *NAMED), default="all", help="which check (default: all)")
     parser.add_argument(
         "--preset",
         default=str(PRESET),
@@ -99,6 +103,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         default=14.1,
         help="ΔL of the ten best (default 14.1, chi-squared 95 %% with 7 degrees of freedom)",
     )
+    parser.add_argument(
+        "--reference-seeds",
+        type=int,
+        default=SEEDS,
+        help=f"environments of a setting's reference measurement, for reference and ten-best (default {SEEDS})",
+    )
+    parser.add_argument(
+        "--reference-duration",
+        type=float,
+        default=None,
+        metavar="S",
+        help="their duration in s (default: the reference scenario's own, 1800)",
+    )
     parser.add_argument("--most", type=int, default=10, help="at most this many settings (default 10)")
     parser.add_argument("--step", type=float, default=0.10, help="the relative move of a knob (default 0.10)")
     parser.add_argument("--edge", type=int, default=4, help="a survivor shift above this is a knife edge (default 4)")
@@ -118,8 +135,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         or not math.isfinite(args.tolerance)
         or args.tolerance < 0
         or args.most < 1
+        or args.reference_seeds < 1
+        or (args.reference_duration is not None and not args.reference_duration >= 30)
     ):
-        raise UsageError("--step in (0, 1), --edge >= 0, --tolerance >= 0 and --most >= 1")
+        raise UsageError(
+            "--step in (0, 1), --edge >= 0, --tolerance >= 0, --most >= 1, --reference-seeds >= 1 "
+            "and --reference-duration >= 30 (a measurement needs whole 25-s periods)"
+        )
+    calibration = (args.reference_seeds, args.reference_duration)
     out = Path(args.out)
     command = ["scenarios.fit_check", *(argv if argv is not None else sys.argv[1:])]
     stages = STAGES if args.stage == "all" else (args.stage,)
@@ -129,7 +152,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if "robustness" in stages:
         written += robustness(plan, out, args.step, args.edge, args.workers, command)
     if "ten-best" in stages:
-        written += ten_best(plan, out, tenbest, args.tolerance, args.most, args.workers, command)
+        written += ten_best(plan, out, tenbest, args.tolerance, args.most, args.workers, command, calibration)
     if "reach" in stages:
         written += reach(plan, out, command)
     if "figures" in stages:
@@ -140,6 +163,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             fit_figures.trajectory(out / "fit.csv", out / "fit-trajectory.png", plan.startup),
             fit_figures.targets(out / "validation.json", out / "fit-targets.png", plan.paper_n),
         ]
+    if args.stage == "reference":
+        written += write_reference(plan, out, args.workers, command, *calibration)
     if args.stage == "preset":
         written += write_preset(plan, out, Path(args.preset), command)
     if args.stage == "reported":

@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 import yaml
@@ -17,10 +18,12 @@ from scenarios.analysis.intervals import mean_half_width, wilson  # noqa: E402
 from scenarios.core.errors import InputError  # noqa: E402
 from scenarios.cycle.settings import resolve  # noqa: E402
 from scenarios.fit_check import main  # noqa: E402
+from scenarios.procedures.conditions import motivation_of  # noqa: E402
 from scenarios.procedures.fit_answer import reported, write_preset  # noqa: E402
-from scenarios.procedures.fit_checks import completed, judge, study_of, survivor_interval, sweep  # noqa: E402
+from scenarios.procedures.fit_checks import completed, judge, setting_file, study_of, survivor_interval, sweep  # noqa: E402
 from scenarios.procedures.fit_dependence import moves  # noqa: E402
 from scenarios.procedures.fit_plan import evaluation_files, parameter_set, read_plan  # noqa: E402
+from scenarios.procedures.fit_reference import reference_of  # noqa: E402
 from scenarios.procedures.fitting import fit  # noqa: E402
 
 TINY = """name: tiny-check
@@ -44,6 +47,10 @@ def plan(tmp_path):
     path = tmp_path / "plan.yaml"
     path.write_text(TINY)
     return read_plan(path)
+
+
+def trial_of(plan, out, number):
+    return next(t for t in completed(study_of(plan, out)) if t.number == number)
 
 
 def column(n, survivors, T, C, sleep, sd=10.0):
@@ -139,6 +146,10 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
                 "1e9",
                 "--most",
                 "2",
+                "--reference-seeds",
+                "1",
+                "--reference-duration",
+                "30",
             ]
         )
         == 0
@@ -161,6 +172,11 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
             for line in (out / "ten-best" / e["parameter_set"].split("/")[-1][:-5] / "results.jsonl").open()
         ]
         assert {r["model"] for r in records} == {"NA", "A"} and {r["seed"] for r in records} == {3200, 3201}
+        # model A compares against the setting's own reference, measured on it (amendment 1)
+        measured = reference_of(setting_file(plan, out, trial_of(plan, out, e["evaluation"])), 1, 1, 30.0)
+        assert e["reference"] == {k: measured[k] for k in ("a_ref_E", "a_ref_Ep")}
+        used = yaml.safe_load(Path(e["parameter_set"]).read_text())["motivation"]
+        assert {k: used[k] for k in e["reference"]} == e["reference"]
     reach = (out / "reach.md").read_text()
     rows = [line.split(" | ")[0][2:] for line in reach.splitlines() if line.startswith(("| 1E1Ep.", "| 4E1Ep."))]
     assert (
@@ -169,12 +185,22 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
     )
     assert (out / "fit-trajectory.png").stat().st_size > 1000 and (out / "fit-targets.png").stat().st_size > 1000
 
-    # the preset: the best setting as written, under a header that says where it comes from
+    # the preset: the best setting as written, with its own reference availabilities, under a
+    # header that says where it comes from; refused before the reference is measured
     preset = tmp_path / "presets" / "fitted.yaml"
-    assert main([plan.source, "--out", str(out), "--stage", "preset", "--preset", str(preset)]) == 0
+    with pytest.raises(InputError, match="reference.json: missing; --stage reference measures"):
+        write_preset(plan, out, preset, ["x"])
+    stage = [plan.source, "--out", str(out), "--workers", "1", "--reference-seeds", "1", "--reference-duration", "30"]
+    assert main([*stage, "--stage", "reference"]) == 0
     best = completed(study_of(plan, out))[0]
+    reference = json.loads((out / "reference.json").read_text())
+    assert reference["evaluation"] == best.number and reference["seeds"] == [100000]
+    assert reference["a_ref_E"] > 0 and reference["a_ref_Ep"] > 0
+    assert main([plan.source, "--out", str(out), "--stage", "preset", "--preset", str(preset)]) == 0
     text = preset.read_text()
-    assert yaml.safe_load(text) == parameter_set(plan, best.params)
+    assert yaml.safe_load(text) == parameter_set(plan, best.params, reference)
+    loaded = motivation_of(str(preset))  # as an experiment's --parameters reads it
+    assert (loaded.a_ref_E, loaded.a_ref_Ep) == (reference["a_ref_E"], reference["a_ref_Ep"])
     header = [line for line in text.splitlines() if line.startswith("#")]
     assert f"evaluation {best.number}, loss {best.value:.2f}" in " ".join(header)
     assert "seeds 3100..3102" in " ".join(header) and "--stage preset" in header[-1]
@@ -191,7 +217,9 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
     md = (out / "reported.md").read_text()
     assert "| 1E1Ep | T |" in md and "Not within the paper's sampling error on every target: misses" in md
     other = tmp_path / "other.yaml"
-    other.write_text(yaml.safe_dump({**parameter_set(plan, best.params), "saliences": {"weights": {"Sleep": 0.99}}}))
+    other.write_text(
+        yaml.safe_dump({**parameter_set(plan, best.params, reference), "saliences": {"weights": {"Sleep": 0.99}}})
+    )
     with pytest.raises(InputError, match=f"not the study's best setting \\(evaluation {best.number}\\)"):
         reported(plan, out, table, str(other), other, ["x"], seeds=[0, 1])
 
@@ -201,6 +229,11 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
     validation["evaluation"] = best.number + 1
     (out / "validation.json").write_text(json.dumps(validation))
     with pytest.raises(InputError, match=f"but the best is evaluation {best.number}; run --stage validate again"):
+        write_preset(plan, out, preset, ["x"])
+    validation["evaluation"] = best.number
+    (out / "validation.json").write_text(json.dumps(validation))
+    (out / "reference.json").write_text(json.dumps({**reference, "evaluation": best.number + 1}))
+    with pytest.raises(InputError, match=f"but the best is evaluation {best.number}; run --stage reference again"):
         write_preset(plan, out, preset, ["x"])
 
 

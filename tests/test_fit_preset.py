@@ -1,7 +1,8 @@
 """The shipped preset ``coninx2011-fit`` is the committed fit's answer (issue 20), not a file
 edited by hand: `write_preset`, run on the committed study (``results/fit/fit.sqlite3``) and its
-validation (``results/fit/validation.json``), writes it again to the byte, and the parameters it
-gives the robot are those of the study's best evaluation."""
+validation (``results/fit/validation.json``) and the best's reference availabilities measured on it
+(``results/fit/reference.json``), writes it again to the byte, and the parameters it gives the
+robot are those of the study's best evaluation, with that reference."""
 
 import json
 import re
@@ -25,11 +26,11 @@ PRESET = PRESETS / "coninx2011-fit.yaml"
 
 @pytest.fixture(scope="module")
 def committed(tmp_path_factory):
-    """A copy of the committed fit (plan, study, validation) under the same relative paths, so
+    """A copy of the committed fit (plan, study, validation, the best's reference) under the same relative paths, so
     that reading the study never touches the repository's file."""
     root = tmp_path_factory.mktemp("fit")
     (root / FIT).mkdir(parents=True)
-    for name in ("PLAN.yaml", "fit.sqlite3", "validation.json"):
+    for name in ("PLAN.yaml", "fit.sqlite3", "validation.json", "reference.json"):
         shutil.copy2(ROOT / FIT / name, root / FIT / name)
     return root
 
@@ -54,6 +55,8 @@ def test_the_preset_gives_the_best_evaluations_setting(committed, monkeypatch):
     done = completed(study_of(plan, FIT))
     assert len(done) == plan.evaluations  # the answer of the whole budget
     best = done[0]
-    assert yaml.safe_load(PRESET.read_text()) == parameter_set(plan, best.params)
+    reference = json.loads((FIT / "reference.json").read_text())
+    assert reference["evaluation"] == best.number and len(reference["seeds"]) == 20
+    assert yaml.safe_load(PRESET.read_text()) == parameter_set(plan, best.params, reference)
     assert f"evaluation {best.number}, loss {best.value:.2f}" in PRESET.read_text()
     assert json.loads((FIT / "validation.json").read_text())["evaluation"] == best.number

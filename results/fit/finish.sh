@@ -21,7 +21,9 @@ step python -m scenarios.fit "$PLAN" --out "$OUT" --workers "$WORKERS" --quiet
 # the best setting on the validation seeds 3100-3149 (NA), judged by the plan's rule
 step python -m scenarios.fit_check "$PLAN" --out "$OUT" --stage validate --workers "$WORKERS"
 step python -m scenarios.fit_check "$PLAN" --out "$OUT" --stage reach
-# the shipped preset, written from the study (refused before the budget is spent)
+# the best setting's own reference availabilities, measured on it (PLAN.md, amendment 1)
+step python -m scenarios.fit_check "$PLAN" --out "$OUT" --stage reference --workers "$WORKERS"
+# the shipped preset, written from the study and that reference (refused before the budget is spent)
 step python -m scenarios.fit_check "$PLAN" --out "$OUT" --stage preset
 # the test: Table 1 on the reported seeds 0-49, NA and A, with the choice maps
 step python -m scenarios.experiment --parameters coninx2011-fit --conditions 1E1Ep 4E1Ep 1E4Ep \

@@ -2,7 +2,8 @@
 tested on the reported seeds.
 
 `write_preset` writes the study's best setting as ``selection/presets/coninx2011-fit.yaml`` (once
-the plan's budget is spent and the same evaluation is validated), so that the file is made by
+the plan's budget is spent and the same evaluation is validated), with its own reference
+availabilities (``OUT/reference.json``), so that the file is made by
 the committed code; `reported` judges the NA column of that preset's Table 1 on seeds 0-49 by
 the plan's rule (`scenarios.procedures.fit_checks.judge`), C_Ep's bound included: the issue's
 test of the fit.
@@ -23,6 +24,7 @@ from ..store.files import write_text
 from ..store.result_files import read_folder
 from .fit_checks import column, completed, criterion_table, judge, study_of
 from .fit_plan import FitPlan, parameter_set, parameter_set_text
+from .fit_reference import NAME, read_reference
 from .sweep_plan import make_plan
 
 
@@ -31,7 +33,8 @@ def write_preset(plan: FitPlan, out: Path, path: Path, command: Sequence[str]) -
     verdict): the study's best setting, as `parameter_set_text`, under a header naming the
     study, the evaluation, its loss, the validation's verdict and the command that wrote it, so
     that the file is made by the committed code, not by hand. InputError before the plan's
-    budget is spent, or without ``OUT/validation.json`` of this same evaluation."""
+    budget is spent, or without ``OUT/validation.json`` and ``OUT/reference.json`` (its own
+    reference availabilities, `scenarios.procedures.fit_reference`) of this same evaluation."""
     done = completed(study_of(plan, out))
     if len(done) < plan.evaluations:
         raise InputError(
@@ -48,6 +51,7 @@ def write_preset(plan: FitPlan, out: Path, path: Path, command: Sequence[str]) -
             f"{checked}: validates evaluation {validation.get('evaluation')}, but the best is "
             f"evaluation {best.number}; run --stage validate again"
         )
+    reference = read_reference(out, best.number)
     seeds = validation["seeds"]
     missed = sorted(  # the blocking targets (C_Ep is reported, not blocking: `judge`)
         {f"{r['condition']} {r['target']}" for r in validation["rows"] if not r["passed"] and r["blocking"]}
@@ -62,10 +66,12 @@ def write_preset(plan: FitPlan, out: Path, path: Path, command: Sequence[str]) -
         f"The best of the {len(done)} evaluations of the fit {plan.study_name}: evaluation "
         f"{best.number}, loss {best.value:.2f}, on exploration seeds {seed_text(plan.seeds)}.\n"
         f"Validated as model NA on seeds {seed_text(seeds)} ({Path(out) / 'validation.md'}): {verdict}.\n"
+        f"Its reference availabilities a_ref_E, a_ref_Ep measured on it, model NA in 1E1Ep on seeds "
+        f"{seed_text(reference['seeds'])} ({Path(out) / NAME}, PLAN.md amendment 1).\n"
         f"Written by python -m {' '.join(command)}; not edited by hand (tests/test_fit_preset.py)."
     )
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    return [write_text(Path(path), parameter_set_text(plan, best.params, header))]
+    return [write_text(Path(path), parameter_set_text(plan, best.params, header, reference))]
 
 
 def reported(
@@ -87,7 +93,7 @@ def reported(
     preset, table = Path(preset), Path(table)
     if not preset.is_file():
         raise InputError(f"{preset}: missing; --stage preset writes it")
-    if yaml.safe_load(preset.read_text()) != parameter_set(plan, best.params):
+    if yaml.safe_load(preset.read_text()) != parameter_set(plan, best.params, read_reference(out, best.number)):
         raise InputError(f"{preset}: not the study's best setting (evaluation {best.number}); run --stage preset again")
     the_plan = make_plan(plan.conditions, seeds, duration=plan.duration_s, parameters=parameters, models=("NA",))
     planned = set(the_plan.fingerprints)

@@ -56,14 +56,16 @@ def completed(study) -> list:
     return sorted(done, key=lambda t: (t.value, t.number))
 
 
-def setting_file(plan: FitPlan, out: Path, trial) -> Path:
-    """The evaluation ``trial``'s values as a parameter set, ``OUT/sets/<digest>.yaml``."""
-    path = Path(out) / "sets" / f"{digest({'values': trial.params})}.yaml"
-    text = parameter_set_text(
-        plan,
-        trial.params,
-        f"Evaluation {trial.number} of the fit {plan.study_name}, loss {trial.value:.2f} ({plan.source}).",
-    )
+def setting_file(plan: FitPlan, out: Path, trial, reference: Mapping | None = None) -> Path:
+    """The evaluation ``trial``'s values as a parameter set, ``OUT/sets/<digest>.yaml``; with
+    ``reference``, its own a_ref_E and a_ref_Ep too (what model A needs:
+    `scenarios.procedures.fit_reference`)."""
+    key = {"values": trial.params} if reference is None else {"values": trial.params, "reference": dict(reference)}
+    path = Path(out) / "sets" / f"{digest(key)}.yaml"
+    header = f"Evaluation {trial.number} of the fit {plan.study_name}, loss {trial.value:.2f} ({plan.source})."
+    if reference is not None:
+        header += "\nIts reference availabilities measured on it in 1E1Ep (scenarios.procedures.fit_reference)."
+    text = parameter_set_text(plan, trial.params, header, reference)
     if not path.is_file() or path.read_text() != text:
         path.parent.mkdir(parents=True, exist_ok=True)
         write_text(path, text)

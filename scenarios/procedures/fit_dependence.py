@@ -5,8 +5,10 @@
   serves the centre); a knob is a knife edge if a move shifts a survivor count by more than
   ``edge`` (4 of 20) -> ``OUT/robustness.md`` and ``.csv``.
 - `ten_best`: the settings within ``tolerance`` (ΔL <= 14.1) of the best, at most ten, each run NA
-  and A on fresh seeds and scored by the claims (`scenarios.analysis.scorecard.scorecard`; (e) needs
-  choice maps and is not run here) -> ``OUT/ten-best.md`` and ``.json``.
+  and A on fresh seeds, each with its own reference availabilities (measured on it:
+  `scenarios.procedures.fit_reference`), and scored by the claims
+  (`scenarios.analysis.scorecard.scorecard`; (e) needs choice maps and is not run here) ->
+  ``OUT/ten-best.md`` and ``.json``.
 - `reach`: per target, the closest any evaluation came (the smallest |z|), which one, and what
   that evaluation gave up on the other targets; a target no evaluation brings within |z| <= 2 is
   named unreached -> ``OUT/reach.md`` (from the study alone: nothing runs).
@@ -25,8 +27,10 @@ from ..analysis.scorecard import scorecard
 from ..analysis.scorecard_render import verdict
 from ..analysis.table1_rows import PAPER
 from ..store.files import atomic_path, write_text
+from .calibration import REFERENCE_KEYS
 from .fit_checks import column, completed, setting_file, study_of, sweep
 from .fit_plan import FitPlan
+from .fit_reference import SEEDS, reference_of
 from .fitting import evaluate
 
 
@@ -89,14 +93,25 @@ def robustness(plan: FitPlan, out: Path, step: float, edge: int, workers: int | 
 
 
 def ten_best(
-    plan: FitPlan, out: Path, seeds: Sequence[int], tolerance: float, most: int, workers: int | None, command: list[str]
+    plan: FitPlan,
+    out: Path,
+    seeds: Sequence[int],
+    tolerance: float,
+    most: int,
+    workers: int | None,
+    command: list[str],
+    calibration: tuple[int, float | None] = (SEEDS, None),
 ) -> list[Path]:
+    """`ten_best` of the module's doc; ``calibration``: the seeds and duration each setting's
+    reference availabilities are measured with (`scenarios.procedures.fit_reference.reference_of`)."""
     ranked = completed(study_of(plan, out))
     chosen = [t for t in ranked if t.value <= ranked[0].value + tolerance][:most]
     entries = []
     for rank, trial in enumerate(chosen, 1):
         print(f"setting {rank} of {len(chosen)}: evaluation {trial.number}, loss {trial.value:.2f}")
-        pset = setting_file(plan, out, trial)
+        # model A compares against the robot's own reference availabilities (PLAN.md amendment 1)
+        reference = reference_of(setting_file(plan, out, trial), workers, *calibration)
+        pset = setting_file(plan, out, trial, reference)
         records = sweep(
             out / "ten-best" / pset.stem,
             plan.conditions,
@@ -120,6 +135,7 @@ def ten_best(
                 "loss": trial.value,
                 "values": trial.params,
                 "parameter_set": str(pset),
+                "reference": {key: reference[key] for key in REFERENCE_KEYS},
                 "columns": cols,
                 "verdicts": {c["id"]: c["pass"] for c in card["claims"]},
                 "effect_sizes": {k: v["ours"] for k, v in card["effect_sizes"].items()},

@@ -33,6 +33,7 @@ from ..core.seeding import parse_seeds
 from ..cycle.settings import resolve
 from ..store.files import write_text
 from ..store.fingerprint import digest
+from .calibration import REFERENCE_KEYS
 
 ROOTS = ("body", "behaviour", "selection")
 
@@ -251,17 +252,24 @@ def written(plan: FitPlan, values: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def parameter_set(plan: FitPlan, values: Mapping[str, Any]) -> dict:
+def parameter_set(plan: FitPlan, values: Mapping[str, Any], reference: Mapping[str, Any] | None = None) -> dict:
     """The knobs' ``values`` as a parameter set (`selection.parameters`, `scenarios.core.parameter_sets`):
-    ``body:`` and ``behaviour:`` as in a scenario, the ``selection.`` keys as its sections."""
+    ``body:`` and ``behaviour:`` as in a scenario, the ``selection.`` keys as its sections; with
+    ``reference``, its a_ref_E and a_ref_Ep in ``motivation:`` (the robot's own reference
+    availabilities, which model A compares against: `scenarios.procedures.fit_reference`)."""
     data = overrides(written(plan, values))
-    return {**{k: v for k, v in data.items() if k != "selection"}, **data.get("selection", {})}
+    data = {**{k: v for k, v in data.items() if k != "selection"}, **data.get("selection", {})}
+    if reference is not None:
+        data["motivation"] = {**data.get("motivation", {}), **{k: reference[k] for k in REFERENCE_KEYS}}
+    return data
 
 
-def parameter_set_text(plan: FitPlan, values: Mapping[str, Any], header: str) -> str:
+def parameter_set_text(
+    plan: FitPlan, values: Mapping[str, Any], header: str, reference: Mapping[str, Any] | None = None
+) -> str:
     """`parameter_set` as a YAML file, ``header`` its comment lines."""
     lines = "".join(f"# {line}\n".replace("# \n", "#\n") for line in header.splitlines())
-    return lines + yaml.safe_dump(parameter_set(plan, values), sort_keys=True)
+    return lines + yaml.safe_dump(parameter_set(plan, values, reference), sort_keys=True)
 
 
 def evaluation_files(plan: FitPlan, out: Path, values: Mapping[str, Any]) -> list[str]:

@@ -1,6 +1,7 @@
 # The robot fitted to the paper's non-adaptive column (issue 20, results/fit/PLAN.yaml).
 # The best of the 80 evaluations of the fit coninx2011-fit-d06b64488540448884cb: evaluation 83, loss 12.62, on exploration seeds 3000..3019.
 # Validated as model NA on seeds 3100..3149 (results/fit/validation.md): misses 1E1Ep T, 1E1Ep survivors, 1E4Ep T: the defaults stay, and this preset is the fitted robot.
+# Its reference availabilities a_ref_E, a_ref_Ep measured on it, model NA in 1E1Ep on seeds 100000..100019 (results/fit/reference.json, PLAN.md amendment 1).
 # Written by python -m scenarios.fit_check results/fit/PLAN.yaml --out results/fit --stage preset; not edited by hand (tests/test_fit_preset.py).
 behaviour:
   cruise_speed: 0.4963453284845949
@@ -13,6 +14,8 @@ body:
     camera:
       far: 8.93873414331369
 motivation:
+  a_ref_E: 0.7051
+  a_ref_Ep: 0.8362
   rho0:
     Sleep: 0.528746344743983
 saliences:
