@@ -177,6 +177,8 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
         assert e["reference"] == {k: measured[k] for k in ("a_ref_E", "a_ref_Ep")}
         used = yaml.safe_load(Path(e["parameter_set"]).read_text())["motivation"]
         assert {k: used[k] for k in e["reference"]} == e["reference"]
+        row = f"| {e['rank']} | {e['evaluation']} | {e['loss']:.1f} | {used['a_ref_E']:g}, {used['a_ref_Ep']:g} |"
+        assert row in (out / "ten-best.md").read_text()
     reach = (out / "reach.md").read_text()
     rows = [line.split(" | ")[0][2:] for line in reach.splitlines() if line.startswith(("| 1E1Ep.", "| 4E1Ep."))]
     assert (

@@ -146,22 +146,24 @@ def ten_best(
     md = [
         f"# The {len(entries)} best settings within ΔL <= {tolerance:g}: their A columns and the claims",
         "",
-        f"Seeds {min(seeds)}-{max(seeds)} ({len(seeds)} environments per condition), models NA and A; claim (e) "
+        f"Seeds {min(seeds)}-{max(seeds)} ({len(seeds)} environments per condition), models NA and A, each "
+        "setting with its own reference availabilities measured on it (PLAN.md, amendment 1); claim (e) "
         "needs the choice maps and is not run here.",
         "",
         "`" + " ".join(["python", "-m", *command]) + "`",
         "",
-        "| rank | evaluation | loss | "
+        "| rank | evaluation | loss | a_ref_E, a_ref_Ep | "
         + " | ".join(f"{c} A survived [paper]" for c in plan.conditions)
         + " | 4E1Ep Sleep A/NA | "
         + " | ".join(f"({i})" for i in ids)
         + " |",
-        "|---|---|---|" + "---|" * len(plan.conditions) + "---|" + "---|" * len(ids),
+        "|---|---|---|---|" + "---|" * len(plan.conditions) + "---|" + "---|" * len(ids),
     ]
     for e in entries:
         ratio = e["effect_sizes"].get("sleep_ratio_4E1Ep")
         md.append(
             f"| {e['rank']} | {e['evaluation']} | {e['loss']:.1f} | "
+            f"{e['reference']['a_ref_E']:g}, {e['reference']['a_ref_Ep']:g} | "
             + " | ".join(
                 f"{e['columns'][f'{c}/A']['survivors']}/{len(seeds)} [{PAPER[(c, 'A')]['n']}/50]"
                 for c in plan.conditions
