@@ -15,6 +15,8 @@ ROOT = Path(__file__).resolve().parents[1]
 #: report -> the folder whose records made it
 REPORTS = {
     "results/table1/table1.md": "results/table1",
+    "results/table1-fit/table1.md": "results/table1-fit",
+    "results/table1-fit-default-aref/table1.md": "results/table1-fit-default-aref",
     "results/compare/compare.md": "results/compare",
     "results/girard2008/layouts-20/compare.md": "results/girard2008/layouts-20",
     "results/girard2008/layouts-200/compare.md": "results/girard2008/layouts-200",
