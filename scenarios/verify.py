@@ -10,9 +10,11 @@ how many records are reproduced exactly (every field but the wall-clock ones). F
 that is not, it names the fields that differ and, from the two traces (`scenarios.store.trace`),
 the first window of cycles and the signals where the runs part.
 
-Exit status: 0 when every rerun trial is identical, 1 when one is not, 2 for bad input or
-a folder made by another version of the code (rerunning it would test other code: check out
-that version, whose number the folder's records carry).
+Exit status: 0 when every rerun trial is identical, 1 when one is not, 2 for bad input, a
+folder made by another version of the code (rerunning it would test other code: check out
+that version, whose number the folder's records carry), or trials whose condition or parameter
+set no longer resolves to the settings they were made with (a preset or scenario file edited
+since: their fingerprints say so before anything runs).
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from .core.seeding import MAX_SEED
 from .core.version import __version__
 from .options import add_integer, add_workers
 from .procedures.sweep import run_one
-from .procedures.sweep_plan import TrialKey
+from .procedures.sweep_plan import TrialKey, make_plan
 from .store.parallel import imap_unordered
 from .store.result_files import read_folder, read_manifest
 from .store.results import MODELS, without_wall_fields
@@ -75,6 +77,21 @@ def describe(got: dict, want: dict) -> str:
     return f"fields {', '.join(fields)}{where}"
 
 
+def changed_settings(chosen: Sequence[dict]) -> list[str]:
+    """The chosen trials whose condition and parameter set, as they resolve today, no longer give
+    the fingerprint the record was made with (a preset or scenario file edited since): a rerun
+    would run other settings, so it would test nothing. Their names, e.g. ``1E1Ep:0:A``."""
+    changed = []
+    for record in chosen:
+        key = TrialKey.of(record)
+        plan = make_plan(
+            [key.condition], [key.seed], key.selector, key.duration_s, key.parameters, (key.model,), key.drive
+        )
+        if plan.fingerprints[0] != key.fingerprint:
+            changed.append(_trial_name(record))
+    return changed
+
+
 def _rerun(record: dict) -> dict:
     return run_one(TrialKey.of(record))
 
@@ -104,6 +121,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             "rerunning it would test other code (check out that version to verify it)"
         )
     chosen = pick(records, args.sample, args.trials, args.pick_seed)
+    changed = changed_settings(chosen)
+    if changed:
+        named = sorted({str(r.get("parameter_set") or "the packaged defaults") for r in chosen})
+        raise UsageError(
+            f"{args.folder}: {len(changed)} of the {len(chosen)} trials ({', '.join(changed[:3])}"
+            f"{', ...' if len(changed) > 3 else ''}) were made with other settings than their condition and "
+            f"parameter set ({', '.join(named)}) give today: that file was changed since, and a rerun would "
+            "test other settings (the folder's README or manifest.json says what made it)"
+        )
     env = environment()
     made = manifest.get("environment", {})
     print(

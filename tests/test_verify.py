@@ -154,3 +154,32 @@ def test_a_shorter_run_is_a_difference_too():
     b = {k: v[:260] for k, v in a.items()}
     diff = first_difference(trace_of(b), trace_of(a))
     assert diff is not None and diff.cycle == 250
+
+
+def test_trials_whose_parameter_set_was_edited_since_are_refused_before_any_rerun(tmp_path):
+    """A preset or parameter file changed after the trials were made: rerunning by its name would
+    run other settings, so verify refuses in one line (exit 2) instead of reporting a difference."""
+    params = tmp_path / "robot.yaml"
+    params.write_text("motivation:\n  a_ref_E: 0.5\n  a_ref_Ep: 0.5\n")
+    out = tmp_path / "sweep"
+    made = _run(
+        "scenarios.experiment",
+        "--conditions",
+        "1E1Ep",
+        "--seeds",
+        "1",
+        "--duration",
+        "12",
+        "--parameters",
+        str(params),
+        "--out",
+        str(out),
+        "--quiet",
+    )
+    assert made.returncode == 0, made.stderr
+    assert _run("scenarios.verify", str(out), "--trials", "1E1Ep:1:A").returncode == 0
+    params.write_text("motivation:\n  a_ref_E: 0.7\n  a_ref_Ep: 0.5\n")
+    done = _run("scenarios.verify", str(out), "--trials", "1E1Ep:1:A", "1E1Ep:1:NA")
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert "2 of the 2 trials (1E1Ep:1:A, 1E1Ep:1:NA) were made with other settings" in done.stderr
+    assert str(params) in done.stderr and "Traceback" not in done.stderr and not done.stdout
