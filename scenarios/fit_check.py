@@ -25,9 +25,10 @@ PLAN.md fixed before the fit:
   a_ref_Ep, measured on it as ``scenarios.calibrate`` measures the default's (model NA in 1E1Ep,
   20 environments of 30 min) -> ``OUT/reference.json``: model A compares against them
   (`scenarios.procedures.fit_reference`; PLAN.md, amendment 1).
-- ``preset`` (only when named, after ``validate`` and ``reference``): the best setting, with its reference, as the shipped preset
-  ``selection/presets/coninx2011-fit.yaml`` (``--preset``), its header naming the study, the
-  evaluation, the validation's verdict and this command: `scenarios.procedures.fit_answer.write_preset`.
+- ``preset`` (only when named, after ``validate`` and ``reference``): the best setting, with its
+  reference, as the shipped preset ``selection/presets/coninx2011-fit.yaml`` (``--preset``), its
+  header naming the study, the evaluation, the validation's verdict and this command:
+  `scenarios.procedures.fit_answer.write_preset`.
 - ``reported`` (only when named, after the preset's Table 1 on seeds 0-49: ``python -m
   scenarios.experiment --parameters coninx2011-fit ... --out results/table1-fit``): that NA
   column judged by the same rule, C_Ep's bound included (the issue's test of the fit) ->

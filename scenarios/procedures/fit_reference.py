@@ -9,9 +9,10 @@ measured on it, the way `scenarios.calibrate` measured the default robot's (mode
 
 Model NA never reads them (rho stays at rho0), so the fit, its validation and the knife edges,
 all NA, need none; the preset and the ten best settings' A columns do. `reference_of` measures
-(cached by the calibration's fingerprint, which leaves a_ref out;
-`scenarios.procedures.fit_plan.parameter_set` writes the two values into a set); `write_reference` stores the best setting's in
-``OUT/reference.json``, which `scenarios.procedures.fit_answer.write_preset` reads.
+(cached by the calibration's fingerprint, which leaves a_ref out), and
+`scenarios.procedures.fit_plan.parameter_set` writes the two values into a set;
+`write_reference` stores the best setting's in ``OUT/reference.json``, which
+`scenarios.procedures.fit_answer.write_preset` reads.
 """
 
 from __future__ import annotations
