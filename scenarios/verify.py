@@ -77,18 +77,25 @@ def describe(got: dict, want: dict) -> str:
     return f"fields {', '.join(fields)}{where}"
 
 
-def changed_settings(chosen: Sequence[dict]) -> list[str]:
-    """The chosen trials whose condition and parameter set, as they resolve today, no longer give
-    the fingerprint the record was made with (a preset or scenario file edited since): a rerun
-    would run other settings, so it would test nothing. Their names, e.g. ``1E1Ep:0:A``."""
-    changed = []
+def changed_settings(chosen: Sequence[dict]) -> list[dict]:
+    """The chosen records whose condition and parameter set, as they resolve today, no longer give
+    the fingerprint they were made with (a preset or scenario file edited since): a rerun would
+    run other settings, so it would test nothing. One plan per group of records that differ only
+    in their seed, so that a large sample resolves each setting once."""
+    groups: dict[tuple, list[dict]] = {}
     for record in chosen:
         key = TrialKey.of(record)
-        plan = make_plan(
-            [key.condition], [key.seed], key.selector, key.duration_s, key.parameters, (key.model,), key.drive
-        )
-        if plan.fingerprints[0] != key.fingerprint:
-            changed.append(_trial_name(record))
+        groups.setdefault(
+            (key.condition, key.selector, key.duration_s, key.parameters, key.model, key.drive), []
+        ).append(record)
+    changed = []
+    for (condition, selector, duration, parameters, model, drive), records in groups.items():
+        seeds = sorted({int(r["seed"]) for r in records})
+        today = {
+            k.seed: k.fingerprint
+            for k in make_plan([condition], seeds, selector, duration, parameters, (model,), drive).keys
+        }
+        changed += [r for r in records if today[int(r["seed"])] != r.get("fingerprint", "")]
     return changed
 
 
@@ -123,10 +130,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     chosen = pick(records, args.sample, args.trials, args.pick_seed)
     changed = changed_settings(chosen)
     if changed:
-        named = sorted({str(r.get("parameter_set") or "the packaged defaults") for r in chosen})
+        names = [_trial_name(r) for r in changed]
+        named = sorted({str(r.get("parameter_set") or "the packaged defaults") for r in changed})
         raise UsageError(
-            f"{args.folder}: {len(changed)} of the {len(chosen)} trials ({', '.join(changed[:3])}"
-            f"{', ...' if len(changed) > 3 else ''}) were made with other settings than their condition and "
+            f"{args.folder}: {len(changed)} of the {len(chosen)} trials ({', '.join(names[:3])}"
+            f"{', ...' if len(names) > 3 else ''}) were made with other settings than their condition and "
             f"parameter set ({', '.join(named)}) give today: that file was changed since, and a rerun would "
             "test other settings (the folder's README or manifest.json says what made it)"
         )
