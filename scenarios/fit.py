@@ -17,6 +17,7 @@ from pathlib import Path
 
 from .cli import ArgumentParser, UsageError, run
 from .options import add_out, add_workers
+from .procedures.fit_checks import completed
 from .procedures.fit_plan import PlanError, read_plan
 from .procedures.fitting import fit
 
@@ -33,13 +34,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except PlanError as err:
         raise UsageError(str(err)) from None
     try:
-        import optuna
+        import optuna  # noqa: F401
     except ImportError:
         raise UsageError("the fit needs Optuna: pip install '.[fit]'") from None
     study = fit(plan, Path(args.out), args.workers, progress=not args.quiet)
     best = study.best_trial
-    complete = sum(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials)
-    print(f"{complete} evaluations complete; best {best.number}: loss {best.value:.2f}, {best.params}")
+    print(f"{len(completed(study))} evaluations complete; best {best.number}: loss {best.value:.2f}, {best.params}")
     print(Path(args.out) / "best.json")
     return 0
 
