@@ -2,6 +2,7 @@
 
     python -m scenarios.verify results/table1 --sample 12
     python -m scenarios.verify results/table1 --trials 4E1Ep:0:A 1E4Ep:1:NA
+    python -m scenarios.verify results/compare --trials 1E1Ep:0:NA:gpr
 
 Reruns a random sample of the folder's trials (``--sample N``, drawn with ``--pick-seed``,
 printed so that the same draw can be repeated; or the trials named by ``--trials``) with the
@@ -27,6 +28,7 @@ from .cli import ArgumentParser, UsageError, run
 from .core.portable import environment
 from .core.seeding import MAX_SEED
 from .core.version import __version__
+from .cycle.settings import DEFAULT_SELECTOR
 from .options import add_integer, add_workers
 from .procedures.sweep import run_one
 from .procedures.sweep_plan import TrialKey, make_plan
@@ -39,21 +41,33 @@ from .store.trace import first_difference
 MAX_SAMPLE = 10_000
 
 
+def _selector(record: dict) -> str:
+    return record.get("selector") or DEFAULT_SELECTOR
+
+
 def _trial_name(record: dict) -> str:
-    return f"{record['condition']}:{record['seed']}:{record['model']}"
+    """CONDITION:SEED:MODEL, and :SELECTOR when it is not the default (a comparison's folder)."""
+    name = f"{record['condition']}:{record['seed']}:{record['model']}"
+    return name if _selector(record) == DEFAULT_SELECTOR else f"{name}:{_selector(record)}"
 
 
-def _parse_trial(text: str) -> tuple[str, int, str]:
-    parts = text.rsplit(":", 2)
-    if len(parts) != 3 or not parts[1].isdigit() or parts[2] not in MODELS:
-        raise UsageError(f"--trials: {text!r} is not CONDITION:SEED:MODEL (MODEL one of {', '.join(MODELS)})")
-    return parts[0], int(parts[1]), parts[2]
+def _parse_trial(text: str) -> tuple[str, int, str, str]:
+    """(condition, seed, model, selector) of CONDITION:SEED:MODEL[:SELECTOR]; the selector may be a
+    plugin's ``package.module:Class``."""
+    parts = text.split(":")
+    for i in range(1, len(parts) - 1):
+        if parts[i].isdigit() and parts[i + 1] in MODELS:
+            return ":".join(parts[:i]), int(parts[i]), parts[i + 1], ":".join(parts[i + 2 :]) or DEFAULT_SELECTOR
+    raise UsageError(
+        f"--trials: {text!r} is not CONDITION:SEED:MODEL[:SELECTOR] (MODEL one of {', '.join(MODELS)}; "
+        f"SELECTOR default {DEFAULT_SELECTOR})"
+    )
 
 
 def pick(records: list[dict], sample: int | None, trials: Sequence[str] | None, pick_seed: int) -> list[dict]:
     """The records to rerun: the named trials, or a sample drawn with ``pick_seed``."""
     if trials:
-        by_name = {(r["condition"], r["seed"], r["model"]): r for r in records}
+        by_name = {(r["condition"], r["seed"], r["model"], _selector(r)): r for r in records}
         chosen = []
         for text in trials:
             key = _parse_trial(text)
@@ -108,7 +122,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("folder", help="a results folder of the experiment runner (manifest.json, results.jsonl)")
     which = parser.add_mutually_exclusive_group()
     add_integer(which, "--sample", 1, MAX_SAMPLE, None, "trials drawn at random (default 12)")
-    which.add_argument("--trials", nargs="+", metavar="COND:SEED:MODEL", help="these trials")
+    which.add_argument(
+        "--trials", nargs="+", metavar="COND:SEED:MODEL[:SELECTOR]", help="these trials (the selector when not cbg)"
+    )
     add_integer(parser, "--pick-seed", 0, MAX_SEED, 0, "seed of the random draw (default 0)")
     add_workers(parser)
     args = parser.parse_args(argv)

@@ -183,3 +183,25 @@ def test_trials_whose_parameter_set_was_edited_since_are_refused_before_any_reru
     assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
     assert "2 of the 2 trials (1E1Ep:1:A, 1E1Ep:1:NA) were made with other settings" in done.stderr
     assert str(params) in done.stderr and "Traceback" not in done.stderr and not done.stdout
+
+
+def test_a_comparison_folder_names_each_selector_s_trial_and_reruns_the_one_named(tmp_path):
+    """In a folder of several selectors a trial is CONDITION:SEED:MODEL:SELECTOR (the CBG's keeps
+    the short name): the one named is rerun, not another selector's on the same layout."""
+    out = tmp_path / "compare"
+    made = _run(
+        "scenarios.experiment", "--conditions", "1E1Ep", "--seeds", "3", "--duration", "12",
+        "--models", "NA", "--selectors", "cbg", "wta", "--out", str(out), "--quiet",
+    )  # fmt: skip
+    assert made.returncode == 0, made.stderr
+    records = _lines(out)
+    wta = next(r for r in records if r["selector"] == "wta")
+    wta["final"]["pose"][0] += 1e-12  # only the WTA's record is changed
+    _write(out, records)
+    done = _run("scenarios.verify", str(out), "--trials", "1E1Ep:3:NA", "1E1Ep:3:NA:wta")
+    assert done.returncode == 1, done.stdout + done.stderr
+    lines = done.stdout.splitlines()
+    assert "1E1Ep:3:NA: identical" in lines
+    assert any(x.startswith("1E1Ep:3:NA:wta: DIFFERS: fields final") for x in lines), lines
+    missing = _run("scenarios.verify", str(out), "--trials", "1E1Ep:3:NA:ite")
+    assert missing.returncode == 2 and "no trial 1E1Ep:3:NA:ite" in missing.stderr
