@@ -1,6 +1,7 @@
 """scenarios.fit_check: the plan's criterion, the ±10 % moves, the ten best within the
 tolerance, and a tiny fit checked end to end through every stage (issue 20)."""
 
+import csv
 import json
 import subprocess
 import sys
@@ -162,6 +163,16 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
     assert "| 4E1Ep | sleep |" in text and "By the plan's criterion" in text
     robust = (out / "robustness.csv").read_text().splitlines()
     assert len(robust) == 1 + 1 + 4  # header, the best, two knobs x two moves
+    rows = list(csv.DictReader(robust))
+    centre = rows[0]
+    assert centre["knob"] == "best" and float(centre["max_shift"]) == 0
+    survivors = int(centre["1E1Ep.survived"])
+    mean_T, sleep = float(centre["1E1Ep.mean_T_s"]), float(centre["1E1Ep.sleep_share"])
+    assert 0 < mean_T <= 1800 and 0 <= sleep <= 1
+    assert (
+        f"| best | 1 | {survivors}/{len(plan.seeds)}, {mean_T:.0f} s, {sleep:.0%} |"
+        in (out / "robustness.md").read_text()
+    )
     best = json.loads((out / "ten-best.json").read_text())
     assert [e["rank"] for e in best["settings"]] == [1, 2]
     for e in best["settings"]:

@@ -23,6 +23,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from scipy.stats import fisher_exact
+
 from ..analysis.scorecard import scorecard
 from ..analysis.scorecard_render import verdict
 from ..analysis.table1_rows import PAPER
@@ -54,16 +56,24 @@ def robustness(plan: FitPlan, out: Path, step: float, edge: int, workers: int | 
     n = len(plan.seeds)
     table, edges = [], set()
     for name, factor, res in rows:
-        shift = max(abs(res["survived"][c] - centre["survived"][c]) for c in plan.conditions)
+        moved = max(plan.conditions, key=lambda c: abs(res["survived"][c] - centre["survived"][c]))
+        shift = abs(res["survived"][moved] - centre["survived"][moved])
         if shift > edge:
             edges.add(name)
+        # the moved robot's layouts are the centre's, but their runs part within seconds: as two samples
+        a, b = res["survived"][moved], centre["survived"][moved]
+        p_shift = float(fisher_exact([[a, n - a], [b, n - b]]).pvalue)
         table.append(
             {
                 "knob": name,
                 "factor": factor,
                 "loss": res["loss"],
                 "max_shift": shift,
+                "max_shift_condition": moved,
+                "max_shift_fisher_p": p_shift,
                 **{f"{c}.survived": res["survived"][c] for c in plan.conditions},
+                **{f"{c}.mean_T_s": res["T"][c] for c in plan.conditions},
+                **{f"{c}.sleep_share": res["sleep"][c] for c in plan.conditions},
                 **res["z"],
             }
         )
@@ -79,16 +89,34 @@ def robustness(plan: FitPlan, out: Path, step: float, edge: int, workers: int | 
         "",
         "`" + " ".join(["python", "-m", *command]) + "`",
         "",
-        "| knob | factor | " + " | ".join(f"{c} survived" for c in plan.conditions) + " | largest shift | loss |",
+        "Each condition: survivors, mean survival time, Sleep share. The largest shift's p: Fisher's exact test "
+        "of its two survivor counts, as two samples (the layouts are the same, but the runs part within seconds); "
+        "the plan's criterion is the shift itself.",
+        "",
+        "| knob | factor | " + " | ".join(plan.conditions) + " | largest shift (condition, p) | loss |",
         "|---|---|" + "---|" * len(plan.conditions) + "---|---|",
     ]
     for r in table:
         md.append(
             f"| {r['knob']} | {r['factor']:g} | "
-            + " | ".join(f"{r[f'{c}.survived']}/{n}" for c in plan.conditions)
-            + f" | {r['max_shift']} | {r['loss']:.1f} |"
+            + " | ".join(
+                f"{r[f'{c}.survived']}/{n}, {r[f'{c}.mean_T_s']:.0f} s, {r[f'{c}.sleep_share']:.0%}"
+                for c in plan.conditions
+            )
+            + (
+                f" | {r['max_shift']} ({r['max_shift_condition']}, {r['max_shift_fisher_p']:.2g})"
+                if r["max_shift"]
+                else " | 0"
+            )
+            + f" | {r['loss']:.1f} |"
         )
-    md += ["", f"Knife edges: {', '.join(sorted(edges)) if edges else 'none'}.", ""]
+    beyond = sorted({r["knob"] for r in table if r["max_shift"] > edge and r["max_shift_fisher_p"] < 0.05})
+    md += [
+        "",
+        f"Knife edges: {', '.join(sorted(edges)) if edges else 'none'}; of them, with a shift beyond its "
+        f"sampling error (p < 0.05): {', '.join(beyond) if beyond else 'none'}.",
+        "",
+    ]
     return [write_text(out / "robustness.md", "\n".join(md)), out / "robustness.csv"]
 
 

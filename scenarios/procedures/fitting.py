@@ -77,6 +77,10 @@ def evaluate(plan: FitPlan, out: Path, values: Mapping[str, Any], workers: int |
         "z": z,
         "folder": str(folder),
         "survived": {c: int(sum(r["survived"] for r in rs)) for c, rs in by_condition.items()},
+        "T": {c: float(np.mean([r["survival_time_s"] for r in rs])) for c, rs in by_condition.items()},
+        "sleep": {
+            c: float(np.mean([r["action_share"].get("Sleep", 0.0) for r in rs])) for c, rs in by_condition.items()
+        },
     }
 
 
