@@ -173,6 +173,9 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
         f"| best | 1 | {survivors}/{len(plan.seeds)}, {mean_T:.0f} s, {sleep:.0%} |"
         in (out / "robustness.md").read_text()
     )
+    trials = list(csv.DictReader((out / "robustness-trials.csv").read_text().splitlines()))
+    assert {r["folder"] for r in trials} == {r["folder"] for r in rows} and len({r["folder"] for r in rows}) == 5
+    assert len(trials) == 5 * len(plan.conditions) * len(plan.seeds)
     best = json.loads((out / "ten-best.json").read_text())
     assert [e["rank"] for e in best["settings"]] == [1, 2]
     for e in best["settings"]:

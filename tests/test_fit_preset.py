@@ -60,3 +60,26 @@ def test_the_preset_gives_the_best_evaluations_setting(committed, monkeypatch):
     assert yaml.safe_load(PRESET.read_text()) == parameter_set(plan, best.params, reference)
     assert f"evaluation {best.number}, loss {best.value:.2f}" in PRESET.read_text()
     assert json.loads((FIT / "validation.json").read_text())["evaluation"] == best.number
+
+
+def test_the_committed_knife_edge_table_is_what_its_committed_trials_give():
+    """results/fit/robustness.csv (the ±10 % moves) recounted from robustness-trials.csv, and its
+    centre is the fit's best evaluation, trial for trial (trials.csv)."""
+    import csv
+
+    table = list(csv.DictReader((ROOT / FIT / "robustness.csv").open()))
+    trials = list(csv.DictReader((ROOT / FIT / "robustness-trials.csv").open()))
+    conditions = read_plan(ROOT / FIT / "PLAN.yaml").conditions
+    assert len(table) == 13 and len(trials) == 13 * 60
+    for row in table:
+        for c in conditions:
+            mine = [t for t in trials if t["folder"] == row["folder"] and t["condition"] == c]
+            assert len(mine) == 20
+            assert sum(int(t["survived"]) for t in mine) == int(row[f"{c}.survived"])
+            mean_T = sum(float(t["survival_time_s"]) for t in mine) / len(mine)
+            assert mean_T == pytest.approx(float(row[f"{c}.mean_T_s"]), rel=1e-12)
+    centre = next(r for r in table if r["knob"] == "best")["folder"]
+    fit_rows = [t for t in csv.DictReader((ROOT / FIT / "trials.csv").open()) if t["folder"] == centre]
+    assert sorted(t["fingerprint"] for t in fit_rows) == sorted(
+        t["fingerprint"] for t in trials if t["folder"] == centre
+    )

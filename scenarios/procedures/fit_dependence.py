@@ -3,7 +3,8 @@
 - `robustness`: each continuous knob of the best setting moved by ±10 % (``step``), one at a
   time, on the fit's own seeds (`scenarios.procedures.fitting.evaluate`, so the fit's cache
   serves the centre); a knob is a knife edge if a move shifts a survivor count by more than
-  ``edge`` (4 of 20) -> ``OUT/robustness.md`` and ``.csv``.
+  ``edge`` (4 of 20) -> ``OUT/robustness.md`` and ``.csv``, and every trial of the moves as a row of
+  ``OUT/robustness-trials.csv``.
 - `ten_best`: the settings within ``tolerance`` (ΔL <= 14.1) of the best, at most ten, each run NA
   and A on fresh seeds, each with its own reference availabilities (measured on it:
   `scenarios.procedures.fit_reference`), and scored by the claims
@@ -33,7 +34,7 @@ from .calibration import REFERENCE_KEYS
 from .fit_checks import column, completed, setting_file, study_of, sweep
 from .fit_plan import FitPlan
 from .fit_reference import SEEDS, reference_of
-from .fitting import evaluate
+from .fitting import evaluate, write_trials
 
 
 def moves(plan: FitPlan, values: Mapping[str, Any], step: float) -> list[tuple[str, float, dict]]:
@@ -67,6 +68,7 @@ def robustness(plan: FitPlan, out: Path, step: float, edge: int, workers: int | 
             {
                 "knob": name,
                 "factor": factor,
+                "folder": Path(res["folder"]).name,
                 "loss": res["loss"],
                 "max_shift": shift,
                 "max_shift_condition": moved,
@@ -85,7 +87,8 @@ def robustness(plan: FitPlan, out: Path, step: float, edge: int, workers: int | 
         f"# Knife edges: the best setting's knobs moved by ±{step:.0%}, one at a time (model NA)",
         "",
         f"Seeds {min(plan.seeds)}-{max(plan.seeds)} (the fit's, {n} environments per condition). A knob is a "
-        f"knife edge if a move shifts a survivor count by more than {edge} of {n}.",
+        f"knife edge if a move shifts a survivor count by more than {edge} of {n}. Every trial: "
+        "`robustness-trials.csv` (its `folder` is the row's here).",
         "",
         "`" + " ".join(["python", "-m", *command]) + "`",
         "",
@@ -117,7 +120,9 @@ def robustness(plan: FitPlan, out: Path, step: float, edge: int, workers: int | 
         f"sampling error (p < 0.05): {', '.join(beyond) if beyond else 'none'}.",
         "",
     ]
-    return [write_text(out / "robustness.md", "\n".join(md)), out / "robustness.csv"]
+    # the moves' trials, one row each (their sweeps, under OUT/evals, are not committed)
+    trials = write_trials(out / "evals", out / "robustness-trials.csv", {r["folder"] for r in table})
+    return [write_text(out / "robustness.md", "\n".join(md)), out / "robustness.csv", trials]
 
 
 def ten_best(

@@ -23,7 +23,7 @@ from __future__ import annotations
 import csv
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -175,11 +175,12 @@ TRIAL_COLUMNS = (
 )
 
 
-def write_trials(folders: Path, path: Path) -> Path:
-    """Every trial of the sweep folders under ``folders`` as one CSV row (`TRIAL_COLUMNS`): what
-    each loss was computed from, small enough to commit where the full records are not."""
+def write_trials(folders: Path, path: Path, names: Collection[str] | None = None) -> Path:
+    """Every trial of the sweep folders under ``folders`` (those named in ``names``, or all) as one
+    CSV row (`TRIAL_COLUMNS`): what each loss was computed from, small enough to commit where the
+    full records are not."""
     rows = []
-    for folder in sorted(p for p in Path(folders).iterdir() if p.is_dir()):
+    for folder in sorted(p for p in Path(folders).iterdir() if p.is_dir() and (names is None or p.name in names)):
         for r in read_folder(folder):
             rows.append(
                 [
