@@ -51,13 +51,13 @@ def _trial_name(record: dict) -> str:
     return name if _selector(record) == DEFAULT_SELECTOR else f"{name}:{_selector(record)}"
 
 
-def _parse_trial(text: str) -> tuple[str, int, str, str]:
-    """(condition, seed, model, selector) of CONDITION:SEED:MODEL[:SELECTOR]; the selector may be a
-    plugin's ``package.module:Class``."""
+def _parse_trial(text: str) -> tuple[str, int, str, str | None]:
+    """(condition, seed, model, selector or None) of CONDITION:SEED:MODEL[:SELECTOR]; the selector
+    may be a plugin's ``package.module:Class``."""
     parts = text.split(":")
     for i in range(1, len(parts) - 1):
         if parts[i].isdigit() and parts[i + 1] in MODELS:
-            return ":".join(parts[:i]), int(parts[i]), parts[i + 1], ":".join(parts[i + 2 :]) or DEFAULT_SELECTOR
+            return ":".join(parts[:i]), int(parts[i]), parts[i + 1], ":".join(parts[i + 2 :]) or None
     raise UsageError(
         f"--trials: {text!r} is not CONDITION:SEED:MODEL[:SELECTOR] (MODEL one of {', '.join(MODELS)}; "
         f"SELECTOR default {DEFAULT_SELECTOR})"
@@ -67,13 +67,15 @@ def _parse_trial(text: str) -> tuple[str, int, str, str]:
 def pick(records: list[dict], sample: int | None, trials: Sequence[str] | None, pick_seed: int) -> list[dict]:
     """The records to rerun: the named trials, or a sample drawn with ``pick_seed``."""
     if trials:
-        by_name = {(r["condition"], r["seed"], r["model"], _selector(r)): r for r in records}
         chosen = []
         for text in trials:
-            key = _parse_trial(text)
-            if key not in by_name:
+            condition, seed, model, selector = _parse_trial(text)
+            same = [r for r in records if (r["condition"], r["seed"], r["model"]) == (condition, seed, model)]
+            if selector is not None or len(same) > 1:  # unnamed: the CBG's, or the folder's only selector's
+                same = [r for r in same if _selector(r) == (selector or DEFAULT_SELECTOR)]
+            if not same:
                 raise UsageError(f"--trials: no trial {text} in the folder")
-            chosen.append(by_name[key])
+            chosen.append(same[0])
         return chosen
     n = min(sample or 12, len(records))
     return random.Random(pick_seed).sample(sorted(records, key=_trial_name), n)

@@ -205,3 +205,15 @@ def test_a_comparison_folder_names_each_selector_s_trial_and_reruns_the_one_name
     assert any(x.startswith("1E1Ep:3:NA:wta: DIFFERS: fields final") for x in lines), lines
     missing = _run("scenarios.verify", str(out), "--trials", "1E1Ep:3:NA:ite")
     assert missing.returncode == 2 and "no trial 1E1Ep:3:NA:ite" in missing.stderr
+
+
+def test_a_trial_named_without_its_selector_is_the_folder_s_only_selector_s(tmp_path):
+    out = tmp_path / "wta"
+    made = _run(
+        "scenarios.experiment", "--conditions", "1E1Ep", "--seeds", "3", "--duration", "12",
+        "--models", "NA", "--selectors", "wta", "--out", str(out), "--quiet",
+    )  # fmt: skip
+    assert made.returncode == 0, made.stderr
+    done = _run("scenarios.verify", str(out), "--trials", "1E1Ep:3:NA")
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "1E1Ep:3:NA:wta: identical" in done.stdout.splitlines()
