@@ -22,7 +22,7 @@ from scenarios.fit_check import main  # noqa: E402
 from scenarios.procedures.conditions import motivation_of  # noqa: E402
 from scenarios.procedures.fit_answer import reported, write_preset  # noqa: E402
 from scenarios.procedures.fit_checks import completed, judge, setting_file, study_of, survivor_interval, sweep  # noqa: E402
-from scenarios.procedures.fit_dependence import moves  # noqa: E402
+from scenarios.procedures.fit_dependence import moves, write_ten_best  # noqa: E402
 from scenarios.procedures.fit_plan import evaluation_files, parameter_set, read_plan  # noqa: E402
 from scenarios.procedures.fit_reference import reference_of  # noqa: E402
 from scenarios.procedures.fitting import fit  # noqa: E402
@@ -177,7 +177,16 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
     assert {r["folder"] for r in trials} == {r["folder"] for r in rows} and len({r["folder"] for r in rows}) == 5
     assert len(trials) == 5 * len(plan.conditions) * len(plan.seeds)
     best = json.loads((out / "ten-best.json").read_text())
-    assert [e["rank"] for e in best["settings"]] == [1, 2]
+    assert [e["rank"] for e in best["settings"]] == [1, 2] and best["complete"] and best["chosen"] == 2
+    assert "Partial" not in (out / "ten-best.md").read_text()
+    # a stage stopped after its first setting shows it, and says so
+    partial = tmp_path / "partial"
+    partial.mkdir()
+    write_ten_best(plan, partial, best["seeds"], best["tolerance"], best["command"], best["settings"][:1], 2)
+    assert not json.loads((partial / "ten-best.json").read_text())["complete"]
+    text = (partial / "ten-best.md").read_text()
+    assert "**Partial: 1 of the 2 settings done; the same command resumes.**" in text and "\n| 1 | " in text
+    assert "\n| 2 | " not in text
     for e in best["settings"]:
         assert set(e["columns"]) == {"1E1Ep/NA", "1E1Ep/A", "4E1Ep/NA", "4E1Ep/A"}
         assert set(e["verdicts"]) == {"a", "b", "c", "d", "e"} and e["verdicts"]["e"] is None

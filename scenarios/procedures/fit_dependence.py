@@ -9,7 +9,7 @@
   and A on fresh seeds, each with its own reference availabilities (measured on it:
   `scenarios.procedures.fit_reference`), and scored by the claims
   (`scenarios.analysis.scorecard.scorecard`; (e) needs choice maps and is not run here) ->
-  ``OUT/ten-best.md`` and ``.json``.
+  ``OUT/ten-best.md`` and ``.json`` (rewritten after each setting: a stopped stage shows what it has).
 - `reach`: per target, the closest any evaluation came (the smallest |z|), which one, and what
   that evaluation gave up on the other targets; a target no evaluation brings within |z| <= 2 is
   named unreached -> ``OUT/reach.md`` (from the study alone: nothing runs).
@@ -174,11 +174,32 @@ def ten_best(
                 "effect_sizes": {k: v["ours"] for k, v in card["effect_sizes"].items()},
             }
         )
-    data = {"seeds": [int(s) for s in seeds], "tolerance": tolerance, "settings": entries, "command": command}
+        write_ten_best(plan, out, seeds, tolerance, command, entries, len(chosen))
+    return write_ten_best(plan, out, seeds, tolerance, command, entries, len(chosen))
+
+
+def write_ten_best(
+    plan: FitPlan, out: Path, seeds: Sequence[int], tolerance: float, command: list[str], entries: list, chosen: int
+) -> list[Path]:
+    """``OUT/ten-best.md`` and ``.json`` from the settings done so far (of ``chosen``): rewritten after
+    each setting, so that a stopped stage shows what it has."""
+    data = {
+        "seeds": [int(s) for s in seeds],
+        "tolerance": tolerance,
+        "settings": entries,
+        "chosen": chosen,
+        "complete": len(entries) == chosen,
+        "command": command,
+    }
     ids = [c for c in ("a", "b", "c", "d") if entries and c in entries[0]["verdicts"]]
     md = [
-        f"# The {len(entries)} best settings within ΔL <= {tolerance:g}: their A columns and the claims",
+        f"# The {chosen} best settings within ΔL <= {tolerance:g}: their A columns and the claims",
         "",
+        *(
+            []
+            if len(entries) == chosen
+            else [f"**Partial: {len(entries)} of the {chosen} settings done; the same command resumes.**", ""]
+        ),
         f"Seeds {min(seeds)}-{max(seeds)} ({len(seeds)} environments per condition), models NA and A, each "
         "setting with its own reference availabilities measured on it (PLAN.md, amendment 1); claim (e) "
         "needs the choice maps and is not run here.",
