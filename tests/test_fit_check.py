@@ -201,6 +201,8 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
         used = yaml.safe_load(Path(e["parameter_set"]).read_text())["motivation"]
         assert {k: used[k] for k in e["reference"]} == e["reference"]
         row = f"| {e['rank']} | {e['evaluation']} | {e['loss']:.1f} | {used['a_ref_E']:g}, {used['a_ref_Ep']:g} |"
+        na, a = (e["columns"][f"1E1Ep/{m}"]["survivors"] for m in ("NA", "A"))
+        row += f" {na} → {a} of 2 [11 → 18 of 50] |"  # NA and A survivors, beside the paper's
         assert row in (out / "ten-best.md").read_text()
     reach = (out / "reach.md").read_text()
     rows = [line.split(" | ")[0][2:] for line in reach.splitlines() if line.startswith(("| 1E1Ep.", "| 4E1Ep."))]

@@ -207,7 +207,7 @@ def write_ten_best(
         "`" + " ".join(["python", "-m", *command]) + "`",
         "",
         "| rank | evaluation | loss | a_ref_E, a_ref_Ep | "
-        + " | ".join(f"{c} A survived [paper]" for c in plan.conditions)
+        + " | ".join(f"{c} survived NA → A [paper]" for c in plan.conditions)
         + " | 4E1Ep Sleep A/NA | "
         + " | ".join(f"({i})" for i in ids)
         + " |",
@@ -219,7 +219,8 @@ def write_ten_best(
             f"| {e['rank']} | {e['evaluation']} | {e['loss']:.1f} | "
             f"{e['reference']['a_ref_E']:g}, {e['reference']['a_ref_Ep']:g} | "
             + " | ".join(
-                f"{e['columns'][f'{c}/A']['survivors']}/{len(seeds)} [{PAPER[(c, 'A')]['n']}/50]"
+                f"{e['columns'][f'{c}/NA']['survivors']} → {e['columns'][f'{c}/A']['survivors']} of {len(seeds)} "
+                f"[{PAPER[(c, 'NA')]['n']} → {PAPER[(c, 'A')]['n']} of 50]"
                 for c in plan.conditions
             )
             + f" | {'—' if ratio is None else f'{ratio:.2f}'} | "
