@@ -289,3 +289,17 @@ def test_checking_before_the_fit_says_so(plan, tmp_path):
         text=True,
     )
     assert res.returncode == 2 and "no fit here" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+def test_a_setting_s_file_is_named_by_its_values_and_reference_not_by_how_the_reference_was_got(plan, tmp_path):
+    """A reference measured now and the same one read from the calibration cache (which adds
+    ``reused`` and keeps the measurement's statistics) name one file: a resumed ten-best stage
+    finds its sweeps again instead of running them a second time."""
+    out = tmp_path / "fit"
+    fit(plan, out, workers=1, progress=False)
+    trial = completed(study_of(plan, out))[0]
+    fresh = {"a_ref_E": 0.7051, "a_ref_Ep": 0.8362, "periods": 824, "fingerprint": "abc"}
+    reused = {**fresh, "reused": "/somewhere/calibration-abc.json", "periods": 824.0}
+    assert setting_file(plan, out, trial, fresh) == setting_file(plan, out, trial, reused)
+    other = setting_file(plan, out, trial, {**fresh, "a_ref_E": 0.7052})
+    assert other != setting_file(plan, out, trial, fresh) and setting_file(plan, out, trial) != other

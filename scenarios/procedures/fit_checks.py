@@ -26,6 +26,7 @@ from ..core.errors import InputError
 from ..store.files import write_text
 from ..store.fingerprint import digest
 from ..store.result_files import read_folder
+from .calibration import REFERENCE_KEYS
 from .fit_plan import FitPlan, parameter_set_text
 from .sweep import run_sweep
 from .sweep_plan import make_plan
@@ -60,7 +61,9 @@ def setting_file(plan: FitPlan, out: Path, trial, reference: Mapping | None = No
     """The evaluation ``trial``'s values as a parameter set, ``OUT/sets/<digest>.yaml``; with
     ``reference``, its own a_ref_E and a_ref_Ep too (what model A needs:
     `scenarios.procedures.fit_reference`)."""
-    key = {"values": trial.params} if reference is None else {"values": trial.params, "reference": dict(reference)}
+    if reference is not None:  # the two values the file holds, not how they were measured (or whether reused)
+        reference = {key: float(reference[key]) for key in REFERENCE_KEYS}
+    key = {"values": trial.params} if reference is None else {"values": trial.params, "reference": reference}
     path = Path(out) / "sets" / f"{digest(key)}.yaml"
     header = f"Evaluation {trial.number} of the fit {plan.study_name}, loss {trial.value:.2f} ({plan.source})."
     if reference is not None:
