@@ -57,12 +57,13 @@ def robustness(plan: FitPlan, out: Path, step: float, edge: int, workers: int | 
     n = len(plan.seeds)
     table, edges = [], set()
     for name, factor, res in rows:
-        moved = max(plan.conditions, key=lambda c: abs(res["survived"][c] - centre["survived"][c]))
-        shift = abs(res["survived"][moved] - centre["survived"][moved])
+        survivors = {c: (res["columns"][c]["survivors"], centre["columns"][c]["survivors"]) for c in plan.conditions}
+        moved = max(plan.conditions, key=lambda c: abs(survivors[c][0] - survivors[c][1]))
+        a, b = survivors[moved]
+        shift = abs(a - b)
         if shift > edge:
             edges.add(name)
         # the moved robot's layouts are the centre's, but their runs part within seconds: as two samples
-        a, b = res["survived"][moved], centre["survived"][moved]
         p_shift = float(fisher_exact([[a, n - a], [b, n - b]]).pvalue)
         table.append(
             {
@@ -73,9 +74,9 @@ def robustness(plan: FitPlan, out: Path, step: float, edge: int, workers: int | 
                 "max_shift": shift,
                 "max_shift_condition": moved,
                 "max_shift_fisher_p": p_shift,
-                **{f"{c}.survived": res["survived"][c] for c in plan.conditions},
-                **{f"{c}.mean_T_s": res["T"][c] for c in plan.conditions},
-                **{f"{c}.sleep_share": res["sleep"][c] for c in plan.conditions},
+                **{f"{c}.survived": res["columns"][c]["survivors"] for c in plan.conditions},
+                **{f"{c}.mean_T_s": res["columns"][c]["T"] for c in plan.conditions},
+                **{f"{c}.sleep_share": res["columns"][c]["sleep"] for c in plan.conditions},
                 **res["z"],
             }
         )

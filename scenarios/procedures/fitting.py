@@ -31,6 +31,7 @@ import numpy as np
 
 from ..store.files import atomic_path, write_text
 from ..store.result_files import read_folder
+from .fit_checks import column
 from .fit_plan import FitPlan, evaluation_files, parameter_set_text
 from .sweep import run_sweep
 from .sweep_plan import make_plan
@@ -63,7 +64,8 @@ def loss(plan: FitPlan, by_condition: Mapping[str, Sequence[Mapping]]) -> tuple[
 
 
 def evaluate(plan: FitPlan, out: Path, values: Mapping[str, Any], workers: int | None = None) -> dict:
-    """One evaluation: the NA sweep of the values' scenario files, its loss and per-target z."""
+    """One evaluation: the NA sweep of the values' scenario files, its loss, per-target z and
+    per-condition column (`scenarios.procedures.fit_checks.column`)."""
     files = evaluation_files(plan, out, values)
     the_plan = make_plan(files, plan.seeds, duration=plan.duration_s, models=("NA",))
     folder = Path(files[0]).parent
@@ -76,11 +78,7 @@ def evaluate(plan: FitPlan, out: Path, values: Mapping[str, Any], workers: int |
         "loss": L,
         "z": z,
         "folder": str(folder),
-        "survived": {c: int(sum(r["survived"] for r in rs)) for c, rs in by_condition.items()},
-        "T": {c: float(np.mean([r["survival_time_s"] for r in rs])) for c, rs in by_condition.items()},
-        "sleep": {
-            c: float(np.mean([r["action_share"].get("Sleep", 0.0) for r in rs])) for c, rs in by_condition.items()
-        },
+        "columns": {c: column(rs) for c, rs in by_condition.items()},
     }
 
 
