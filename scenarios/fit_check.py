@@ -39,7 +39,7 @@ PLAN.md fixed before the fit:
   ``validation.json``): `scenarios.analysis.fit_figures`.
 
 The checks are `scenarios.procedures.fit_checks` (validation),
-`scenarios.procedures.fit_dependence` (knife edges, the ten best, reach) and
+`scenarios.procedures.fit_dependence` (knife edges, reach), `scenarios.procedures.fit_ten_best` and
 `scenarios.procedures.fit_answer` (the preset, and its test on the reported seeds). Every sweep goes through
 the project's runner (resumable, fingerprinted); every table says the seeds and the command.
 Model A runs here only in ``ten-best``, never inside the fit.
@@ -57,9 +57,10 @@ from .cli import ArgumentParser, UsageError, run
 from .options import SeedList, add_out, add_workers
 from .procedures.fit_answer import reported, write_preset
 from .procedures.fit_checks import validate
-from .procedures.fit_dependence import reach, robustness, ten_best
+from .procedures.fit_dependence import reach, robustness
 from .procedures.fit_plan import PlanError, read_plan
 from .procedures.fit_reference import SEEDS, write_reference
+from .procedures.fit_ten_best import ten_best
 
 STAGES = ("validate", "robustness", "ten-best", "reach", "figures")  # "all"; the others only when named
 NAMED = ("reference", "preset", "reported")

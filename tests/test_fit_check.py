@@ -22,9 +22,10 @@ from scenarios.fit_check import main  # noqa: E402
 from scenarios.procedures.conditions import motivation_of  # noqa: E402
 from scenarios.procedures.fit_answer import reported, write_preset  # noqa: E402
 from scenarios.procedures.fit_checks import completed, judge, setting_file, study_of, survivor_interval, sweep  # noqa: E402
-from scenarios.procedures.fit_dependence import moves, write_ten_best  # noqa: E402
+from scenarios.procedures.fit_dependence import moves  # noqa: E402
 from scenarios.procedures.fit_plan import evaluation_files, parameter_set, read_plan  # noqa: E402
 from scenarios.procedures.fit_reference import reference_of  # noqa: E402
+from scenarios.procedures.fit_ten_best import write_ten_best  # noqa: E402
 from scenarios.procedures.fitting import fit  # noqa: E402
 
 TINY = """name: tiny-check
@@ -179,6 +180,10 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
     best = json.loads((out / "ten-best.json").read_text())
     assert [e["rank"] for e in best["settings"]] == [1, 2] and best["complete"] and best["chosen"] == 2
     assert "Partial" not in (out / "ten-best.md").read_text()
+    assert "Effect sizes across the settings: 4E1Ep Sleep A/NA " in (out / "ten-best.md").read_text()
+    rows = list(csv.DictReader((out / "ten-best-trials.csv").read_text().splitlines()))
+    assert len(rows) == 2 * len(plan.conditions) * 2 * len(best["seeds"])
+    assert {r["folder"] for r in rows} == {e["parameter_set"].split("/")[-1][:-5] for e in best["settings"]}
     # a stage stopped after its first setting shows it, and says so
     partial = tmp_path / "partial"
     partial.mkdir()
@@ -202,8 +207,9 @@ def test_a_tiny_fit_checked_through_every_stage(plan, tmp_path, capsys):
         assert {k: used[k] for k in e["reference"]} == e["reference"]
         row = f"| {e['rank']} | {e['evaluation']} | {e['loss']:.1f} | {used['a_ref_E']:g}, {used['a_ref_Ep']:g} |"
         na, a = (e["columns"][f"1E1Ep/{m}"]["survivors"] for m in ("NA", "A"))
-        row += f" {na} → {a} of 2 [11 → 18 of 50] |"  # NA and A survivors, beside the paper's
+        row += f" {na} → {a} of 2 |"  # NA and A survivors, under the paper's in the header
         assert row in (out / "ten-best.md").read_text()
+        assert "| 1E1Ep survived NA → A [11 → 18 of 50] |" in (out / "ten-best.md").read_text()
     reach = (out / "reach.md").read_text()
     rows = [line.split(" | ")[0][2:] for line in reach.splitlines() if line.startswith(("| 1E1Ep.", "| 4E1Ep."))]
     assert (
