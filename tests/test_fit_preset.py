@@ -83,3 +83,37 @@ def test_the_committed_knife_edge_table_is_what_its_committed_trials_give():
     assert sorted(t["fingerprint"] for t in fit_rows) == sorted(
         t["fingerprint"] for t in trials if t["folder"] == centre
     )
+
+
+def test_the_committed_ten_best_are_the_study_s_and_their_columns_are_their_trials(committed, monkeypatch):
+    """results/fit/ten-best.json: its settings are the study's best within the tolerance, in rank
+    order, each with a committed parameter file holding its values and the reference measured on it
+    (the first: the shipped preset's); every column is recounted from ten-best-trials.csv."""
+    import csv
+
+    monkeypatch.chdir(committed)
+    data = json.loads((ROOT / FIT / "ten-best.json").read_text())
+    plan = read_plan(FIT / "PLAN.yaml")
+    done = completed(study_of(plan, FIT))
+    chosen = [t for t in done if t.value <= done[0].value + data["tolerance"]][:10]
+    assert data["complete"] and data["chosen"] == len(chosen) == len(data["settings"])
+    assert set(data["seeds"]).isdisjoint(range(50)) and set(data["seeds"]).isdisjoint(plan.seeds)
+    trials = list(csv.DictReader((ROOT / FIT / "ten-best-trials.csv").open()))
+    assert len(trials) == len(chosen) * len(plan.conditions) * 2 * len(data["seeds"])
+    for entry, trial in zip(data["settings"], chosen, strict=True):
+        assert (entry["evaluation"], entry["values"]) == (trial.number, trial.params)
+        pset = ROOT / entry["parameter_set"]
+        assert yaml.safe_load(pset.read_text()) == parameter_set(plan, trial.params, entry["reference"])
+        for key, col in entry["columns"].items():
+            condition, model = key.split("/")
+            mine = [
+                t for t in trials if t["folder"] == pset.stem and t["condition"] == condition and t["model"] == model
+            ]
+            assert sorted(int(t["seed"]) for t in mine) == data["seeds"]
+            assert sum(int(t["survived"]) for t in mine) == col["survivors"]
+            mean_T = sum(float(t["survival_time_s"]) for t in mine) / len(mine)
+            assert mean_T == pytest.approx(col["T"], rel=1e-12)
+            sleep = sum(float(t["sleep_share"]) for t in mine) / len(mine)
+            assert sleep == pytest.approx(col["sleep"], rel=1e-12)
+    first = data["settings"][0]["reference"]
+    assert first == {k: json.loads((FIT / "reference.json").read_text())[k] for k in first}

@@ -109,3 +109,31 @@ def test_the_rl_benchmark_quoted_is_its_report():
         if line.startswith("| Survival")
     ]
     assert quoted == [line for line in report if line.startswith("| Survival")]
+
+
+def _table_at(lines: list[str], header: str) -> list[str]:
+    start = next((i for i, line in enumerate(lines) if line.startswith(header)), None)
+    if start is None:
+        return []
+    table = []
+    for line in lines[start:]:
+        if not line.startswith("|"):
+            break
+        table.append(line)
+    return table
+
+
+def test_the_ten_best_quoted_are_their_report():
+    """The parameters page's table of the ten best settings is results/fit/ten-best.md's, row for
+    row, and every spread or range of theirs the README or that page states is the report's line."""
+    report = (ROOT / "results" / "fit" / "ten-best.md").read_text().splitlines()
+    page = (ROOT / "docs" / "results" / "parameters.md").read_text().splitlines()
+    table = _table_at(report, "| rank | evaluation |")
+    assert len(table) == 2 + 10 and _table_at(page, "| rank | evaluation |") == table
+    stated = [
+        line.strip()
+        for text in (ROOT / "README.md", ROOT / "docs" / "results" / "parameters.md")
+        for line in text.read_text().splitlines()
+        if line.strip().startswith(("Spread: (a)", "Effect sizes across the settings:"))
+    ]
+    assert len(stated) >= 2 and all(line in report for line in stated)
