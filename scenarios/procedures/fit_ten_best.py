@@ -83,13 +83,9 @@ def ten_best(
                 "effect_sizes": {k: v["ours"] for k, v in card["effect_sizes"].items()},
             }
         )
-        write_ten_best(plan, out, seeds, tolerance, command, entries, len(chosen))
+        written = write_ten_best(plan, out, seeds, tolerance, command, entries, len(chosen))
     folders = {Path(e["parameter_set"]).stem for e in entries}
-    return [*write_ten_best(plan, out, seeds, tolerance, command, entries, len(chosen)), _trials(out, folders)]
-
-
-def _trials(out: Path, folders: set[str]) -> Path:
-    return write_trials(out / "ten-best", out / "ten-best-trials.csv", folders)
+    return [*written, write_trials(out / "ten-best", out / "ten-best-trials.csv", folders)]
 
 
 def write_ten_best(
