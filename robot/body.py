@@ -21,6 +21,7 @@ class Body:
         gui: bool = False,
         E: float | None = None,
         Ep: float | None = None,
+        client: int | None = None,
     ):
         self.params = p = params or BodyParams()
         self.scenario, self.layout = scenario, layout
@@ -32,6 +33,7 @@ class Body:
             gui=gui,
             solver_iterations=p.solver_iterations,
             render_walls=p.render_walls,
+            client=client,
         )
         try:  # the world's client is freed on every failure (a bad start state, the senses)
             self.senses = Senses(self.world, p.senses)

@@ -26,6 +26,11 @@ would end the interpreter; and a world that fails while being built frees its cl
   about 40 us less a frame (its cylinder and sphere meshes were a third of the render).
 - Resources: visual-only coloured boxes (no collision shape: rays and wheels pass
   through them, "as if suspended" in Girard et al. 2008).
+- The client: a world opens its own and frees it at `close`, or is built in one it is given
+  (``client``, from `open_client`), which it empties first (``resetSimulation``) and leaves open
+  for its owner: a Gymnasium environment builds each episode's world in the same client, the
+  same trajectory (tests/test_world.py) without opening one per episode (about 15 ms of the 18 ms
+  an episode's world took to build here).
 """
 
 from __future__ import annotations
@@ -43,6 +48,17 @@ WALL_RGBA = (0.6, 0.6, 0.6, 1.0)
 OBSTACLE_RGBA = (0.45, 0.4, 0.35, 1.0)
 
 
+def open_client(gui: bool = False) -> int:
+    """A new PyBullet client (headless, or Bullet's window with ``gui``) for one or more
+    worlds built one after another (`World`'s ``client``); its owner disconnects it."""
+    if gui and (problem := display_problem()) is not None:  # PyBullet would end the interpreter
+        raise RuntimeError(f"PyBullet's window cannot open: {problem}")
+    client = pb.connect(pb.GUI if gui else pb.DIRECT)
+    if client < 0:
+        raise RuntimeError("PyBullet could not open a client (a GUI needs a display)")
+    return client
+
+
 class World:
     def __init__(
         self,
@@ -53,16 +69,14 @@ class World:
         gui: bool = False,
         solver_iterations: int = 30,
         render_walls: bool = False,
+        client: int | None = None,
     ):
         self.scenario, self.layout = scenario, layout
         self.clocks = clocks or Clocks()
         self.gui = gui
         self.client = -1
-        if gui and (problem := display_problem()) is not None:  # PyBullet would end the interpreter
-            raise RuntimeError(f"PyBullet's window cannot open: {problem}")
-        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
-        if self.client < 0:
-            raise RuntimeError("PyBullet could not open a client (a GUI needs a display)")
+        self._owns_client = client is None  # a client given is its owner's to disconnect
+        self.client = open_client(gui) if client is None else client
         try:
             self._build(scenario, layout, drive, gui, solver_iterations, render_walls)
         except BaseException:  # the client is freed on every failure
@@ -180,9 +194,9 @@ class World:
         self.time_s += n * self.clocks.physics_dt
 
     def close(self) -> None:
-        if self.client >= 0:
+        if self.client >= 0 and self._owns_client:
             pb.disconnect(physicsClientId=self.client)
-            self.client = -1
+        self.client = -1
 
     def __enter__(self) -> World:
         return self

@@ -97,12 +97,18 @@ def test_reset_without_seed_follows_the_last_seed():
 
 
 def test_agent_mode_reproduces_run_trial_exactly():
-    """The CBG robot driven through the environment is run_trial's trial: same survival, same signals."""
+    """The CBG robot driven through the environment is run_trial's trial: same survival, same signals,
+    in a world built in the client an earlier episode's world was (robot.world's ``client``)."""
     scenario = load_scenario(LAYOUTS / "4E1Ep.yaml")
     run = execute(TrialConfig(scenario, seed=4, E=0.02, duration_s=20.0))
     assert not run.result.survived  # dies within the duration: termination is tested too
     env = SurvivalEnv(scenario=str(LAYOUTS / "4E1Ep.yaml"), action_mode="agent", E=0.02, duration_s=20.0)
+    env.reset(seed=9)
+    while not any(env.step(0)[2:4]):  # another world first, in the same client
+        pass
+    client = env._client
     env.reset(seed=4)
+    assert env._client == client
     steps, total, done = 0, 0.0, False
     while not done:
         _, reward, terminated, truncated, info = env.step(0)
@@ -259,7 +265,7 @@ def _client_ids():
     return client
 
 
-def test_a_failed_reset_frees_its_client(monkeypatch):
+def test_a_failed_reset_leaks_no_client_and_close_frees_the_one_it_holds(monkeypatch):
     from robot import body as body_module
 
     env = SurvivalEnv(duration_s=1.0)
@@ -275,9 +281,11 @@ def test_a_failed_reset_frees_its_client(monkeypatch):
             env.reset(seed=0)
     with pytest.raises(ValueError, match="options: E must be a number in"):
         env.reset(seed=0, options={"E": 2})
-    assert _client_ids() == before  # before: 5 clients leaked
+    assert _client_ids() == before + 1  # the environment's own, for every episode (before 0.5: 5 leaked)
     monkeypatch.undo()
     env.reset(seed=0)  # and the environment still works
+    env.close()
+    assert _client_ids() == before
     env.close()
 
 

@@ -50,8 +50,9 @@ has no ``max_episode_steps`` (its length is ``max_steps``, and a registered limi
 longer ``duration_s`` without a word). The benchmark tasks (`scenarios.cycle.gym_benchmarks`) fix
 the scenario, the duration and the start state, and their specs carry the limit.
 
-A failed `reset` frees the PyBullet client it opened. An environment owns its client, which a
-copy would share: `copy.copy`, `copy.deepcopy` and `pickle` work before the first `reset` and
+An environment opens one PyBullet client at its first `reset` and builds every episode's world
+in it (`robot.world`); `close` frees it, and a failed `reset` leaves it ready for the next. An
+environment owns its client, which a copy would share: `copy.copy`, `copy.deepcopy` and `pickle` work before the first `reset` and
 after `close`, and raise TypeError mid-episode.
 
 ``render_mode``: "rgb_array" or "human" (`scenarios.cycle.gym_render`); "human" is listed in
@@ -74,8 +75,10 @@ try:
 except ImportError as err:  # pragma: no cover - depends on the installation
     raise ImportError('scenarios.cycle.gym_survival needs gymnasium: pip install ".[gym]"') from err
 
+from robot.bullet import pb
 from robot.errors import quote
 from robot.scenario import Scenario
+from robot.world import open_client
 from selection.decision import trusted_decision
 
 from .arbitration import NONE
@@ -163,6 +166,7 @@ class SurvivalEnv(gymnasium.Env):
         self._done = True
         self._trail: list[tuple[float, float]] = []
         self.seed_used: int | None = None
+        self._client: int | None = None  # PyBullet's, opened at the first reset, freed by close
 
     # -- episodes -------------------------------------------------------------------------
 
@@ -170,15 +174,17 @@ class SurvivalEnv(gymnasium.Env):
         """A new episode: environment seed ``seed`` (as ``run_trial``'s), else one drawn from the
         environment's generator (itself seeded by the last ``seed`` given; `DRAWN_SEEDS`);
         ``options``: this episode's start state (``E``, ``Ep``, module docstring). Bad options
-        are a ValueError before anything changes; a failure while building the episode frees
-        its client."""
+        are a ValueError before anything changes; a failure while building the episode leaves no
+        world behind (the environment's client stays, for the next reset)."""
         start = start_state(options, self._config)
         super().reset(seed=seed)
         trial_seed = seed if seed is not None else int(self.np_random.integers(*DRAWN_SEEDS))
         start = {**draw_start(self._start_ranges, trial_seed), **start}
         self._close_episode()
         cfg = replace(self._config, seed=trial_seed, gui=self.render_mode == "human", **start)
-        self.parts = parts = build(cfg)
+        if self._client is None:  # one client for every episode's world (robot.world)
+            self._client = open_client(cfg.gui)
+        self.parts = parts = build(cfg, client=self._client)
         try:
             self.trial = Trial(parts.body, parts.agent, parts.recorder, parts.stops)
             self.seed_used = trial_seed
@@ -271,6 +277,9 @@ class SurvivalEnv(gymnasium.Env):
 
     def close(self) -> None:
         self._close_episode()
+        if self._client is not None:
+            pb.disconnect(physicsClientId=self._client)
+            self._client = None
         self._done = True
 
     # -- copies ---------------------------------------------------------------------------

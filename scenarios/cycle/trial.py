@@ -101,9 +101,10 @@ class TrialParts:
     start: dict
 
 
-def build(cfg: TrialConfig, extra_stops: Sequence[Stop] = ()) -> TrialParts:
+def build(cfg: TrialConfig, extra_stops: Sequence[Stop] = (), client: int | None = None) -> TrialParts:
     """The parts of the trial ``cfg`` describes, ending also at any of ``extra_stops``: made
-    from its resolved `Settings` and the trial's own values, nothing else."""
+    from its resolved `Settings` and the trial's own values, nothing else; its world in a client
+    of its own, or in ``client`` (`robot.world.World`)."""
     settings = cfg.settings
     scenario, params, body_params = settings.scenario, settings.selection, settings.body
     rng = streams(cfg.seed)
@@ -112,7 +113,7 @@ def build(cfg: TrialConfig, extra_stops: Sequence[Stop] = ()) -> TrialParts:
     agent = Agent.of(settings, rng.behaviour, cfg.adaptive, cfg.rho, cfg.disabled)
     recorder = Recorder(length.cycles, params.channels.names, stalls=body_params.drive.model == "kinematic")
     stops = (length, EnergyOut(), *extra_stops)
-    body = Body(scenario, layout, body_params, gui=cfg.gui, E=cfg.E, Ep=cfg.Ep)
+    body = Body(scenario, layout, body_params, gui=cfg.gui, E=cfg.E, Ep=cfg.Ep, client=client)
     try:
         frames = (
             FrameWriter(cfg.frames, scenario, layout, hfov_deg=body_params.senses.camera.hfov_deg)
