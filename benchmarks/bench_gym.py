@@ -2,18 +2,23 @@
 vector of environments in subprocesses gains over one (``--vector``).
 
     python benchmarks/bench_gym.py [--seconds 60] [--repeat 3] [--scenario 4E1Ep] [--seed 0]
-    python benchmarks/bench_gym.py --vector [--steps 4000] [--repeat 3]
+    python benchmarks/bench_gym.py --vector [--steps 1000] [--repeat 20]
 
 ``--vector`` (needs the ``.[rl]`` extra): steps per second, all environments together, of the
 benchmark task SurvivalShort-v0 under a random channel per step (resets included, each episode
 a new world), for one environment stepped in this process, Stable-Baselines3's ``DummyVecEnv``
 of 2, its ``SubprocVecEnv`` of 2 (start method fork, and forkserver: SB3's default) and
-`scenarios.cycle.gym_vector.LocalFirstVecEnv` of 2 (one in this process, one in a subprocess,
-through a pipe and through shared memory), with the Dict observation and the flat one; the
-processes' start-up (imports, numba's cache) is timed apart. Ratios are taken within a round
-(`vector_main`). Last, the lock-step ceiling: what two environments stepped together could reach
+`scenarios.cycle.gym_vector.LocalFirstVecEnv` of 2 (one in this process, one in a subprocess:
+through a pipe, through shared memory with every step pickled, and through shared memory with
+the steps' arrays in shared slots, the default), with the Dict observation and the flat one;
+the processes' start-up (imports, numba's cache) is timed apart. Each vector is made alone and
+stepped in short blocks taken in turn with the bare environment's, and ratios are taken within
+a pair of blocks (`vector_main`). Last, the lock-step ceiling: what two environments stepped together could reach
 with free transport, since each vector step waits for the slower of the two. Target (issue 22):
-two environments, stepped in parallel on two cores, at least 1.5 x one.
+two environments, stepped in parallel on two cores, at least 1.5 x one. Each case's ratio is
+printed against one bare environment ("x 1 env") and against what Stable-Baselines3 steps for a
+learner with one environment, a ``DummyVecEnv`` of 1 made by ``make_vec_env`` (its Monitor
+and its copy of every info included: "x Dummy x1").
 
 Trial: `scenarios.cycle.trial.build` then `Trial.run` (the loop of `run_trial`, CBG, model NA), its
 loop timed alone (building the world is outside). Environment (`scenarios.cycle.gym_env.SurvivalEnv`,
@@ -79,97 +84,139 @@ def time_env(scenario, seed: int, seconds: float, mode: str) -> float:
 SHORT = "AdaptiveMotivation/SurvivalShort-v0"
 
 
-def single_rate(kwargs: dict, steps: int) -> tuple[float, float]:
-    """(steps per second of one environment, random channels, resets included; the lock-step
-    ceiling of two such environments, from the spread of this run's step times: the mean of
-    two steps over the mean of the longer of two steps drawn at random from them)."""
-    import gymnasium  # noqa: PLC0415 (the vector benchmark's own imports)
+class Single:
+    """One environment stepped in this process, random channels, resets included; its step times
+    are kept for the lock-step ceiling."""
 
-    env = gymnasium.make(SHORT, **kwargs)
-    env.reset(seed=0)
-    env.action_space.seed(0)
-    times = np.empty(steps)
-    start = time.perf_counter()
-    for i in range(steps):
-        began = time.perf_counter()
-        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
-        if terminated or truncated:
-            env.reset()
-        times[i] = time.perf_counter() - began
-    wall = time.perf_counter() - start
-    env.close()
-    pairs = np.random.default_rng(0).choice(times, (20000, 2))
-    return steps / wall, 2 * times.mean() / pairs.max(axis=1).mean()
+    def __init__(self, kwargs: dict):
+        import gymnasium  # noqa: PLC0415 (the vector benchmark's own imports)
 
+        self.env = gymnasium.make(SHORT, **kwargs)
+        self.env.reset(seed=0)
+        self.env.action_space.seed(0)
+        self.times: list[float] = []
 
-def vector_rate(kwargs: dict, steps: int, n: int, kind: str, **extra) -> tuple[float, float]:
-    """(steps per second of all ``n`` environments together, start-up seconds) of a vector env."""
-    from functools import partial  # noqa: PLC0415
+    def block(self, steps: int) -> float:
+        env, times = self.env, np.empty(steps)
+        start = time.perf_counter()
+        for i in range(steps):
+            began = time.perf_counter()
+            _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+            if terminated or truncated:
+                env.reset()
+            times[i] = time.perf_counter() - began
+        wall = time.perf_counter() - start
+        self.times.extend(times)
+        return steps / wall
 
-    from stable_baselines3.common.env_util import make_vec_env  # noqa: PLC0415
+    def ceiling(self) -> float:
+        """What two such environments in lock-step could reach with free transport: the mean of
+        two steps over the mean of the longer of two steps drawn at random from these."""
+        times = np.asarray(self.times)
+        pairs = np.random.default_rng(0).choice(times, (20000, 2))
+        return 2 * times.mean() / pairs.max(axis=1).mean()
 
-    from scenarios.procedures.rl_learned import VECTOR_CLASSES, make_task  # noqa: PLC0415
-
-    started = time.perf_counter()
-    cls = VECTOR_CLASSES[kind]
-    venv = make_vec_env(
-        partial(make_task, SHORT), n_envs=n, seed=0, env_kwargs=kwargs, vec_env_cls=cls, vec_env_kwargs=extra
-    )
-    venv.reset()
-    startup = time.perf_counter() - started
-    rng = np.random.default_rng(0)
-    start = time.perf_counter()
-    for _ in range(steps // n):
-        venv.step(rng.integers(8, size=n))
-    wall = time.perf_counter() - start
-    venv.close()
-    return (steps // n) * n / wall, startup
+    def close(self) -> None:
+        self.env.close()
 
 
-def vector_main(steps: int, repeat: int) -> None:
-    """Each round runs every case once, one environment first; a case's ratio is taken against
-    the one environment of its own round (the machine's speed drifts between rounds), and the
-    median over rounds is printed."""
-    cases = {}
+class Vector:
+    """A vector of ``n`` environments made as the learner makes it; its start-up is timed."""
+
+    def __init__(self, kwargs: dict, n: int, kind: str, **extra):
+        from functools import partial  # noqa: PLC0415
+
+        from stable_baselines3.common.env_util import make_vec_env  # noqa: PLC0415
+
+        from scenarios.procedures.rl_learned import VECTOR_CLASSES, make_task  # noqa: PLC0415
+
+        started = time.perf_counter()
+        self.venv = make_vec_env(
+            partial(make_task, SHORT),
+            n_envs=n,
+            seed=0,
+            env_kwargs=kwargs,
+            vec_env_cls=VECTOR_CLASSES[kind],
+            vec_env_kwargs=extra,
+        )
+        self.venv.reset()
+        self.startup = time.perf_counter() - started
+        self.n, self.rng = n, np.random.default_rng(0)
+
+    def block(self, steps: int) -> float:
+        start = time.perf_counter()
+        for _ in range(steps // self.n):
+            self.venv.step(self.rng.integers(8, size=self.n))
+        return (steps // self.n) * self.n / (time.perf_counter() - start)
+
+    def close(self) -> None:
+        self.venv.close()
+
+
+def vector_main(steps: int, rounds: int) -> None:
+    """One vector at a time, as a learner has it: made (its start-up timed), a warm-up block,
+    then ``rounds`` pairs of blocks of ``steps`` steps, one of the bare environment (kept
+    for the whole run) and one of the vector, in turn; a vector's ratio is taken within a pair
+    (the machine's speed drifts, here by 25 % within a minute), and the median over the pairs
+    is printed with its interquartile range. "x Dummy x1" is that median over Dummy x1's."""
+    vectors = {"Dummy x1": (1, "dummy", {}), "Dummy x2": (2, "dummy", {})}
+    for method in ("fork", "forkserver"):
+        vectors[f"Subproc x2 {method}"] = (2, "subproc", {"start_method": method})
+    for label, extra in (
+        ("pipe", {"transport": "pipe"}),
+        ("shared pickled", {"transport": "shared", "slots": False}),
+        ("shared slots", {"transport": "shared"}),
+    ):
+        vectors[f"LocalFirst x2 {label}"] = (2, "local-first", {"start_method": "forkserver", **extra})
+    print(f"SurvivalShort-v0, random channels, {rounds} pairs of blocks of {steps} steps per vector")
+    print(f"{'case':<36}{'steps/s':>9}{'x 1 env':>9}{'quartiles':>13}{'x Dummy x1':>12}{'start-up (s)':>14}")
     for obs, kwargs in (("dict", {}), ("flat", {"flatten": True})):
-        cases[f"1 env, {obs}"] = lambda kwargs=kwargs: single_rate(kwargs, steps)
-        cases[f"Dummy x2, {obs}"] = lambda kwargs=kwargs: vector_rate(kwargs, steps, 2, "dummy")
-        for method in ("fork", "forkserver"):
-            cases[f"Subproc x2 {method}, {obs}"] = lambda kwargs=kwargs, m=method: vector_rate(
-                kwargs, steps, 2, "subproc", start_method=m
+        single = Single(kwargs)
+        single.block(steps // 4)  # warm-up (numba's and the caches' first calls), not counted
+        single.times.clear()
+        alone, medians = [], {}
+        for name, (n, kind, extra) in vectors.items():
+            vector = Vector(kwargs, n, kind, **extra)
+            vector.block(steps // 4)
+            rates, ratios = [], []
+            for r in range(rounds):
+                if r % 2:
+                    rate = vector.block(steps)
+                    base = single.block(steps)
+                else:
+                    base = single.block(steps)
+                    rate = vector.block(steps)
+                alone.append(base)
+                rates.append(rate)
+                ratios.append(rate / base)
+            vector.close()
+            medians[name] = statistics.median(ratios)
+            q1, q3 = np.percentile(ratios, [25, 75])
+            print(
+                f"{name + ', ' + obs:<36}{statistics.median(rates):>9.0f}{medians[name]:>9.2f}"
+                f"{q1:>7.2f}-{q3:.2f}{medians[name] / medians['Dummy x1']:>12.2f}{vector.startup:>14.2f}",
+                flush=True,
             )
-        for transport in ("pipe", "shared"):
-            cases[f"LocalFirst x2 {transport}, {obs}"] = lambda kwargs=kwargs, t=transport: vector_rate(
-                kwargs, steps, 2, "local-first", start_method="forkserver", transport=t
-            )
-    results = {name: [] for name in cases}
-    for _ in range(repeat):
-        for name, run in cases.items():
-            results[name].append(run())
-    print(f"SurvivalShort-v0, random channels, {steps} steps per case, median of {repeat} rounds")
-    print(f"{'case':<32}{'steps/s':>10}{'x 1 env':>9}{'start-up (s)':>14}")
-    for name, runs in results.items():
-        base = results[f"1 env, {name.split(', ')[1]}"]
-        rate = statistics.median(r[0] for r in runs)
-        ratio = statistics.median(r[0] / b[0] for r, b in zip(runs, base))
-        extra = "" if name.startswith("1 env") else f"{statistics.median(r[1] for r in runs):>14.2f}"
-        print(f"{name:<32}{rate:>10.0f}{ratio:>9.2f}{extra}")
-    for obs in ("dict", "flat"):
-        ceiling = statistics.median(r[1] for r in results[f"1 env, {obs}"])
-        print(f"lock-step ceiling of 2, {obs}: {ceiling:.2f} x (from the spread of one env's step times, no transport)")
+        print(f"{'1 env, ' + obs:<36}{statistics.median(alone):>9.0f}{1:>9.2f}{'':>13}{1 / medians['Dummy x1']:>12.2f}")
+        print(
+            f"lock-step ceiling of 2, {obs}: {single.ceiling():.2f} x "
+            "(from the spread of one env's step times, no transport)",
+            flush=True,
+        )
+        single.close()
 
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--vector", action="store_true", help="the vector-env benchmark instead (needs .[rl])")
-    ap.add_argument("--steps", type=int, default=4000, help="steps per vector case (default 4000)")
+    ap.add_argument("--steps", type=int, default=1000, help="steps per vector case and round (default 1000)")
     ap.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per run (default 60)")
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=3, help="rounds (--vector: pairs of blocks, default 20)")
     ap.add_argument("--scenario", default="4E1Ep")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     if args.vector:
-        vector_main(args.steps, args.repeat)
+        vector_main(args.steps, args.repeat if "--repeat" in (argv or sys.argv) else 20)
         return
     scenario = resolve_scenario(args.scenario)
     cases = {"trial": lambda: time_trial(scenario, args.seed, args.seconds)}

@@ -25,6 +25,8 @@ learner's time per step here), so a seeded vector gives the same trajectories as
 - ``"shared"``: `SharedMemoryVecEnv`, SB3's workers over `scenarios.cycle.spin_channel`
   (shared memory, read by spinning: no system call and no sleeping process per step). It wants a
   core for every process that waits (the learner and each worker) and x86-64's store order.
+  Its steps go through shared arrays (`scenarios.cycle.shared_step`), not pickled, where the
+  spaces are Boxes or a Dict of them (``slots=False``: pickled, for comparison).
 - ``"pipe"``: SB3's ``SubprocVecEnv`` as it is.
 - ``"auto"`` (the default): shared where the machine is x86-64 and the environments are no more
   than the cores this process may use (`cores`), pipes elsewhere (more environments than cores:
@@ -53,8 +55,9 @@ import numpy as np
 from stable_baselines3.common.env_util import is_wrapped
 from stable_baselines3.common.vec_env import SubprocVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper, VecEnv, VecEnvIndices
-from stable_baselines3.common.vec_env.subproc_vec_env import _worker
+from stable_baselines3.common.vec_env.subproc_vec_env import _stack_obs, _worker
 
+from .shared_step import FAST_STEP, StepSlots, serve
 from .spin_channel import channel_pair, spin_safe
 
 TRANSPORTS = ("auto", "shared", "pipe")
@@ -68,6 +71,13 @@ def cores() -> int:
         return os.cpu_count() or 1
 
 
+def _start_method(start_method: str | None) -> str:
+    """SubprocVecEnv's default where none is given."""
+    if start_method is not None:
+        return start_method
+    return "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
+
+
 class SharedMemoryVecEnv(SubprocVecEnv):
     """SB3's ``SubprocVecEnv``, its workers and every method as they are, with the pipes replaced
     by `scenarios.cycle.spin_channel` channels: no system call per step, and the learner spins
@@ -76,24 +86,68 @@ class SharedMemoryVecEnv(SubprocVecEnv):
     on this 2-core machine ran at 0.18 x one environment). ``LocalFirstVecEnv`` uses it for its
     environments 1.., whose learner steps environment 0 instead of waiting."""
 
-    def __init__(self, env_fns: list[Callable[[], gymnasium.Env]], start_method: str | None = None):
+    def __init__(
+        self,
+        env_fns: list[Callable[[], gymnasium.Env]],
+        start_method: str | None = None,
+        slots: StepSlots | None = None,
+    ):
         if not spin_safe():
             raise ValueError("SharedMemoryVecEnv needs an x86-64 machine; use SubprocVecEnv here")
         self.waiting = False
         self.closed = False
-        if start_method is None:
-            start_method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
-        ctx = mp.get_context(start_method)
+        ctx = mp.get_context(_start_method(start_method))
+        # shared arrays for the steps (scenarios.cycle.shared_step), made from the environments'
+        # spaces before they are: these environments take their last rows (the caller, the first)
+        self.slots, self.first = slots, (slots.n - len(env_fns) if slots is not None else 0)
         self.remotes, self.work_remotes = zip(*[channel_pair(ctx) for _ in env_fns], strict=True)
         self.processes = []
-        for work_remote, remote, env_fn in zip(self.work_remotes, self.remotes, env_fns, strict=True):
-            process = ctx.Process(target=_worker, args=(work_remote, remote, CloudpickleWrapper(env_fn)), daemon=True)
+        for i, (work_remote, remote, env_fn) in enumerate(zip(self.work_remotes, self.remotes, env_fns, strict=True)):
+            made = CloudpickleWrapper(env_fn)
+            target, args = (
+                (_worker, (work_remote, remote, made))
+                if self.slots is None
+                else (serve, (work_remote, remote, made, self.slots, self.first + i))
+            )
+            process = ctx.Process(target=target, args=args, daemon=True)
             process.start()
             remote.peer = process
             self.processes.append(process)
         self.remotes[0].send(("get_spaces", None))
         observation_space, action_space = self.remotes[0].recv()
         VecEnv.__init__(self, len(env_fns), observation_space, action_space)
+        self._fast = False
+
+    def step_async(self, actions: np.ndarray) -> None:
+        slots, first = self.slots, self.first
+        self._fast = slots is not None and slots.takes_rows(actions, first)
+        if not self._fast:
+            return super().step_async(actions)
+        slots.actions[first:] = actions
+        for remote in self.remotes:
+            remote.send(FAST_STEP)
+        self.waiting = True
+
+    def collect(self) -> tuple[list, list]:
+        """A fast step's infos, and the observations that did not fit their slots (None for
+        those that did); the rewards, the dones and the other observations are in the slots."""
+        answers = [remote.recv() for remote in self.remotes]
+        self.waiting = False
+        infos, resets, unslotted = zip(*answers, strict=True)
+        self.reset_infos = [old if new is None else new for old, new in zip(self.reset_infos, resets, strict=True)]
+        return list(infos), list(unslotted)
+
+    def step_wait(self):
+        if not self._fast:
+            return super().step_wait()
+        infos, unslotted = self.collect()
+        slots, first = self.slots, self.first
+        if all(obs is None for obs in unslotted):
+            obs = slots.batch(first)
+        else:  # a row that did not fit its slot: stacked as SB3 stacks the pickled ones
+            rows = [slots.read(first + i) if o is None else o for i, o in enumerate(unslotted)]
+            obs = _stack_obs(rows, self.observation_space)
+        return obs, slots.rewards[first:].copy(), slots.dones[first:].copy(), tuple(infos)
 
 
 def _stack(local, remote, space: gymnasium.Space):
@@ -117,6 +171,7 @@ class LocalFirstVecEnv(VecEnv):
         env_fns: Sequence[Callable[[], gymnasium.Env]],
         start_method: str | None = None,
         transport: str = "auto",
+        slots: bool = True,
     ):
         if transport not in TRANSPORTS:
             raise ValueError(f"transport: {transport!r} is not one of {', '.join(TRANSPORTS)}")
@@ -124,8 +179,16 @@ class LocalFirstVecEnv(VecEnv):
             transport = "shared" if spin_safe() and len(env_fns) <= cores() else "pipe"
         self.transport = transport
         self.env = env_fns[0]()
-        remote_cls = SharedMemoryVecEnv if transport == "shared" else SubprocVecEnv
-        self.remote = remote_cls(list(env_fns[1:]), start_method) if len(env_fns) > 1 else None
+        rest, self.slots = list(env_fns[1:]), None
+        if not rest:
+            self.remote = None
+        elif transport == "shared":  # the others' spaces are environment 0's, known before they are made
+            start_method = _start_method(start_method)
+            spaces = (self.env.observation_space, self.env.action_space)
+            self.slots = StepSlots.of(mp.get_context(start_method), *spaces, len(env_fns)) if slots else None
+            self.remote = SharedMemoryVecEnv(rest, start_method, self.slots)
+        else:
+            self.remote = SubprocVecEnv(rest, start_method)
         super().__init__(len(env_fns), self.env.observation_space, self.env.action_space)
         self._action = None
 
@@ -156,10 +219,28 @@ class LocalFirstVecEnv(VecEnv):
         if self.remote is None:
             self.reset_infos = [local_reset]
             return _stack(obs, None, self.observation_space), np.array([reward], np.float32), np.array([done]), [info]
+        if self.slots is not None and self.remote._fast:
+            return self._slotted(obs, reward, done, info, local_reset)
         r_obs, r_rews, r_dones, r_infos = self.remote.step_wait()
         self.reset_infos = [local_reset, *self.remote.reset_infos]
         rewards = np.concatenate([np.array([reward], np.float32), r_rews]).astype(np.float32)  # DummyVecEnv's
         return _stack(obs, r_obs, self.observation_space), rewards, np.concatenate([[done], r_dones]), [info, *r_infos]
+
+    def _slotted(self, obs, reward, done: bool, info: dict, local_reset: dict):
+        """A step through the slots: environment 0's answer in their row 0 (written while the
+        others may still be stepping), the others' in theirs, and the batch one copy of them
+        (scenarios.cycle.shared_step)."""
+        slots = self.slots
+        slots.rewards[0], slots.dones[0] = reward, done
+        written = slots.write(0, obs)
+        r_infos, unslotted = self.remote.collect()
+        self.reset_infos = [local_reset, *self.remote.reset_infos]
+        if written and all(o is None for o in unslotted):
+            batch = slots.batch()
+        else:  # an observation that did not fit its slot: stacked as SB3 stacks them
+            rows = [obs, *(slots.read(i) if o is None else o for i, o in enumerate(unslotted, 1))]
+            batch = _stack_obs(rows, self.observation_space)
+        return batch, slots.rewards.astype(np.float32), slots.dones.copy(), [info, *r_infos]
 
     def close(self) -> None:
         self.env.close()

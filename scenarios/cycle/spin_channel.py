@@ -13,7 +13,8 @@ counter.
   in order as other cores see them (TSO), which is what this relies on; `spin_safe()` says whether
   this machine is one, and `gym_vector` uses pipes elsewhere.
 - **Waiting.** The worker's end spins for ``spin_s`` and then sleeps in short, growing naps (up to
-  1 ms), so a worker waiting through a learner's gradient update does not hold its core; it gives
+  1 ms, and 10 ms once it has waited 0.1 s), so a worker waiting through a learner's gradient
+  update, or an idle vector, does not hold its core; it gives
   up (EOFError, as a pipe does) when its parent is gone. The parent's end spins while it waits for
   an answer, and checks every ``check_s`` that the worker process is still alive (EOFError if not).
 - **Size.** A message longer than the mailbox (``capacity`` bytes) goes through an ordinary pipe
@@ -96,7 +97,7 @@ class SpinConnection:
                     raise EOFError("the other end of the channel has gone")
             if self.spin_s is not None and now - start >= self.spin_s:
                 time.sleep(nap)
-                nap = min(2 * nap, 0.001)
+                nap = min(2 * nap, 0.001 if now - start < 0.1 else 0.01)
 
     def send(self, obj) -> None:
         if self.closed:
