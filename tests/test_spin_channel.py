@@ -71,6 +71,34 @@ def test_arrays_and_dicts_come_back_equal(echo):
     assert info["E"].dtype == np.float32
 
 
+ARRAYS = [
+    np.arange(6, dtype=np.float32).reshape(2, 3),
+    np.array([True, False]),
+    np.arange(4, dtype=">i4"),  # big-endian: the byte order travels with the dtype
+    np.array(2.5),  # 0-d
+    np.zeros((0, 3), np.uint16),
+    np.array([1 + 2j], np.complex128),
+    np.asfortranarray(np.arange(6.0).reshape(2, 3)),  # not C-ordered: numpy's own pickling
+    np.array(["a", "bc"]),  # not numeric: numpy's own
+    np.array([None, 1], dtype=object),
+    np.ma.masked_array([1.0, 2.0], mask=[False, True]),  # a subclass: numpy's own
+]
+
+
+def test_every_array_comes_back_with_its_dtype_shape_order_and_values_and_shared_ones_stay_shared(echo):
+    shared = np.arange(3.0)
+    echo.send((ARRAYS, shared, shared))
+    back, one, same = echo.recv()
+    for sent, got in zip(ARRAYS, back, strict=True):
+        assert type(got) is type(sent) and got.dtype == sent.dtype and got.shape == sent.shape
+        assert got.flags.c_contiguous == sent.flags.c_contiguous and got.flags.writeable
+        assert np.array_equal(got, sent) if sent.dtype != object else list(got) == list(sent)
+    assert np.array_equal(back[-1].mask, ARRAYS[-1].mask)
+    assert one is same  # one object sent twice is one object received, as pickle does
+    back[0][0, 0] = 9.0  # writeable, and its own
+    assert ARRAYS[0][0, 0] == 0.0
+
+
 def _die(conn, parent):
     os._exit(3)
 
