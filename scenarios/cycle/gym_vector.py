@@ -33,14 +33,16 @@ learner's time per step here), so a seeded vector gives the same trajectories as
   spinning processes would take turns on a core, 0.2 x measured). A container's CPU quota is not
   an affinity and is not seen: give ``transport="pipe"`` where the quota is below the cores.
 
-Measured in one run of the benchmark (4000 steps, median of 3 rounds, ratios within a round),
-two environments against one: LocalFirst through shared memory 1.21 x (Dict observation) and
-1.33 x (flat), through pipes 0.79 x and 1.03 x, SB3's SubprocVecEnv 0.75-0.89 x. What stops
-short of 1.5 x is the lock-step itself: each vector step waits for the slower of two steps
-whose times spread from 0.4 to 0.9 ms (the camera is rendered only when a resource may be in
-view), which caps two lock-stepped environments at 1.68-1.69 x before any transport (the
-benchmark's last lines), and two busy cores slow each other's steps (two independent
-processes: 1.8-1.9 x).
+Measured by the benchmark (three runs, `results/rl/vector-speed.md`), two environments against
+one bare environment: LocalFirst through the shared slots 1.13-1.30 x (Dict observation) and
+1.27-1.40 x (flat), with every step pickled over shared memory 1.08-1.10 x and 1.15-1.29 x,
+through pipes 0.79-0.96 x, SB3's SubprocVecEnv 0.56-0.83 x; against SB3's DummyVecEnv of one
+environment (what a learner with one environment steps), the slots give 1.33-1.52 x and
+1.41-1.59 x. What stops short of 1.5 x a bare environment is the lock-step itself: each vector
+step waits for the slower of two steps whose times spread from 0.2 to 0.8 ms (the camera is
+rendered only when a resource may be in view), which caps two lock-stepped environments at
+1.65-1.67 x before any transport (the benchmark's last lines); the rest is the learner's and
+the worker's 30-45 us each per step (docs/guides/gym.md) and two busy cores slowing each other.
 """
 
 from __future__ import annotations
