@@ -4,6 +4,7 @@ public functions still refuse bad input (issue 10, item 4: a cheaper cycle, same
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -59,9 +60,14 @@ def test_saliences_trusted_gives_the_bits_of_compute_saliences(percept, rho, fee
 @settings(max_examples=100, deadline=None)
 @given(st.lists(unit, min_size=1, max_size=16), st.lists(st.floats(0.01, 50.0), min_size=1, max_size=16))
 def test_g_unchecked_is_one_minus_the_power_as_written(s, exponent):
+    """The bits of libm's scalar pow, element by element. Not numpy's power, which is dispatched
+    by the CPU (on AVX-512 it differs in the last bit: s = 0.2335502279356832, exponent 0.25),
+    which is why the model does not use it; it agrees to rounding."""
     k = min(len(s), len(exponent))
     s, exponent = np.array(s[:k]), np.array(exponent[:k])
-    assert same_bits(g_unchecked(s, exponent), 1.0 - np.power(1.0 - s, exponent))
+    written = np.array([1.0 - math.pow(1.0 - si, e) for si, e in zip(s.tolist(), exponent.tolist())])
+    assert same_bits(g_unchecked(s, exponent), written)
+    np.testing.assert_allclose(g_unchecked(s, exponent), 1.0 - np.power(1.0 - s, exponent), rtol=1e-14, atol=1e-15)
 
 
 @pytest.mark.parametrize(

@@ -25,7 +25,12 @@ def _modules() -> list[str]:
 
 #: Modules that need the .[rl] extra (Stable-Baselines3, PyTorch), which the README's test
 #: install leaves out: imported here where it is installed (.ci/run's third line runs this file).
-NEEDS_RL = ("scenarios.cycle.gym_extractor", "scenarios.cycle.gym_vector", "scenarios.procedures.rl_learned")
+NEEDS_RL = (
+    "scenarios.cycle.gym_extractor",
+    "scenarios.cycle.gym_vector",
+    "scenarios.cycle.shared_step",
+    "scenarios.procedures.rl_learned",
+)
 
 
 def test_every_module_imports_from_outside_the_checkout(tmp_path):

@@ -113,3 +113,26 @@ def test_an_observation_off_its_space_s_dtype_comes_as_sb3_stacks_it():
     slotted = _roll(LocalFirstVecEnv, {**kwargs, "transport": "shared"}, {}, actions, IMPORTED, _SometimesFloat64)
     assert _same(piped, slotted)
     assert {step[0]["E"].dtype for step in slotted[2:]} == {np.dtype(np.float32), np.dtype(np.float64)}
+
+
+@needs_x86
+def test_a_shared_memory_vector_of_its_own_is_sb3_s_subprocess_vector():
+    """SharedMemoryVecEnv with slots for all its environments (no LocalFirst in front): the same
+    batches as SubprocVecEnv's, rewards in float64 as it gives them."""
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    from scenarios.cycle.gym_vector import SharedMemoryVecEnv
+
+    def shared(env_fns, start_method=None):
+        probe = env_fns[0]()
+        slots = StepSlots.of(mp.get_context(start_method), probe.observation_space, probe.action_space, len(env_fns))
+        probe.close()
+        return SharedMemoryVecEnv(env_fns, start_method, slots)
+
+    rng = np.random.default_rng(3)
+    actions = [rng.integers(8, size=2) for _ in range(500)]
+    env_kwargs = {"duration_s": 25.0, "E": (0.3, 0.7)}
+    piped = _roll(SubprocVecEnv, {"start_method": "fork"}, env_kwargs, actions)
+    slotted = _roll(shared, {"start_method": "fork"}, env_kwargs, actions)
+    assert _same(piped, slotted)
+    assert slotted[2][1].dtype == np.float64 and sum(step[2].sum() for step in slotted[2:]) >= 2
