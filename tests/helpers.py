@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from scenarios.cli import run
@@ -78,3 +79,17 @@ def default_signals() -> None:
 
     for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(signum, signal.SIG_DFL)
+
+
+def same_steps(a, b) -> bool:
+    """Whether two records of vector steps (nested dicts, lists and tuples of arrays, scalars,
+    strings and None) hold the same values with the same dtypes and types."""
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(same_steps(a[k], b[k]) for k in a)
+    if isinstance(a, (tuple, list)):
+        return isinstance(b, (tuple, list)) and len(a) == len(b) and all(same_steps(x, y) for x, y in zip(a, b))
+    if a is None or b is None:
+        return a is b
+    if isinstance(a, (str, bool, int, float)):
+        return type(a) is type(b) and a == b
+    return np.asarray(a).dtype == np.asarray(b).dtype and np.array_equal(a, b)

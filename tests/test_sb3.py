@@ -23,6 +23,7 @@ from scenarios.cycle import gym_env  # noqa: E402
 from scenarios.cycle.gym_extractor import SurvivalExtractor  # noqa: E402
 from scenarios.procedures.rl_episodes import EPISODES  # noqa: E402
 from scenarios.store.result_files import read_log  # noqa: E402
+from tests.helpers import same_steps  # noqa: E402
 
 SHORT = "AdaptiveMotivation/SurvivalShort-v0"
 #: gymnasium's "module:id": a subprocess imports the module (which registers the id) first
@@ -115,17 +116,8 @@ def test_local_first_gives_the_same_trajectories_as_a_dummy_vector(observation, 
         venv.close()
         return out, names
 
-    def same(a, b):
-        if isinstance(a, dict):
-            return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
-        if isinstance(a, (tuple, list)):
-            return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
-        if a is None or b is None:
-            return a is b
-        return np.asarray(a).dtype == np.asarray(b).dtype and np.array_equal(a, b)
-
     (dummy, names), (local, names2) = roll(DummyVecEnv), roll(LocalFirstVecEnv)
-    assert same(dummy, local) and names == names2 and len(names) == 2
+    assert same_steps(dummy, local) and names == names2 and len(names) == 2
     assert any(d for _, _, dones, _ in dummy[1:] for d in dones)  # an episode did end
 
 

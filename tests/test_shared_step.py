@@ -17,23 +17,12 @@ from stable_baselines3.common.vec_env import DummyVecEnv  # noqa: E402
 from scenarios.cycle import gym_env  # noqa: E402, F401 (registers the ids)
 from scenarios.cycle.gym_vector import LocalFirstVecEnv, spin_safe  # noqa: E402
 from scenarios.cycle.shared_step import StepSlots  # noqa: E402
+from tests.helpers import same_steps  # noqa: E402
 
 SHORT = "AdaptiveMotivation/SurvivalShort-v0"
 IMPORTED = f"scenarios.cycle.gym_env:{SHORT}"
 FREE = "scenarios.cycle.gym_env:AdaptiveMotivation/Survival-v0"  # any duration
 needs_x86 = pytest.mark.skipif(not spin_safe(), reason="shared memory read by spinning needs x86-64")
-
-
-def _same(a, b) -> bool:
-    if isinstance(a, dict):
-        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
-    if isinstance(a, (tuple, list)):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
-    if a is None or b is None:
-        return a is b
-    if isinstance(a, (str, bool, int, float)):
-        return type(a) is type(b) and a == b
-    return np.asarray(a).dtype == np.asarray(b).dtype and np.array_equal(a, b)
 
 
 def test_slots_keep_each_key_s_dtype_and_refuse_what_does_not_fit():
@@ -45,9 +34,9 @@ def test_slots_keep_each_key_s_dtype_and_refuse_what_does_not_fit():
     )
     slots = StepSlots.of(mp.get_context(), space, gymnasium.spaces.Discrete(3), 3)
     one = {"a": np.array([0.25, 0.5], np.float32), "b": np.arange(12, dtype=np.uint8).reshape(3, 4)}
-    assert slots.write(2, one) and _same(slots.read(2), one)
+    assert slots.write(2, one) and same_steps(slots.read(2), one)
     batch = slots.batch(1)
-    assert batch["a"].shape == (2, 2) and batch["b"].dtype == np.uint8 and _same(batch["a"][1], one["a"])
+    assert batch["a"].shape == (2, 2) and batch["b"].dtype == np.uint8 and same_steps(batch["a"][1], one["a"])
     batch["a"][1] = 0.0  # a copy: the slots are not changed through it
     assert slots.read(2)["a"][0] == 0.25
     assert not slots.write(1, {**one, "a": one["a"].astype(np.float64)})  # another dtype: not slotted
@@ -86,7 +75,7 @@ def test_slotted_steps_are_the_dummy_vector_s_whatever_the_actions_dtype(mode):
     env_kwargs = {"action_mode": mode, "duration_s": 25.0, "E": (0.3, 0.7)}  # short episodes
     dummy = _roll(DummyVecEnv, {}, env_kwargs, actions)
     slotted = _roll(LocalFirstVecEnv, {"transport": "shared"}, env_kwargs, actions)
-    assert _same(dummy, slotted)
+    assert same_steps(dummy, slotted)
     assert sum(step[2][1] for step in dummy[2:]) >= 2  # the subprocess's episodes ended, and were reset
 
 
@@ -111,7 +100,7 @@ def test_an_observation_off_its_space_s_dtype_comes_as_sb3_stacks_it():
     kwargs = {"start_method": "fork"}
     piped = _roll(LocalFirstVecEnv, {**kwargs, "transport": "pipe"}, {}, actions, IMPORTED, _SometimesFloat64)
     slotted = _roll(LocalFirstVecEnv, {**kwargs, "transport": "shared"}, {}, actions, IMPORTED, _SometimesFloat64)
-    assert _same(piped, slotted)
+    assert same_steps(piped, slotted)
     assert {step[0]["E"].dtype for step in slotted[2:]} == {np.dtype(np.float32), np.dtype(np.float64)}
 
 
@@ -134,5 +123,5 @@ def test_a_shared_memory_vector_of_its_own_is_sb3_s_subprocess_vector():
     env_kwargs = {"duration_s": 25.0, "E": (0.3, 0.7)}
     piped = _roll(SubprocVecEnv, {"start_method": "fork"}, env_kwargs, actions)
     slotted = _roll(shared, {"start_method": "fork"}, env_kwargs, actions)
-    assert _same(piped, slotted)
+    assert same_steps(piped, slotted)
     assert slotted[2][1].dtype == np.float64 and sum(step[2].sum() for step in slotted[2:]) >= 2
