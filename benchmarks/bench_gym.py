@@ -211,13 +211,16 @@ def main(argv=None) -> None:
     ap.add_argument("--vector", action="store_true", help="the vector-env benchmark instead (needs .[rl])")
     ap.add_argument("--steps", type=int, default=1000, help="steps per vector case and round (default 1000)")
     ap.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per run (default 60)")
-    ap.add_argument("--repeat", type=int, default=3, help="rounds (--vector: pairs of blocks, default 20)")
+    ap.add_argument(
+        "--repeat", type=int, default=None, help="rounds (default 3; --vector: pairs of blocks, default 20)"
+    )
     ap.add_argument("--scenario", default="4E1Ep")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     if args.vector:
-        vector_main(args.steps, args.repeat if "--repeat" in (argv or sys.argv) else 20)
+        vector_main(args.steps, 20 if args.repeat is None else args.repeat)
         return
+    repeat = 3 if args.repeat is None else args.repeat
     scenario = resolve_scenario(args.scenario)
     cases = {"trial": lambda: time_trial(scenario, args.seed, args.seconds)}
     for mode in ("agent", "saliences", "discrete"):
@@ -225,11 +228,11 @@ def main(argv=None) -> None:
     for run in cases.values():  # a warm-up round, not counted (numba's and the caches' first calls)
         run()
     times = {name: [] for name in cases}
-    for _ in range(args.repeat):
+    for _ in range(repeat):
         for name, run in cases.items():
             times[name].append(run())
     base = statistics.median(times["trial"])
-    print(f"{args.scenario}, seed {args.seed}, {args.seconds:g} s, median of {args.repeat}")
+    print(f"{args.scenario}, seed {args.seed}, {args.seconds:g} s, median of {repeat}")
     print(f"{'case':<16}{'per cycle (ms)':>16}{'x trial':>10}")
     for name, t in times.items():
         m = statistics.median(t)

@@ -29,7 +29,7 @@ would end the interpreter; and a world that fails while being built frees its cl
 - The client: a world opens its own and frees it at `close`, or is built in one it is given
   (``client``, from `open_client`), which it empties first (``resetSimulation``) and leaves open
   for its owner: a Gymnasium environment builds each episode's world in the same client, the
-  same trajectory (tests/test_world.py) without opening one per episode (about 15 ms of the 18 ms
+  same trajectory (tests/test_world_client.py) without opening one per episode (about 15 ms of the 18 ms
   an episode's world took to build here).
 """
 

@@ -52,8 +52,8 @@ the scenario, the duration and the start state, and their specs carry the limit.
 
 An environment opens one PyBullet client at its first `reset` and builds every episode's world
 in it (`robot.world`); `close` frees it, and a failed `reset` leaves it ready for the next. An
-environment owns its client, which a copy would share: `copy.copy`, `copy.deepcopy` and `pickle` work before the first `reset` and
-after `close`, and raise TypeError mid-episode.
+environment owns its client, which a copy would share: `copy.copy`, `copy.deepcopy` and `pickle`
+work before the first `reset` and after `close`, and raise TypeError mid-episode.
 
 ``render_mode``: "rgb_array" or "human" (`scenarios.cycle.gym_render`); "human" is listed in
 ``metadata["render_modes"]`` and accepted only where PyBullet's window can open (`robot.display`),

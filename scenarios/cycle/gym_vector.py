@@ -57,7 +57,7 @@ import numpy as np
 from stable_baselines3.common.env_util import is_wrapped
 from stable_baselines3.common.vec_env import SubprocVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper, VecEnv, VecEnvIndices
-from stable_baselines3.common.vec_env.subproc_vec_env import _stack_obs, _worker
+from stable_baselines3.common.vec_env.subproc_vec_env import _worker
 
 from .shared_step import FAST_STEP, StepSlots, serve
 from .spin_channel import channel_pair, spin_safe
@@ -144,11 +144,7 @@ class SharedMemoryVecEnv(SubprocVecEnv):
             return super().step_wait()
         infos, unslotted = self.collect()
         slots, first = self.slots, self.first
-        if all(obs is None for obs in unslotted):
-            obs = slots.batch(first)
-        else:  # a row that did not fit its slot: stacked as SB3 stacks the pickled ones
-            rows = [slots.read(first + i) if o is None else o for i, o in enumerate(unslotted)]
-            obs = _stack_obs(rows, self.observation_space)
+        obs = slots.gather(unslotted, self.observation_space, first)
         return obs, slots.rewards[first:].copy(), slots.dones[first:].copy(), tuple(infos)
 
 
@@ -234,14 +230,10 @@ class LocalFirstVecEnv(VecEnv):
         (scenarios.cycle.shared_step)."""
         slots = self.slots
         slots.rewards[0], slots.dones[0] = reward, done
-        written = slots.write(0, obs)
+        local = None if slots.write(0, obs) else obs
         r_infos, unslotted = self.remote.collect()
         self.reset_infos = [local_reset, *self.remote.reset_infos]
-        if written and all(o is None for o in unslotted):
-            batch = slots.batch()
-        else:  # an observation that did not fit its slot: stacked as SB3 stacks them
-            rows = [obs, *(slots.read(i) if o is None else o for i, o in enumerate(unslotted, 1))]
-            batch = _stack_obs(rows, self.observation_space)
+        batch = slots.gather([local, *unslotted], self.observation_space)
         return batch, slots.rewards.astype(np.float32), slots.dones.copy(), [info, *r_infos]
 
     def close(self) -> None:

@@ -29,7 +29,7 @@ from typing import Any
 
 import gymnasium
 import numpy as np
-from stable_baselines3.common.vec_env.subproc_vec_env import _worker
+from stable_baselines3.common.vec_env.subproc_vec_env import _stack_obs, _worker
 
 FAST_STEP = ("fast_step", None)  # the bell: the actions are in the slots
 
@@ -65,14 +65,19 @@ class StepSlots:
     def __getstate__(self):  # the shared memory travels to the worker; the views are remade there
         return {**self.__dict__, "_views": None, "_rows": None}
 
-    def _view(self, key) -> np.ndarray:
+    def _ready(self) -> dict:
+        """The views of the shared arrays and each row's observation parts, made once in each
+        process."""
         if self._views is None:
             self._views = {
                 k: np.frombuffer(raw, dtype, int(np.prod(shape))).reshape(shape)
                 for k, (raw, shape, dtype) in self._raw.items()
             }
             self._rows = [[(k, self._views["obs", k][i]) for k in self.keys] for i in range(self.n)]
-        return self._views[key]
+        return self._views
+
+    def _view(self, key) -> np.ndarray:
+        return self._ready()[key]
 
     @property
     def actions(self) -> np.ndarray:
@@ -97,7 +102,7 @@ class StepSlots:
     def write(self, index: int, obs) -> bool:
         """Environment ``index``'s observation into its row; False, and the row not to be read,
         if a part of it has not its slot's dtype and shape."""
-        self._view("actions")  # the views and rows, made once in each process
+        self._ready()
         for k, row in self._rows[index]:
             v = obs[k] if self.dict_observation else obs
             if type(v) is not np.ndarray or v.dtype != row.dtype or v.shape != row.shape:
@@ -116,6 +121,14 @@ class StepSlots:
         if self.dict_observation:
             return {k: self.observation(k)[first:].copy() for k in self.keys}
         return self.observation()[first:].copy()
+
+    def gather(self, unslotted: list, space: gymnasium.Space, first: int = 0):
+        """The batch of environments ``first``..: `batch`, or, where an observation did not fit
+        its slot (``unslotted`` holds it, None where it did fit), all of them stacked as SB3
+        stacks pickled ones."""
+        if all(obs is None for obs in unslotted):
+            return self.batch(first)
+        return _stack_obs([self.read(first + i) if o is None else o for i, o in enumerate(unslotted)], space)
 
 
 class _StepServer:
