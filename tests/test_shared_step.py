@@ -3,7 +3,10 @@ shapes, refuse what does not fit them, and a LocalFirst vector through them give
 pickled steps give, whatever the actions' dtype and even where an observation is not its space's
 dtype. Needs the ``.[rl]`` extra."""
 
+import contextlib
 import multiprocessing as mp
+import os
+import signal
 
 import gymnasium
 import numpy as np
@@ -125,3 +128,75 @@ def test_a_shared_memory_vector_of_its_own_is_sb3_s_subprocess_vector():
     slotted = _roll(shared, {"start_method": "fork"}, env_kwargs, actions)
     assert same_steps(piped, slotted)
     assert slotted[2][1].dtype == np.float64 and sum(step[2].sum() for step in slotted[2:]) >= 2
+
+
+@needs_x86
+def test_infos_come_through_the_slots_and_those_they_cannot_keep_through_the_channel():
+    """A step's info is encoded into the slots (its length >= 0); the step that ends an episode,
+    whose info holds the terminal observation (a dict), is pickled through the channel (-1)."""
+    venv = make_vec_env(FREE, n_envs=2, seed=5, env_kwargs={"duration_s": 25.0}, vec_env_cls=LocalFirstVecEnv)
+    venv.reset()
+    paths = {}
+    for _ in range(400):
+        _, _, dones, infos = venv.step(np.array([0, 0]))
+        paths.setdefault(bool(dones[1]), set()).add(venv.slots.info_slotted(1))
+        if dones[1]:
+            assert isinstance(infos[1]["terminal_observation"], dict)
+    venv.close()
+    assert paths == {False: {True}, True: {False}}
+
+
+@contextlib.contextmanager
+def _within(seconds: int):
+    """A hang fails the test (TimeoutError) instead of the suite: the waits spin in Python."""
+
+    def ring(signum, frame):
+        raise TimeoutError(f"still waiting after {seconds} s")
+
+    old = signal.signal(signal.SIGALRM, ring)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+
+
+class _DiesAtStep(gymnasium.Wrapper):
+    def __init__(self, env, at: int = 5):
+        super().__init__(env)
+        self.k, self.at = 0, at
+
+    def step(self, action):
+        self.k += 1
+        if self.k == self.at and mp.parent_process() is not None:  # only in the worker
+            os._exit(3)
+        return self.env.step(action)
+
+
+@needs_x86
+def test_a_worker_dying_in_a_fast_step_ends_the_learner_s_wait():
+    venv = make_vec_env(
+        IMPORTED,
+        n_envs=2,
+        seed=5,
+        wrapper_class=_DiesAtStep,
+        vec_env_cls=LocalFirstVecEnv,
+        vec_env_kwargs={"start_method": "fork"},
+    )
+    venv.reset()
+    with _within(30), pytest.raises(EOFError):
+        for _ in range(10):
+            venv.step(np.array([0, 0]))
+    venv.remote.closed = True  # nothing to close: the worker is gone
+    venv.env.close()
+
+
+@needs_x86
+def test_closing_a_vector_in_the_middle_of_a_fast_step_does_not_hang():
+    venv = make_vec_env(IMPORTED, n_envs=2, seed=5, vec_env_cls=LocalFirstVecEnv)
+    venv.reset()
+    venv.step_async(np.array([1, 2]))
+    with _within(30):
+        venv.close()
+    assert not any(p.is_alive() for p in venv.remote.processes)

@@ -59,7 +59,8 @@ from stable_baselines3.common.vec_env import SubprocVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper, VecEnv, VecEnvIndices
 from stable_baselines3.common.vec_env.subproc_vec_env import _worker
 
-from .shared_step import FAST_STEP, StepSlots, serve
+from .info_codec import decode
+from .shared_step import StepSlots, serve
 from .spin_channel import channel_pair, spin_safe
 
 TRANSPORTS = ("auto", "shared", "pipe")
@@ -126,14 +127,16 @@ class SharedMemoryVecEnv(SubprocVecEnv):
         if not self._fast:
             return super().step_async(actions)
         slots.actions[first:] = actions
-        for remote in self.remotes:
-            remote.send(FAST_STEP)
+        slots.ring(first)
         self.waiting = True
 
     def collect(self) -> tuple[list, list]:
         """A fast step's infos, and the observations that did not fit their slots (None for
         those that did); the rewards, the dones and the other observations are in the slots."""
-        answers = [remote.recv() for remote in self.remotes]
+        answers = []
+        for i, (remote, process) in enumerate(zip(self.remotes, self.processes, strict=True)):
+            data = self.slots.wait(self.first + i, process.is_alive)
+            answers.append(remote.recv() if data is None else (*decode(data), None))
         self.waiting = False
         infos, resets, unslotted = zip(*answers, strict=True)
         self.reset_infos = [old if new is None else new for old, new in zip(self.reset_infos, resets, strict=True)]
@@ -146,6 +149,11 @@ class SharedMemoryVecEnv(SubprocVecEnv):
         slots, first = self.slots, self.first
         obs = slots.gather(unslotted, self.observation_space, first)
         return obs, slots.rewards[first:].copy(), slots.dones[first:].copy(), tuple(infos)
+
+    def close(self) -> None:
+        if self.waiting and self._fast:  # SB3's close would wait on the channels for the answers
+            self.collect()
+        super().close()
 
 
 def _stack(local, remote, space: gymnasium.Space):

@@ -1,21 +1,27 @@
-"""A vector environment's step without pickling its arrays: `StepSlots`, shared arrays that hold
-every subprocess environment's action, observation, reward and done, and `serve`, the worker
-that steps through them (`scenarios.cycle.gym_vector.SharedMemoryVecEnv` starts one per
-environment).
+"""A vector environment's step without pickling: `StepSlots`, shared arrays that hold every
+subprocess environment's action, observation, reward, done and encoded info, with a bell and an
+answer counter per environment, and `serve`, the worker that steps through them
+(`scenarios.cycle.gym_vector.SharedMemoryVecEnv` starts one per environment).
 
 Why: through SB3's ``SubprocVecEnv`` a step's action and its answer (the observation, the reward,
 the done and the info) are pickled, sent and unpickled every step. With the Dict observation of
 `scenarios.cycle.gym_spaces` (ten small arrays) that cost about 70 us of pickling (41 us to
 write the answer, 27 us to read it) and 110 us of the learner's time in all per step, beside a
-step of 0.35-0.6 ms here; stacking the answers into a batch took 25 us more. Through the slots
-the learner writes the actions into one array and rings; the worker reads its action, steps,
-writes its observation, reward and done into its row, and sends only the info (a small dict,
-5 us to read) and the last reset's info through its channel (`scenarios.cycle.spin_channel`).
+step of 0.35-0.6 ms here; stacking the answers into a batch took 25 us more. Even the channel's
+own message (`scenarios.cycle.spin_channel`), pickling only the info, cost 25-30 us to write
+and 13-16 us to read, run cold between two environment steps. Through the slots the learner
+writes the actions into one array and rings each worker's bell (a counter); the worker, which
+watches its bell beside its channel, reads its action, steps, writes its observation, reward
+and done into its row and its info (and the last reset's, when new) as a few bytes
+(`scenarios.cycle.info_codec`), and answers (another counter), on which the learner spins.
+Nothing goes through the channel but what the codec cannot keep exactly (the step that ends
+an episode: its info holds the terminal observation), which is pickled there as before.
 
 Exactness: a step through the slots gives what the pickled step gives, the same values and
 dtypes. The actions go through them only when the batch has the action space's dtype and shape
 (else that step is pickled); a row is written only when the observation has the space's dtype
-and shape (else it comes pickled in the message, and the batch is stacked as SB3 stacks it).
+and shape (else it comes pickled in the message, and the batch is stacked as SB3 stacks it); an
+info goes as bytes only when the codec keeps every value's type and bits.
 
 Every other command (reset, render, get_attr, env_method, close...) is SB3's own worker's
 (``stable_baselines3.common.vec_env.subproc_vec_env._worker``): `serve` hands it a channel that
@@ -25,13 +31,18 @@ answers the fast steps itself and passes every other message on.
 from __future__ import annotations
 
 import ctypes
+import time
+from collections.abc import Callable
 from typing import Any
 
 import gymnasium
 import numpy as np
 from stable_baselines3.common.vec_env.subproc_vec_env import _stack_obs, _worker
 
-FAST_STEP = ("fast_step", None)  # the bell: the actions are in the slots
+from .info_codec import encode
+
+COUNTERS = ("bells", "answers", "info_lengths")
+INFO_CAPACITY = 1 << 14  # bytes of each row's encoded info; a longer one goes through the channel
 
 
 def _shared(ctx, shape: tuple[int, ...], dtype) -> tuple[Any, tuple, np.dtype]:
@@ -48,7 +59,8 @@ class StepSlots:
     def __init__(self, raw: dict, dict_observation: bool, n: int):
         self._raw, self.dict_observation, self.n = raw, dict_observation, n
         self.keys = [key[1] for key in raw if isinstance(key, tuple)]  # the observation's, in order
-        self._views = self._rows = None
+        self._views = self._rows = self._tails = self._counters = self._info_bytes = None
+        self.rung = 0  # the learner's: fast steps asked of every row
 
     @classmethod
     def of(cls, ctx, observation_space: gymnasium.Space, action_space: gymnasium.Space, n: int) -> StepSlots | None:
@@ -60,10 +72,13 @@ class StepSlots:
         raw = {("obs", k): _shared(ctx, (n, *s.shape), s.dtype) for k, s in boxes.items()}
         raw["actions"] = _shared(ctx, (n, *action_space.shape), action_space.dtype)
         raw["rewards"], raw["dones"] = _shared(ctx, (n,), np.float64), _shared(ctx, (n,), np.bool_)
+        for key in ("bells", "answers", "info_lengths"):
+            raw[key] = _shared(ctx, (n,), np.int64)
+        raw["infos"] = _shared(ctx, (n, INFO_CAPACITY), np.uint8)
         return cls(raw, spaces is not None, n)
 
     def __getstate__(self):  # the shared memory travels to the worker; the views are remade there
-        return {**self.__dict__, "_views": None, "_rows": None}
+        return {**self.__dict__, "_views": None, "_rows": None, "_tails": None, "_counters": None, "_info_bytes": None}
 
     def _ready(self) -> dict:
         """The views of the shared arrays and each row's observation parts, made once in each
@@ -73,7 +88,12 @@ class StepSlots:
                 k: np.frombuffer(raw, dtype, int(np.prod(shape))).reshape(shape)
                 for k, (raw, shape, dtype) in self._raw.items()
             }
-            self._rows = [[(k, self._views["obs", k][i]) for k in self.keys] for i in range(self.n)]
+            parts = [(k, self._views["obs", k]) for k in self.keys]
+            self._rows = [[(k, v[i], v.dtype, v.shape[1:]) for k, v in parts] for i in range(self.n)]
+            self._tails = [[(k, v[first:]) for k, v in parts] for first in range(self.n)]
+            # read and written one at a time, as Python ints: memoryviews, not numpy's scalars
+            self._counters = [memoryview(self._raw[k][0]).cast("B").cast("q") for k in COUNTERS]
+            self._info_bytes = memoryview(self._raw["infos"][0]).cast("B")
         return self._views
 
     def _view(self, key) -> np.ndarray:
@@ -103,9 +123,9 @@ class StepSlots:
         """Environment ``index``'s observation into its row; False, and the row not to be read,
         if a part of it has not its slot's dtype and shape."""
         self._ready()
-        for k, row in self._rows[index]:
+        for k, row, dtype, shape in self._rows[index]:
             v = obs[k] if self.dict_observation else obs
-            if type(v) is not np.ndarray or v.dtype != row.dtype or v.shape != row.shape:
+            if type(v) is not np.ndarray or (v.dtype is not dtype and v.dtype != dtype) or v.shape != shape:
                 return False
             row[...] = v
         return True
@@ -118,9 +138,10 @@ class StepSlots:
 
     def batch(self, first: int = 0):
         """A copy of the observations of environments ``first``.. (one array per key)."""
+        self._ready()
         if self.dict_observation:
-            return {k: self.observation(k)[first:].copy() for k in self.keys}
-        return self.observation()[first:].copy()
+            return {k: v.copy() for k, v in self._tails[first]}
+        return self._tails[first][0][1].copy()
 
     def gather(self, unslotted: list, space: gymnasium.Space, first: int = 0):
         """The batch of environments ``first``..: `batch`, or, where an observation did not fit
@@ -129,6 +150,63 @@ class StepSlots:
         if all(obs is None for obs in unslotted):
             return self.batch(first)
         return _stack_obs([self.read(first + i) if o is None else o for i, o in enumerate(unslotted)], space)
+
+    # The bell and the answer of a fast step, without the channel: the learner writes the actions
+    # and then rings the rows' bells (`ring`); a worker waiting on its channel sees its bell
+    # (`rang`), steps, writes its row and its info's bytes, and answers last (`answer`); the
+    # learner spins on the answers (`wait`). x86-64 keeps stores in order as other cores see
+    # them, which is what makes the bytes whole before the answer (spin_channel.spin_safe).
+
+    def ring(self, first: int = 0) -> None:
+        """Learner: the actions of rows ``first``.. are written; ask those rows to step."""
+        self._ready()
+        self.rung += 1
+        bells = self._counters[0]
+        for i in range(first, self.n):
+            bells[i] = self.rung
+
+    def rang(self, index: int, answered: int) -> bool:
+        """Worker: whether row ``index``'s bell has rung since its ``answered``-th answer."""
+        return self._counters[0][index] != answered
+
+    def answer(self, index: int, info: bytes | None) -> int:
+        """Worker: row ``index`` has stepped; ``info`` is its encoded info, or None where the
+        info went through the channel (sent before this). Returns the bell answered."""
+        self._ready()
+        bells, answers, lengths = self._counters
+        if info is None:
+            lengths[index] = -1
+        else:
+            start = index * INFO_CAPACITY
+            self._info_bytes[start : start + len(info)] = info
+            lengths[index] = len(info)
+        answered = bells[index]
+        answers[index] = answered  # last
+        return answered
+
+    def wait(self, index: int, alive: Callable[[], bool], check_s: float = 0.001) -> bytes | None:
+        """Learner: spin until row ``index`` has answered the last bell; its info's bytes, or
+        None where they come through its channel. EOFError if ``alive()`` turns False."""
+        answers, lengths = self._counters[1], self._counters[2]
+        last = time.perf_counter()
+        while answers[index] != self.rung:
+            now = time.perf_counter()
+            if now - last >= check_s:
+                last = now
+                if not alive():
+                    raise EOFError("a worker of the shared slots has gone")
+        length = lengths[index]
+        start = index * INFO_CAPACITY
+        return None if length < 0 else bytes(self._info_bytes[start : start + length])
+
+    def info_slotted(self, index: int) -> bool:
+        """Whether row ``index``'s last answer had its info in the slots (not the channel)."""
+        self._ready()
+        return self._counters[2][index] >= 0
+
+    @staticmethod
+    def fits(info: bytes | None) -> bool:
+        return info is not None and len(info) <= INFO_CAPACITY
 
 
 class _StepServer:
@@ -142,11 +220,14 @@ class _StepServer:
         self.reset_info: dict = {}
         self._sent = None  # the reset info the learner holds
         self._last = None
+        self._answered = 0  # fast steps answered
 
     def recv(self):
+        slots, i = self.slots, self.index
+        slots._ready()
         while True:
-            message = self.remote.recv()
-            if message != FAST_STEP:
+            if self.remote.wait(lambda: slots.rang(i, self._answered)):
+                message = self.remote.recv()
                 self._last = message[0]
                 return message
             self._step()
@@ -165,7 +246,12 @@ class _StepServer:
         slots.rewards[i], slots.dones[i] = reward, done
         new = None if self.reset_info is self._sent else self.reset_info
         self._sent = self.reset_info
-        self.remote.send((info, new, None if slots.write(i, obs) else obs))
+        unslotted = None if slots.write(i, obs) else obs
+        data = encode(info, new) if unslotted is None else None
+        if not slots.fits(data):  # pickled, through the channel, before the answer
+            self.remote.send((info, new, unslotted))
+            data = None
+        self._answered = slots.answer(i, data)
 
     def send(self, obj) -> None:
         if self._last == "reset":  # (observation, reset info)

@@ -146,6 +146,14 @@ class SpinConnection:
                 return False
         return True
 
+    def wait(self, also) -> bool:
+        """Wait (spin, then nap, as `recv` does) until a message is here (True) or ``also()``
+        is (False): a worker waiting for either its next message or a bell beside the channel
+        (`scenarios.cycle.shared_step`)."""
+        box = self._inbox.header
+        self._wait(lambda: box[SEQ] != box[ACK] or also())
+        return box[SEQ] != box[ACK]
+
     def recv(self):
         if self.closed:
             raise OSError("the channel is closed")
