@@ -6,19 +6,22 @@ vector of environments in subprocesses gains over one (``--vector``).
 
 ``--vector`` (needs the ``.[rl]`` extra): steps per second, all environments together, of the
 benchmark task SurvivalShort-v0 under a random channel per step (resets included, each episode
-a new world), for one environment stepped in this process, Stable-Baselines3's ``DummyVecEnv``
-of 2, its ``SubprocVecEnv`` of 2 (start method fork, and forkserver: SB3's default) and
+a new world), for Stable-Baselines3's ``DummyVecEnv`` of 1 and 2, its ``SubprocVecEnv`` of 2
+(start method fork, and forkserver: SB3's default) and
 `scenarios.cycle.gym_vector.LocalFirstVecEnv` of 2 (one in this process, one in a subprocess:
 through a pipe, through shared memory with every step pickled, and through shared memory with
-the steps' arrays in shared slots, the default), with the Dict observation and the flat one;
-the processes' start-up (imports, numba's cache) is timed apart. Each vector is made alone and
-stepped in short blocks taken in turn with the bare environment's, and ratios are taken within
-a pair of blocks (`vector_main`). Last, the lock-step ceiling: what two environments stepped together could reach
-with free transport, since each vector step waits for the slower of the two. Target (issue 22):
-two environments, stepped in parallel on two cores, at least 1.5 x one. Each case's ratio is
-printed against one bare environment ("x 1 env") and against what Stable-Baselines3 steps for a
-learner with one environment, a ``DummyVecEnv`` of 1 made by ``make_vec_env`` (its Monitor
-and its copy of every info included: "x Dummy x1").
+the steps' arrays and infos in shared slots, the default), with the Dict observation and the
+flat one; the processes' start-up (imports, numba's cache) is timed apart. Each vector is made
+alone, with a replay of its environments in this process (`Replay`: the same environments,
+seeds and actions, stepped one after the other in a loop), and stepped in short blocks taken
+in turn with the replay's; "1 env" is the replay's steps per second, the very steps the vector
+takes, and ratios are taken within a pair of blocks (`vector_main`). Last, the lock-step
+ceiling: what two environments stepped together could reach with free transport, since each
+vector step waits for the slower of the two. Target (issue 22): two environments, stepped in
+parallel on two cores, at least 1.5 x one. Each case's ratio is printed against one bare
+environment ("x 1 env") and against what Stable-Baselines3 steps for a learner with one
+environment, a ``DummyVecEnv`` of 1 made by ``make_vec_env`` (its Monitor and its copy of every
+info included: "x Dummy x1").
 
 Trial: `scenarios.cycle.trial.build` then `Trial.run` (the loop of `run_trial`, CBG, model NA), its
 loop timed alone (building the world is outside). Environment (`scenarios.cycle.gym_env.SurvivalEnv`,
@@ -84,40 +87,49 @@ def time_env(scenario, seed: int, seconds: float, mode: str) -> float:
 SHORT = "AdaptiveMotivation/SurvivalShort-v0"
 
 
-class Single:
-    """One environment stepped in this process, random channels, resets included; its step times
-    are kept for the lock-step ceiling."""
+class Replay:
+    """The vector's environments made again in this process (``make_task`` in a ``Monitor``, as
+    ``make_vec_env`` makes them, seeded alike), each stepped alone in a loop with the actions
+    the vector gets: so the bare steps timed are the very steps the vector takes (the same
+    layouts, the same renders, the same resets), and the ratio is free of which trajectory
+    happened to be cheaper. Their step times are kept for the lock-step ceiling."""
 
-    def __init__(self, kwargs: dict):
-        import gymnasium  # noqa: PLC0415 (the vector benchmark's own imports)
+    def __init__(self, kwargs: dict, n: int, seed: int = 0):
+        from stable_baselines3.common.monitor import Monitor  # noqa: PLC0415
 
-        self.env = gymnasium.make(SHORT, **kwargs)
-        self.env.reset(seed=0)
-        self.env.action_space.seed(0)
-        self.times: list[float] = []
+        from scenarios.procedures.rl_learned import make_task  # noqa: PLC0415
 
-    def block(self, steps: int) -> float:
-        env, times = self.env, np.empty(steps)
+        self.envs = [Monitor(make_task(SHORT, **kwargs)) for _ in range(n)]
+        for i, env in enumerate(self.envs):
+            env.reset(seed=seed + i)
+        self.times: list[np.ndarray] = []
+        self.rewards: list[np.ndarray] = []
+
+    def block(self, actions: np.ndarray) -> float:
+        """Steps/s over ``actions`` (steps x n), environment after environment."""
+        times, rewards = np.empty(actions.shape), np.empty(actions.shape)
         start = time.perf_counter()
-        for i in range(steps):
-            began = time.perf_counter()
-            _, _, terminated, truncated, _ = env.step(env.action_space.sample())
-            if terminated or truncated:
-                env.reset()
-            times[i] = time.perf_counter() - began
+        for i, env in enumerate(self.envs):
+            for k, action in enumerate(actions[:, i]):
+                began = time.perf_counter()
+                _, rewards[k, i], terminated, truncated, _ = env.step(action)
+                if terminated or truncated:
+                    env.reset()
+                times[k, i] = time.perf_counter() - began
         wall = time.perf_counter() - start
-        self.times.extend(times)
-        return steps / wall
+        self.times.append(times)
+        self.rewards.append(rewards)
+        return actions.size / wall
 
     def ceiling(self) -> float:
-        """What two such environments in lock-step could reach with free transport: the mean of
-        two steps over the mean of the longer of two steps drawn at random from these."""
-        times = np.asarray(self.times)
-        pairs = np.random.default_rng(0).choice(times, (20000, 2))
-        return 2 * times.mean() / pairs.max(axis=1).mean()
+        """What these environments in lock-step could reach with free transport: their steps'
+        total time over the total of each step's slowest."""
+        times = np.concatenate(self.times)
+        return times.sum() / times.max(axis=1).sum()
 
     def close(self) -> None:
-        self.env.close()
+        for env in self.envs:
+            env.close()
 
 
 class Vector:
@@ -141,24 +153,30 @@ class Vector:
         )
         self.venv.reset()
         self.startup = time.perf_counter() - started
-        self.n, self.rng = n, np.random.default_rng(0)
+        self.rewards: list[np.ndarray] = []
 
-    def block(self, steps: int) -> float:
+    def block(self, actions: np.ndarray) -> float:
+        """Steps/s over ``actions`` (vector steps x n)."""
+        rewards = np.empty(actions.shape, np.float32)
         start = time.perf_counter()
-        for _ in range(steps // self.n):
-            self.venv.step(self.rng.integers(8, size=self.n))
-        return (steps // self.n) * self.n / (time.perf_counter() - start)
+        for k, action in enumerate(actions):
+            _, rewards[k], _, _ = self.venv.step(action)
+        wall = time.perf_counter() - start
+        self.rewards.append(rewards)
+        return actions.size / wall
 
     def close(self) -> None:
         self.venv.close()
 
 
 def vector_main(steps: int, rounds: int) -> None:
-    """One vector at a time, as a learner has it: made (its start-up timed), a warm-up block,
-    then ``rounds`` pairs of blocks of ``steps`` steps, one of the bare environment (kept
-    for the whole run) and one of the vector, in turn; a vector's ratio is taken within a pair
-    (the machine's speed drifts, here by 25 % within a minute), and the median over the pairs
-    is printed with its interquartile range. "x Dummy x1" is that median over Dummy x1's."""
+    """One vector at a time, as a learner has it: made (its start-up timed) with its replay
+    (`Replay`), a warm-up block, then ``rounds`` pairs of blocks of ``steps`` environment steps,
+    the same random channels for the vector and its replay, in turn (which goes first
+    alternates); a ratio is taken within a pair (the machine's speed drifts, here by 25 % within
+    a minute), and the median over the pairs is printed with its interquartile range. "x Dummy
+    x1" is that median over Dummy x1's. Each vector's rewards are checked against its replay's:
+    the same steps, or the line says they were not."""
     vectors = {"Dummy x1": (1, "dummy", {}), "Dummy x2": (2, "dummy", {})}
     for method in ("fork", "forkserver"):
         vectors[f"Subproc x2 {method}"] = (2, "subproc", {"start_method": method})
@@ -169,41 +187,47 @@ def vector_main(steps: int, rounds: int) -> None:
     ):
         vectors[f"LocalFirst x2 {label}"] = (2, "local-first", {"start_method": "forkserver", **extra})
     print(f"SurvivalShort-v0, random channels, {rounds} pairs of blocks of {steps} steps per vector")
-    print(f"{'case':<36}{'steps/s':>9}{'x 1 env':>9}{'quartiles':>13}{'x Dummy x1':>12}{'start-up (s)':>14}")
+    print(
+        f"{'case':<36}{'steps/s':>9}{'1 env':>7}{'x 1 env':>9}{'quartiles':>13}{'x Dummy x1':>12}{'start-up (s)':>14}"
+    )
     for obs, kwargs in (("dict", {}), ("flat", {"flatten": True})):
-        single = Single(kwargs)
-        single.block(steps // 4)  # warm-up (numba's and the caches' first calls), not counted
-        single.times.clear()
-        alone, medians = [], {}
+        medians, ceilings = {}, {}
         for name, (n, kind, extra) in vectors.items():
-            vector = Vector(kwargs, n, kind, **extra)
-            vector.block(steps // 4)
-            rates, ratios = [], []
+            vector, replay = Vector(kwargs, n, kind, **extra), Replay(kwargs, n)
+            rng = np.random.default_rng(0)
+            warm = rng.integers(8, size=(max(1, steps // (4 * n)), n))
+            vector.block(warm), replay.block(warm)  # warm-up (numba's and the caches' first calls)
+            replay.times.clear()
+            rates, alone, ratios = [], [], []
             for r in range(rounds):
-                if r % 2:
-                    rate = vector.block(steps)
-                    base = single.block(steps)
-                else:
-                    base = single.block(steps)
-                    rate = vector.block(steps)
-                alone.append(base)
+                actions = rng.integers(8, size=(steps // n, n))
+                first, second = (vector, replay) if r % 2 else (replay, vector)
+                one, two = first.block(actions), second.block(actions)
+                rate, base = (one, two) if first is vector else (two, one)
                 rates.append(rate)
+                alone.append(base)
                 ratios.append(rate / base)
+            same = all(
+                np.array_equal(a.astype(np.float32), b) for a, b in zip(replay.rewards, vector.rewards, strict=True)
+            )
             vector.close()
+            if n == 2:
+                ceilings[name] = replay.ceiling()
+            replay.close()
             medians[name] = statistics.median(ratios)
             q1, q3 = np.percentile(ratios, [25, 75])
             print(
-                f"{name + ', ' + obs:<36}{statistics.median(rates):>9.0f}{medians[name]:>9.2f}"
-                f"{q1:>7.2f}-{q3:.2f}{medians[name] / medians['Dummy x1']:>12.2f}{vector.startup:>14.2f}",
+                f"{name + ', ' + obs:<36}{statistics.median(rates):>9.0f}{statistics.median(alone):>7.0f}"
+                f"{medians[name]:>9.2f}{q1:>7.2f}-{q3:.2f}{medians[name] / medians['Dummy x1']:>12.2f}"
+                f"{vector.startup:>14.2f}" + ("" if same else "  (NOT the replay's steps)"),
                 flush=True,
             )
-        print(f"{'1 env, ' + obs:<36}{statistics.median(alone):>9.0f}{1:>9.2f}{'':>13}{1 / medians['Dummy x1']:>12.2f}")
+        low, high = min(ceilings.values()), max(ceilings.values())
         print(
-            f"lock-step ceiling of 2, {obs}: {single.ceiling():.2f} x "
-            "(from the spread of one env's step times, no transport)",
+            f"lock-step ceiling of 2, {obs}: {low:.2f}-{high:.2f} x "
+            "(the replays' steps: their total time over the total of each pair's slower; no transport)",
             flush=True,
         )
-        single.close()
 
 
 def main(argv=None) -> None:
