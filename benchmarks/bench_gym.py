@@ -87,6 +87,22 @@ def time_env(scenario, seed: int, seconds: float, mode: str) -> float:
 SHORT = "AdaptiveMotivation/SurvivalShort-v0"
 
 
+def cpu_ticks() -> tuple[int, int] | None:
+    """(stolen, all) clock ticks of every CPU so far, from /proc/stat (Linux), else None: the
+    time a virtual machine's host gave its CPUs to others ("steal")."""
+    try:
+        fields = [int(v) for v in Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:]]
+    except (OSError, ValueError):
+        return None
+    return (fields[7], sum(fields[:8])) if len(fields) >= 8 else None
+
+
+def steal_percent(before, after) -> str:
+    if before is None or after is None or after[1] == before[1]:
+        return "-"
+    return f"{100 * (after[0] - before[0]) / (after[1] - before[1]):.1f}"
+
+
 class Replay:
     """The vector's environments made again in this process (``make_task`` in a ``Monitor``, as
     ``make_vec_env`` makes them, seeded alike), each stepped alone in a loop with the actions
@@ -176,7 +192,9 @@ def vector_main(steps: int, rounds: int) -> None:
     alternates); a ratio is taken within a pair (the machine's speed drifts, here by 25 % within
     a minute), and the median over the pairs is printed with its interquartile range. "x Dummy
     x1" is that median over Dummy x1's. Each vector's rewards are checked against its replay's:
-    the same steps, or the line says they were not."""
+    the same steps, or the line says they were not. "steal %": the share of the CPUs' time the
+    host gave to others while the case ran (a virtual machine's; two spinning processes need
+    both cores, and a case with steal is slowed by it)."""
     vectors = {"Dummy x1": (1, "dummy", {}), "Dummy x2": (2, "dummy", {})}
     for method in ("fork", "forkserver"):
         vectors[f"Subproc x2 {method}"] = (2, "subproc", {"start_method": method})
@@ -188,12 +206,13 @@ def vector_main(steps: int, rounds: int) -> None:
         vectors[f"LocalFirst x2 {label}"] = (2, "local-first", {"start_method": "forkserver", **extra})
     print(f"SurvivalShort-v0, random channels, {rounds} pairs of blocks of {steps} steps per vector")
     print(
-        f"{'case':<36}{'steps/s':>9}{'1 env':>7}{'x 1 env':>9}{'quartiles':>13}{'x Dummy x1':>12}{'start-up (s)':>14}"
+        f"{'case':<36}{'steps/s':>9}{'1 env':>7}{'x 1 env':>9}{'quartiles':>13}{'x Dummy x1':>12}{'start-up (s)':>14}{'steal %':>8}"
     )
     for obs, kwargs in (("dict", {}), ("flat", {"flatten": True})):
         medians, ceilings = {}, {}
         for name, (n, kind, extra) in vectors.items():
             vector, replay = Vector(kwargs, n, kind, **extra), Replay(kwargs, n)
+            ticks = cpu_ticks()
             rng = np.random.default_rng(0)
             warm = rng.integers(8, size=(max(1, steps // (4 * n)), n))
             vector.block(warm), replay.block(warm)  # warm-up (numba's and the caches' first calls)
@@ -207,6 +226,7 @@ def vector_main(steps: int, rounds: int) -> None:
                 rates.append(rate)
                 alone.append(base)
                 ratios.append(rate / base)
+            stolen = steal_percent(ticks, cpu_ticks())
             same = all(
                 np.array_equal(a.astype(np.float32), b) for a, b in zip(replay.rewards, vector.rewards, strict=True)
             )
@@ -219,7 +239,7 @@ def vector_main(steps: int, rounds: int) -> None:
             print(
                 f"{name + ', ' + obs:<36}{statistics.median(rates):>9.0f}{statistics.median(alone):>7.0f}"
                 f"{medians[name]:>9.2f}{q1:>7.2f}-{q3:.2f}{medians[name] / medians['Dummy x1']:>12.2f}"
-                f"{vector.startup:>14.2f}" + ("" if same else "  (NOT the replay's steps)"),
+                f"{vector.startup:>14.2f}{stolen:>8}" + ("" if same else "  (NOT the replay's steps)"),
                 flush=True,
             )
         low, high = min(ceilings.values()), max(ceilings.values())
