@@ -33,16 +33,17 @@ learner's time per step here), so a seeded vector gives the same trajectories as
   spinning processes would take turns on a core, 0.2 x measured). A container's CPU quota is not
   an affinity and is not seen: give ``transport="pipe"`` where the quota is below the cores.
 
-Measured by the benchmark (three runs, `results/rl/vector-speed.md`), two environments against
-one bare environment: LocalFirst through the shared slots 1.13-1.30 x (Dict observation) and
-1.27-1.40 x (flat), with every step pickled over shared memory 1.08-1.10 x and 1.15-1.29 x,
-through pipes 0.79-0.96 x, SB3's SubprocVecEnv 0.56-0.83 x; against SB3's DummyVecEnv of one
-environment (what a learner with one environment steps), the slots give 1.33-1.52 x and
-1.41-1.59 x. What stops short of 1.5 x a bare environment is the lock-step itself: each vector
-step waits for the slower of two steps whose times spread from 0.2 to 0.8 ms (the camera is
-rendered only when a resource may be in view), which caps two lock-stepped environments at
-1.65-1.67 x before any transport (the benchmark's last lines); the rest is the learner's and
-the worker's 30-45 us each per step (docs/guides/gym.md) and two busy cores slowing each other.
+Measured by the benchmark (six runs, `results/rl/vector-speed.md`), two environments against
+their own steps stepped one at a time: LocalFirst through the shared slots 1.34-1.45 x (Dict
+observation) and 1.00-1.48 x (flat; medians 1.40 and 1.33), with every step pickled over shared
+memory 1.08-1.21 x and 0.97-1.28 x, through pipes 0.39-1.11 x, SB3's SubprocVecEnv 0.55-0.84 x;
+against SB3's DummyVecEnv of one environment (what a learner with one environment steps), the
+slots give 1.54-1.64 x and 1.07-1.74 x. What stops short of 1.5 x one environment is the
+lock-step itself: each vector step waits for the slower of two steps whose times spread from
+0.2 to 0.8 ms (the camera is rendered only when a resource may be in view), which caps two
+lock-stepped environments at 1.64-1.71 x before any transport (the benchmark's last lines);
+then two busy cores step 2-13 % slower than one, and the transport's ~57 us per step
+(docs/guides/gym.md).
 """
 
 from __future__ import annotations

@@ -206,6 +206,7 @@ class StepSlots:
 
     @staticmethod
     def fits(info: bytes | None) -> bool:
+        """Whether an encoded info (None: refused by the codec) goes in a row's info slot."""
         return info is not None and len(info) <= INFO_CAPACITY
 
 
