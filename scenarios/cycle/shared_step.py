@@ -72,7 +72,7 @@ class StepSlots:
         raw = {("obs", k): _shared(ctx, (n, *s.shape), s.dtype) for k, s in boxes.items()}
         raw["actions"] = _shared(ctx, (n, *action_space.shape), action_space.dtype)
         raw["rewards"], raw["dones"] = _shared(ctx, (n,), np.float64), _shared(ctx, (n,), np.bool_)
-        for key in ("bells", "answers", "info_lengths"):
+        for key in COUNTERS:
             raw[key] = _shared(ctx, (n,), np.int64)
         raw["infos"] = _shared(ctx, (n, INFO_CAPACITY), np.uint8)
         return cls(raw, spaces is not None, n)
