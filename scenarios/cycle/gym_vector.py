@@ -42,7 +42,7 @@ slots give 1.54-1.64 x and 1.07-1.74 x. What stops short of 1.5 x one environmen
 lock-step itself: each vector step waits for the slower of two steps whose times spread from
 0.2 to 0.8 ms (the camera is rendered only when a resource may be in view), which caps two
 lock-stepped environments at 1.64-1.71 x before any transport (the benchmark's last lines);
-then two busy cores step 2-13 % slower than one, and the transport's ~57 us per step
+then the steps run 2-13 % slower in a vector than alone, and the transport's ~57 us per step
 (docs/guides/gym.md).
 """
 
