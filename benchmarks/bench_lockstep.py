@@ -4,14 +4,14 @@ machinery: the bound for `scenarios.cycle.gym_vector.LocalFirstVecEnv` (issue 22
     python benchmarks/bench_lockstep.py [--blocks 16] [--steps 500] [--glue none,worker,learner,both]
 
 Two processes step one SurvivalShort-v0 environment each (random channels, Monitor-wrapped as
-``make_vec_env`` wraps them), kept in lock-step by two shared counters only: the learner bumps
-a bell and steps its own, the worker steps on the bell and bumps an answer, and the learner
-waits for it. Nothing else moves unless ``--glue`` asks for the shared slots' own work
-(`scenarios.cycle.shared_step`, `scenarios.cycle.info_codec`): "worker" adds the worker's (its
-reward, done and observation written to its row, its info encoded and copied in), "learner" the
-learner's (its row written; the other's info decoded, the batch, rewards and dones copied),
-"both" both. Blocks of ``--steps`` lock-steps alternate with a replay of the same steps in
-this process (each environment alone in a loop), and the median ratio (replay time over
+``make_vec_env`` wraps them), kept in lock-step by the shared slots' bell and answer only
+(`scenarios.cycle.shared_step.StepSlots`: the learner rings, steps its own and waits; the worker
+steps on the bell and answers). Nothing else moves unless ``--glue`` asks for the slots' other
+work (`scenarios.cycle.info_codec`): "worker" adds the worker's (its reward, done and
+observation written to its row, its info encoded into the slots), "learner" the learner's (its
+row written; the other's info decoded, the batch, rewards and dones copied), "both" both.
+Blocks of ``--steps`` lock-steps alternate with a replay of the same steps in this process
+(`bench_gym.Replay`: each environment alone in a loop), and the median ratio (replay time over
 lock-step time) is printed with its quartiles: what is lost to the lock-step and to two busy
 cores ("none"), and to the slots' work. Fork start method (Linux).
 """
@@ -28,12 +28,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
+from bench_gym import SHORT, Replay  # noqa: E402 (this folder's: the same replay)
 
 import scenarios.cycle.gym_env  # noqa: E402, F401 (registers the benchmark ids)
 from scenarios.cycle.info_codec import decode, encode  # noqa: E402
-from scenarios.cycle.shared_step import INFO_CAPACITY, StepSlots  # noqa: E402
+from scenarios.cycle.shared_step import StepSlots  # noqa: E402
 
-SHORT = "AdaptiveMotivation/SurvivalShort-v0"
 GLUES = ("none", "worker", "learner", "both")
 
 
@@ -45,30 +45,31 @@ def _env():
     return Monitor(make_task(SHORT))
 
 
-def _counter(raw) -> memoryview:
-    return memoryview(raw).cast("B").cast("q")
+def _step(env, action):
+    """One step, the episode's end reset as a vector resets it: (obs, reward, done, info)."""
+    obs, reward, terminated, truncated, info = env.step(action)
+    done = terminated or truncated
+    if done:
+        obs, _ = env.reset()
+    return obs, reward, done, info
 
 
-def _worker(bell, answer, slots: StepSlots, actions: np.ndarray, glue: str) -> None:
+def _worker(slots: StepSlots, actions: np.ndarray, glue: str) -> None:
     env = _env()
     env.reset(seed=1)
-    bell, answer, k = _counter(bell), _counter(answer), 0
-    slots._ready()
-    for action in actions.reshape(-1, 2)[:, 1]:
-        while bell[0] == k:
+    slots._ready()  # `rang` reads the counters' views (shared_step._StepServer does the same)
+    answered = 0
+    for action in actions[..., 1].ravel():
+        while not slots.rang(1, answered):
             pass
-        k += 1
-        obs, reward, terminated, truncated, info = env.step(action)
-        if terminated or truncated:
-            obs, _ = env.reset()
+        obs, reward, done, info = _step(env, action)
+        data = None
         if glue in ("worker", "both"):
-            slots.rewards[1], slots.dones[1] = reward, terminated or truncated
+            slots.rewards[1], slots.dones[1] = reward, done
             slots.write(1, obs)
             data = encode(info, None)  # None where Monitor's episode record (a dict) is in it
-            if data is not None:
-                slots._info_bytes[INFO_CAPACITY : INFO_CAPACITY + len(data)] = data
-                slots._counters[2][1] = len(data)
-        answer[0] = k
+            data = data if slots.fits(data) else None
+        answered = slots.answer(1, data)
 
 
 def run(glue: str, blocks: int, steps: int) -> list[float]:
@@ -78,44 +79,28 @@ def run(glue: str, blocks: int, steps: int) -> list[float]:
     slots = StepSlots.of(ctx, probe.observation_space, probe.action_space, 2)
     probe.close()
     actions = np.random.default_rng(0).integers(8, size=(blocks, steps, 2))
-    bell_raw, answer_raw = ctx.RawArray("q", 1), ctx.RawArray("q", 1)
-    worker = ctx.Process(target=_worker, args=(bell_raw, answer_raw, slots, actions, glue), daemon=True)
+    worker = ctx.Process(target=_worker, args=(slots, actions, glue), daemon=True)
     worker.start()
-    env, replays = _env(), [_env(), _env()]
+    env, replay, ratios = _env(), Replay({}, 2), []
     env.reset(seed=0)
-    for i, replay in enumerate(replays):
-        replay.reset(seed=i)
-    bell, answer, k, ratios = _counter(bell_raw), _counter(answer_raw), 0, []
-    slots._ready()
     for block in actions:
         start = time.perf_counter()
         for action in block[:, 0]:
-            k += 1
-            bell[0] = k
-            obs, reward, terminated, truncated, _ = env.step(action)
-            if terminated or truncated:
-                obs, _ = env.reset()
+            slots.ring(1)
+            obs, reward, done, _ = _step(env, action)
             if glue in ("learner", "both"):
-                slots.rewards[0], slots.dones[0] = reward, terminated or truncated
+                slots.rewards[0], slots.dones[0] = reward, done
                 slots.write(0, obs)
-            while answer[0] != k:
-                pass
+            data = slots.wait(1, worker.is_alive)
             if glue in ("learner", "both"):
-                length = slots._counters[2][1]
-                if length > 0:
-                    decode(bytes(slots._info_bytes[INFO_CAPACITY : INFO_CAPACITY + length]))
+                if data is not None:
+                    decode(data)
                 slots.batch(0), slots.rewards.astype(np.float32), slots.dones.copy()
         locked = time.perf_counter() - start
-        start = time.perf_counter()
-        for i, replay in enumerate(replays):
-            for action in block[:, i]:
-                _, _, terminated, truncated, _ = replay.step(action)
-                if terminated or truncated:
-                    replay.reset()
-        ratios.append((time.perf_counter() - start) / locked)
+        ratios.append(block.size / replay.block(block) / locked)
     worker.join()
-    for e in (env, *replays):
-        e.close()
+    env.close()
+    replay.close()
     return ratios
 
 
