@@ -1,7 +1,7 @@
 """What two lock-stepped environments on two cores can reach before any vector-environment
 machinery: the bound for `scenarios.cycle.gym_vector.LocalFirstVecEnv` (issue 22, item 4).
 
-    python benchmarks/bench_lockstep.py [--blocks 16] [--steps 500] [--glue none,worker,learner,both]
+    python benchmarks/bench_lockstep.py [--blocks 16] [--steps 500] [--glue free,none,worker,learner,both]
 
 Two processes step one SurvivalShort-v0 environment each (random channels, Monitor-wrapped as
 ``make_vec_env`` wraps them), kept in lock-step by the shared slots' bell and answer only
@@ -9,7 +9,9 @@ Two processes step one SurvivalShort-v0 environment each (random channels, Monit
 steps on the bell and answers). Nothing else moves unless ``--glue`` asks for the slots' other
 work (`scenarios.cycle.info_codec`): "worker" adds the worker's (its reward, done and
 observation written to its row, its info encoded into the slots), "learner" the learner's (its
-row written; the other's info decoded, the batch, rewards and dones copied), "both" both.
+row written; the other's info decoded, the batch, rewards and dones copied), "both" both;
+"free" has no lock-step at all (one bell per block: each process steps its block's steps on
+its own, and the block ends when both have): what two busy cores give this machine's steps.
 Blocks of ``--steps`` lock-steps alternate with a replay of the same steps in this process
 (`bench_gym.Replay`: each environment alone in a loop), and the median ratio (replay time over
 lock-step time) is printed with its quartiles: what is lost to the lock-step and to two busy
@@ -34,7 +36,7 @@ import scenarios.cycle.gym_env  # noqa: E402, F401 (registers the benchmark ids)
 from scenarios.cycle.info_codec import decode, encode  # noqa: E402
 from scenarios.cycle.shared_step import StepSlots  # noqa: E402
 
-GLUES = ("none", "worker", "learner", "both")
+GLUES = ("free", "none", "worker", "learner", "both")
 
 
 def _env():
@@ -59,6 +61,14 @@ def _worker(slots: StepSlots, actions: np.ndarray, glue: str) -> None:
     env.reset(seed=1)
     slots._ready()  # `rang` reads the counters' views (shared_step._StepServer does the same)
     answered = 0
+    if glue == "free":  # a bell per block, none per step
+        for block in actions[..., 1]:
+            while not slots.rang(1, answered):
+                pass
+            for action in block:
+                _step(env, action)
+            answered = slots.answer(1, None)
+        return
     for action in actions[..., 1].ravel():
         while not slots.rang(1, answered):
             pass
@@ -70,6 +80,29 @@ def _worker(slots: StepSlots, actions: np.ndarray, glue: str) -> None:
             data = encode(info, None)  # None where Monitor's episode record (a dict) is in it
             data = data if slots.fits(data) else None
         answered = slots.answer(1, data)
+
+
+def _free_block(env, slots: StepSlots, actions: np.ndarray, alive) -> None:
+    """The learner's steps of a "free" block: one bell, its own steps, the worker's answer."""
+    slots.ring(1)
+    for action in actions:
+        _step(env, action)
+    slots.wait(1, alive)
+
+
+def _lockstep_block(env, slots: StepSlots, actions: np.ndarray, alive, glue: str) -> None:
+    """The learner's steps of a lock-stepped block: a bell and an answer per step."""
+    for action in actions:
+        slots.ring(1)
+        obs, reward, done, _ = _step(env, action)
+        if glue in ("learner", "both"):
+            slots.rewards[0], slots.dones[0] = reward, done
+            slots.write(0, obs)
+        data = slots.wait(1, alive)
+        if glue in ("learner", "both"):
+            if data is not None:
+                decode(data)
+            slots.batch(0), slots.rewards.astype(np.float32), slots.dones.copy()
 
 
 def run(glue: str, blocks: int, steps: int) -> list[float]:
@@ -85,17 +118,10 @@ def run(glue: str, blocks: int, steps: int) -> list[float]:
     env.reset(seed=0)
     for block in actions:
         start = time.perf_counter()
-        for action in block[:, 0]:
-            slots.ring(1)
-            obs, reward, done, _ = _step(env, action)
-            if glue in ("learner", "both"):
-                slots.rewards[0], slots.dones[0] = reward, done
-                slots.write(0, obs)
-            data = slots.wait(1, worker.is_alive)
-            if glue in ("learner", "both"):
-                if data is not None:
-                    decode(data)
-                slots.batch(0), slots.rewards.astype(np.float32), slots.dones.copy()
+        if glue == "free":
+            _free_block(env, slots, block[:, 0], worker.is_alive)
+        else:
+            _lockstep_block(env, slots, block[:, 0], worker.is_alive, glue)
         locked = time.perf_counter() - start
         ratios.append(block.size / replay.block(block) / locked)
     worker.join()
