@@ -33,17 +33,20 @@ learner's time per step here), so a seeded vector gives the same trajectories as
   spinning processes would take turns on a core, 0.2 x measured). A container's CPU quota is not
   an affinity and is not seen: give ``transport="pipe"`` where the quota is below the cores.
 
-Measured by the benchmark (six runs, `results/rl/vector-speed.md`), two environments against
-their own steps stepped one at a time: LocalFirst through the shared slots 1.34-1.45 x (Dict
-observation) and 1.00-1.48 x (flat; medians 1.40 and 1.33), with every step pickled over shared
-memory 1.08-1.21 x and 0.97-1.28 x, through pipes 0.39-1.11 x, SB3's SubprocVecEnv 0.55-0.84 x;
+Measured by the benchmark (nine runs, `results/rl/vector-speed.md`), two environments against
+their own steps stepped one at a time: LocalFirst through the shared slots 1.28-1.48 x (Dict
+observation) and 1.00-1.54 x (flat; medians 1.40 and 1.30), with every step pickled over shared
+memory 1.08-1.21 x and 0.97-1.36 x, through pipes 0.39-1.11 x, SB3's SubprocVecEnv 0.32-0.84 x;
 against SB3's DummyVecEnv of one environment (what a learner with one environment steps), the
-slots give 1.54-1.64 x and 1.07-1.74 x. What stops short of 1.5 x one environment is the
+slots give 1.49-1.72 x and 1.07-1.74 x. What stops short of 1.5 x one environment is the
 lock-step itself: each vector step waits for the slower of two steps whose times spread from
 0.2 to 0.8 ms (the camera is rendered only when a resource may be in view), which caps two
-lock-stepped environments at 1.64-1.71 x before any transport (the benchmark's last lines);
-then the steps run 2-13 % slower in a vector than alone, and the transport's ~57 us per step
-(docs/guides/gym.md).
+lock-stepped environments at 1.63-1.71 x before any transport (the benchmark's last lines);
+on this virtual machine each step also waits for the slower of two cores whose speeds differ
+from moment to moment (``benchmarks/bench_cores.py``: a lock-step of two equal halves keeps
+0.81-0.97 of both cores' speed); and the work SB3's interface asks of every step (the batch,
+the infos) brings two environments with no vector class at all to 1.39-1.58 x
+(``benchmarks/bench_lockstep.py``; docs/guides/gym.md).
 """
 
 from __future__ import annotations
