@@ -5,9 +5,9 @@ processes, one per core, is paced by (issue 22, item 4).
 
 The same pure-Python work (a loop of one to two milliseconds here, the kind of interpreted code
 between an environment's native calls) runs in chunks in one process pinned to each core: first
-on each core alone (the other idle), then on both at once for ``--seconds``. The chunks' end times
-(``time.perf_counter``, the one monotonic clock of every process) are counted in windows of
-``--window`` seconds, and the lines printed are:
+on each core alone (the other idle), then on both at once for ``--seconds``. The chunks' start
+times (``time.perf_counter``, the one monotonic clock of every process) are counted in windows
+of ``--window`` seconds, and the lines printed are:
 
 - each core's speed in chunks per second, alone and with both busy (median and quartiles of the
   windows);
@@ -42,39 +42,39 @@ def _chunk() -> int:
 
 
 def _run(core: int, seconds: float, start, out) -> None:
-    """Pinned to ``core``, after ``start`` (a barrier), chunks for ``seconds``; their end times
+    """Pinned to ``core``, after ``start`` (a barrier), chunks for ``seconds``; their start times
     go to ``out``."""
     os.sched_setaffinity(0, {core})
     for _ in range(50):  # warm-up
         _chunk()
     start.wait()
-    ends, stop = [], time.perf_counter() + seconds
+    starts, stop = [], time.perf_counter() + seconds
     while (now := time.perf_counter()) < stop:
         _chunk()
-        ends.append(now)
-    out.send(np.array(ends))
+        starts.append(now)
+    out.send(np.array(starts))
     out.close()
 
 
 def timed(cores: list[int], seconds: float) -> list[np.ndarray]:
-    """Chunks' end times on each of ``cores``, all of them working at once."""
+    """Chunks' start times on each of ``cores``, all of them working at once."""
     ctx = mp.get_context("fork")
     start = ctx.Barrier(len(cores))
     pipes = [ctx.Pipe(duplex=False) for _ in cores]
     workers = [ctx.Process(target=_run, args=(c, seconds, start, w)) for c, (_, w) in zip(cores, pipes, strict=True)]
     for w in workers:
         w.start()
-    ends = [r.recv() for r, _ in pipes]
+    starts = [r.recv() for r, _ in pipes]
     for w in workers:
         w.join()
-    return ends
+    return starts
 
 
-def rates(ends: list[np.ndarray], window: float) -> np.ndarray:
+def rates(starts: list[np.ndarray], window: float) -> np.ndarray:
     """Chunks per second of each core (rows) in each window (columns) of their common span."""
-    first, last = max(e[0] for e in ends), min(e[-1] for e in ends)
+    first, last = max(e[0] for e in starts), min(e[-1] for e in starts)
     edges = np.arange(first, last, window)
-    return np.array([np.histogram(e, bins=edges)[0] / window for e in ends])
+    return np.array([np.histogram(e, bins=edges)[0] / window for e in starts])
 
 
 def _quartiles(x: np.ndarray, fmt: str = "{:.0f}") -> str:
