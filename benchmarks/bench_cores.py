@@ -77,6 +77,27 @@ def rates(starts: list[np.ndarray], window: float) -> np.ndarray:
     return np.array([np.histogram(e, bins=edges)[0] / window for e in starts])
 
 
+def keeps(both: np.ndarray) -> float:
+    """What two equal halves of a job in lock-step, one per core, keep of the two cores' speed:
+    the windows' total of twice the slower core's speed over their total of both."""
+    return float(2 * both.min(axis=0).sum() / both.sum())
+
+
+def evenness(seconds: float = 5.0, window: float = 0.1) -> str | None:
+    """One line on how evenly this process's first two cores run now (both busy for
+    ``seconds``), for another benchmark to print beside its figures; None with fewer cores."""
+    cores = sorted(os.sched_getaffinity(0))[:2] if hasattr(os, "sched_getaffinity") else []
+    if len(cores) < 2:
+        return None
+    both = rates(timed(cores, seconds), window)
+    ratio = both.min(axis=0) / both.max(axis=0)
+    return (
+        f"cores {cores[0]} and {cores[1]}, both busy for {seconds:g} s (bench_cores.py): the slower at "
+        f"{np.median(ratio):.2f} of the faster (median of {window:g}-s windows); "
+        f"a lock-step of two equal halves keeps {keeps(both):.2f}"
+    )
+
+
 def _quartiles(x: np.ndarray, fmt: str = "{:.0f}") -> str:
     q1, q2, q3 = np.percentile(x, [25, 50, 75])
     return f"{fmt.format(q2):>8} ({fmt.format(q1)}-{fmt.format(q3)})"
@@ -109,7 +130,7 @@ def main(argv=None) -> None:
         f"lowest {np.min(slow / fast):.2f}"
     )
     print(
-        f"two equal halves in lock-step keep {2 * slow.sum() / both.sum():.2f} of both cores' speed "
+        f"two equal halves in lock-step keep {keeps(both):.2f} of both cores' speed "
         f"({len(slow)} windows over {args.seconds:g} s)"
     )
 

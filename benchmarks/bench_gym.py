@@ -21,7 +21,9 @@ vector step waits for the slower of the two. Target (issue 22): two environments
 parallel on two cores, at least 1.5 x one. Each case's ratio is printed against one bare
 environment ("x 1 env") and against what Stable-Baselines3 steps for a learner with one
 environment, a ``DummyVecEnv`` of 1 made by ``make_vec_env`` (its Monitor and its copy of every
-info included: "x Dummy x1").
+info included: "x Dummy x1"). Before each observation's cases and after the last, a line says how
+evenly the two cores ran just then (`bench_cores.evenness`, both busy for 5 s): a vector in
+lock-step waits for the slower core at every step, where one environment alone does not.
 
 Trial: `scenarios.cycle.trial.build` then `Trial.run` (the loop of `run_trial`, CBG, model NA), its
 loop timed alone (building the world is outside). Environment (`scenarios.cycle.gym_env.SurvivalEnv`,
@@ -209,6 +211,7 @@ def vector_main(steps: int, rounds: int) -> None:
         f"{'case':<36}{'steps/s':>9}{'1 env':>7}{'x 1 env':>9}{'quartiles':>13}{'x Dummy x1':>12}{'start-up (s)':>14}{'steal %':>8}"
     )
     for obs, kwargs in (("dict", {}), ("flat", {"flatten": True})):
+        _print_evenness()
         medians, ceilings = {}, {}
         for name, (n, kind, extra) in vectors.items():
             vector, replay = Vector(kwargs, n, kind, **extra), Replay(kwargs, n)
@@ -248,6 +251,17 @@ def vector_main(steps: int, rounds: int) -> None:
             "(the replays' steps: their total time over the total of each pair's slower; no transport)",
             flush=True,
         )
+    _print_evenness()
+
+
+def _print_evenness() -> None:
+    """How evenly the two cores run just now (`bench_cores.evenness`): a vector in lock-step
+    waits for the slower one at every step, one environment alone does not."""
+    from bench_cores import evenness  # noqa: PLC0415 (this folder's)
+
+    line = evenness()
+    if line is not None:
+        print(line, flush=True)
 
 
 def main(argv=None) -> None:
