@@ -33,7 +33,7 @@ learner's time per step here), so a seeded vector gives the same trajectories as
   spinning processes would take turns on a core, 0.2 x measured). A container's CPU quota is not
   an affinity and is not seen: give ``transport="pipe"`` where the quota is below the cores.
 
-Measured by the benchmark (nine runs, `results/rl/vector-speed.md`), two environments against
+Measured by the benchmark (eleven runs, `results/rl/vector-speed.md`), two environments against
 their own steps stepped one at a time: LocalFirst through the shared slots 1.28-1.48 x (Dict
 observation) and 1.00-1.54 x (flat; medians 1.40 and 1.30), with every step pickled over shared
 memory 1.08-1.21 x and 0.97-1.36 x, through pipes 0.39-1.11 x, SB3's SubprocVecEnv 0.32-0.84 x;
