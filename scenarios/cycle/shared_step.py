@@ -31,7 +31,6 @@ answers the fast steps itself and passes every other message on.
 from __future__ import annotations
 
 import ctypes
-import time
 from collections.abc import Callable
 from typing import Any
 
@@ -40,6 +39,7 @@ import numpy as np
 from stable_baselines3.common.vec_env.subproc_vec_env import _stack_obs, _worker
 
 from .info_codec import encode
+from .spin_channel import spin_until
 
 COUNTERS = ("bells", "answers", "info_lengths")
 INFO_CAPACITY = 1 << 14  # bytes of each row's encoded info; a longer one goes through the channel
@@ -187,14 +187,8 @@ class StepSlots:
     def wait(self, index: int, alive: Callable[[], bool], check_s: float = 0.001) -> bytes | None:
         """Learner: spin until row ``index`` has answered the last bell; its info's bytes, or
         None where they come through its channel. EOFError if ``alive()`` turns False."""
-        answers, lengths = self._counters[1], self._counters[2]
-        last = time.perf_counter()
-        while answers[index] != self.rung:
-            now = time.perf_counter()
-            if now - last >= check_s:
-                last = now
-                if not alive():
-                    raise EOFError("a worker of the shared slots has gone")
+        answers, lengths, rung = self._counters[1], self._counters[2], self.rung
+        spin_until(lambda: answers[index] == rung, alive, check_s, gone="a worker of the shared slots has gone")
         length = lengths[index]
         start = index * INFO_CAPACITY
         return None if length < 0 else bytes(self._info_bytes[start : start + length])

@@ -50,6 +50,25 @@ def spin_safe() -> bool:
     return platform.machine().lower() in {"x86_64", "amd64"}
 
 
+def spin_until(ready, alive, check_s: float = 0.001, spin_s: float | None = None, gone: str = "gone") -> None:
+    """Spin until ``ready()``, asking ``alive()`` every ``check_s`` seconds (EOFError(``gone``)
+    once it is False); after ``spin_s`` seconds (None: never) nap between looks, in growing naps
+    (module docstring, "Waiting")."""
+    if ready():
+        return
+    start = last_check = time.perf_counter()
+    nap = 20e-6
+    while not ready():
+        now = time.perf_counter()
+        if now - last_check >= check_s:
+            last_check = now
+            if not alive():
+                raise EOFError(gone)
+        if spin_s is not None and now - start >= spin_s:
+            time.sleep(nap)
+            nap = min(2 * nap, 0.001 if now - start < 0.1 else 0.01)
+
+
 class _Pickler(pickle.Pickler):
     """pickle's, with a plain numeric array as its shape, dtype and bytes (module docstring)."""
 
@@ -109,19 +128,7 @@ class SpinConnection:
 
     def _wait(self, ready) -> None:
         """Spin until ``ready()``; then nap (worker's end); EOFError when the other side is gone."""
-        if ready():
-            return
-        start = last_check = time.perf_counter()
-        nap = 20e-6
-        while not ready():
-            now = time.perf_counter()
-            if now - last_check >= self.check_s:
-                last_check = now
-                if not self._alive():
-                    raise EOFError("the other end of the channel has gone")
-            if self.spin_s is not None and now - start >= self.spin_s:
-                time.sleep(nap)
-                nap = min(2 * nap, 0.001 if now - start < 0.1 else 0.01)
+        spin_until(ready, self._alive, self.check_s, self.spin_s, "the other end of the channel has gone")
 
     def send(self, obj) -> None:
         if self.closed:
