@@ -77,6 +77,11 @@ def rates(starts: list[np.ndarray], window: float) -> np.ndarray:
     return np.array([np.histogram(e, bins=edges)[0] / window for e in starts])
 
 
+def slower_over_faster(both: np.ndarray) -> np.ndarray:
+    """Per window, the slower core's speed over the faster one's."""
+    return both.min(axis=0) / both.max(axis=0)
+
+
 def keeps(both: np.ndarray) -> float:
     """What two equal halves of a job in lock-step, one per core, keep of the two cores' speed:
     the windows' total of twice the slower core's speed over their total of both."""
@@ -90,10 +95,9 @@ def evenness(seconds: float = 5.0, window: float = 0.1) -> str | None:
     if len(cores) < 2:
         return None
     both = rates(timed(cores, seconds), window)
-    ratio = both.min(axis=0) / both.max(axis=0)
     return (
         f"cores {cores[0]} and {cores[1]}, both busy for {seconds:g} s (bench_cores.py): the slower at "
-        f"{np.median(ratio):.2f} of the faster (median of {window:g}-s windows); "
+        f"{np.median(slower_over_faster(both)):.2f} of the faster (median of {window:g}-s windows); "
         f"a lock-step of two equal halves keeps {keeps(both):.2f}"
     )
 
@@ -124,14 +128,11 @@ def main(argv=None) -> None:
     print(f"{'core':<6}{'alone, chunks/s':>24}{'both busy, chunks/s':>24}{'both / alone':>14}")
     for core, one, two in zip(cores, alone, both, strict=True):
         print(f"{core:<6}{_quartiles(one):>24}{_quartiles(two):>24}{np.median(two) / np.median(one):>14.2f}")
-    slow, fast = both.min(axis=0), both.max(axis=0)
-    print(
-        f"slower core over faster, per window: {_quartiles(slow / fast, '{:.2f}').strip()}, "
-        f"lowest {np.min(slow / fast):.2f}"
-    )
+    ratio = slower_over_faster(both)
+    print(f"slower core over faster, per window: {_quartiles(ratio, '{:.2f}').strip()}, lowest {np.min(ratio):.2f}")
     print(
         f"two equal halves in lock-step keep {keeps(both):.2f} of both cores' speed "
-        f"({len(slow)} windows over {args.seconds:g} s)"
+        f"({len(ratio)} windows over {args.seconds:g} s)"
     )
 
 

@@ -47,6 +47,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
+from bench_cores import evenness  # noqa: E402 (this folder's)
 
 import scenarios.cycle.gym_env  # noqa: E402, F401 (registers the benchmark ids)
 from scenarios.cycle.gym_arguments import resolve_scenario  # noqa: E402
@@ -257,8 +258,6 @@ def vector_main(steps: int, rounds: int) -> None:
 def _print_evenness() -> None:
     """How evenly the two cores run just now (`bench_cores.evenness`): a vector in lock-step
     waits for the slower one at every step, one environment alone does not."""
-    from bench_cores import evenness  # noqa: PLC0415 (this folder's)
-
     line = evenness()
     if line is not None:
         print(line, flush=True)
